@@ -1,0 +1,5 @@
+#pragma once
+namespace hquad {
+/// Library version, "MAJOR.MINOR.PATCH".
+const char* version();
+}  // namespace hquad

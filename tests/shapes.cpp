@@ -1,0 +1,186 @@
+#include "shapes.h"
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <tuple>
+
+namespace hquad::shapes {
+
+PolyMesh Shape::poly() const {
+  PolyMesh p;
+  p.positions = positions;
+  for (const Triangle& t : triangles) p.add_face({t[0], t[1], t[2]});
+  return p;
+}
+
+Shape grid(int nx, int ny, double w, double h, bool alternate) {
+  Shape s;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) s.positions.emplace_back(w * i / nx, h * j / ny, 0.0);
+  auto id = [&](int i, int j) { return Index(j * (nx + 1) + i); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if (!alternate || (i + j) % 2 == 0) {
+        s.triangles.push_back({a, b, c});
+        s.triangles.push_back({a, c, d});
+      } else {
+        s.triangles.push_back({a, b, d});
+        s.triangles.push_back({b, c, d});
+      }
+    }
+  return s;
+}
+
+Shape uv_sphere(int n_lat, int n_lon, double r) {
+  Shape s;
+  const double pi = M_PI;
+  s.positions.emplace_back(0, 0, -r);
+  for (int k = 1; k < n_lat; ++k) {
+    const double th = -pi / 2 + pi * k / n_lat;
+    for (int i = 0; i < n_lon; ++i) {
+      const double ph = 2 * pi * i / n_lon;
+      s.positions.emplace_back(r * std::cos(th) * std::cos(ph), r * std::cos(th) * std::sin(ph), r * std::sin(th));
+    }
+  }
+  s.positions.emplace_back(0, 0, r);
+  const Index top = Index(s.positions.size() - 1);
+  auto id = [&](int k, int i) { return Index(1 + (k - 1) * n_lon + (i % n_lon)); };
+  for (int i = 0; i < n_lon; ++i) s.triangles.push_back({0, id(1, i + 1), id(1, i)});
+  for (int k = 1; k + 1 < n_lat; ++k)
+    for (int i = 0; i < n_lon; ++i) {
+      s.triangles.push_back({id(k, i), id(k, i + 1), id(k + 1, i + 1)});
+      s.triangles.push_back({id(k, i), id(k + 1, i + 1), id(k + 1, i)});
+    }
+  for (int i = 0; i < n_lon; ++i) s.triangles.push_back({id(n_lat - 1, i), id(n_lat - 1, i + 1), top});
+  return s;
+}
+
+Shape icosphere(int levels) {
+  Shape s;
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  s.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  s.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                 {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (auto& p : s.positions) p.normalize();
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<Index, Index>, Index> mid;
+    auto midpoint = [&](Index a, Index b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      s.positions.push_back((s.positions[a] + s.positions[b]).normalized());
+      return mid[key] = Index(s.positions.size() - 1);
+    };
+    std::vector<Triangle> next;
+    for (const Triangle& f : s.triangles) {
+      const Index a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      next.push_back({f[0], a, c});
+      next.push_back({f[1], b, a});
+      next.push_back({f[2], c, b});
+      next.push_back({a, b, c});
+    }
+    s.triangles = std::move(next);
+  }
+  return s;
+}
+
+Shape cylinder(int n_around, int n_along, double radius, double height) {
+  Shape s;
+  for (int k = 0; k <= n_along; ++k)
+    for (int i = 0; i < n_around; ++i) {
+      const double ph = 2 * M_PI * i / n_around;
+      s.positions.emplace_back(radius * std::cos(ph), radius * std::sin(ph), height * k / n_along);
+    }
+  auto id = [&](int k, int i) { return Index(k * n_around + (i % n_around)); };
+  for (int k = 0; k < n_along; ++k)
+    for (int i = 0; i < n_around; ++i) {
+      s.triangles.push_back({id(k, i), id(k, i + 1), id(k + 1, i + 1)});
+      s.triangles.push_back({id(k, i), id(k + 1, i + 1), id(k + 1, i)});
+    }
+  return s;
+}
+
+Shape torus(int n_major, int n_minor, double R, double r) {
+  Shape s;
+  for (int i = 0; i < n_major; ++i)
+    for (int j = 0; j < n_minor; ++j) {
+      const double u = 2 * M_PI * i / n_major, v = 2 * M_PI * j / n_minor;
+      s.positions.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+                               r * std::sin(v));
+    }
+  auto id = [&](int i, int j) { return Index((i % n_major) * n_minor + (j % n_minor)); };
+  for (int i = 0; i < n_major; ++i)
+    for (int j = 0; j < n_minor; ++j) {
+      s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return s;
+}
+
+Shape slab_with_holes(int genus, int sub) {
+  const int nx = 2 * genus + 1, ny = 3;
+  auto filled = [&](int x, int y, int z) {
+    if (x < 0 || y < 0 || z != 0 || x >= nx || y >= ny) return false;
+    return !(y == 1 && x % 2 == 1);
+  };
+  Shape s;
+  std::map<std::tuple<int, int, int>, Index> ids;
+  auto vid = [&](int x, int y, int z) {
+    auto key = std::make_tuple(x, y, z);
+    auto it = ids.find(key);
+    if (it != ids.end()) return it->second;
+    s.positions.emplace_back(double(x) / sub, double(y) / sub, double(z) / sub);
+    return ids[key] = Index(s.positions.size() - 1);
+  };
+  // For each filled voxel and each of its 6 sides facing an empty voxel, emit
+  // a sub x sub grid of squares whose normal points out of the voxel.
+  const int dirs[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int x = 0; x < nx; ++x)
+    for (int y = 0; y < ny; ++y) {
+      if (!filled(x, y, 0)) continue;
+      for (const auto& d : dirs) {
+        if (filled(x + d[0], y + d[1], d[2])) continue;
+        const int axis = d[0] ? 0 : d[1] ? 1 : 2;
+        const int sign = d[0] + d[1] + d[2];
+        const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+        int base[3] = {x * sub, y * sub, 0};
+        if (sign > 0) base[axis] += sub;
+        for (int i = 0; i < sub; ++i)
+          for (int j = 0; j < sub; ++j) {
+            Index q[4];
+            const int du[4] = {i, i + 1, i + 1, i}, dv[4] = {j, j, j + 1, j + 1};
+            for (int c = 0; c < 4; ++c) {
+              int p[3] = {base[0], base[1], base[2]};
+              p[ua] += du[c];
+              p[va] += dv[c];
+              q[c] = vid(p[0], p[1], p[2]);
+            }
+            // (ua, va, axis) is right-handed, so q is CCW seen from +axis.
+            if (sign > 0) {
+              s.triangles.push_back({q[0], q[1], q[2]});
+              s.triangles.push_back({q[0], q[2], q[3]});
+            } else {
+              s.triangles.push_back({q[0], q[2], q[1]});
+              s.triangles.push_back({q[0], q[3], q[2]});
+            }
+          }
+      }
+    }
+  return s;
+}
+
+Shape perturbed(Shape s, double amplitude, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  double scale = 0;
+  for (const Triangle& t : s.triangles) scale += (s.positions[t[0]] - s.positions[t[1]]).norm();
+  scale /= std::max<std::size_t>(1, s.triangles.size());
+  for (Vec3& p : s.positions) p += amplitude * scale * Vec3(d(rng), d(rng), d(rng));
+  return s;
+}
+
+}  // namespace hquad::shapes

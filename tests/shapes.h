@@ -1,0 +1,37 @@
+#pragma once
+// Procedural test meshes: every unit test builds its input here, so tests
+// never depend on files outside the repository.
+#include <vector>
+
+#include "hquad/mesh/poly_mesh.h"
+#include "hquad/mesh/tri_mesh.h"
+
+namespace hquad::shapes {
+
+struct Shape {
+  std::vector<Vec3> positions;
+  std::vector<Triangle> triangles;
+  TriMesh mesh() const { return TriMesh::build(positions, triangles); }
+  PolyMesh poly() const;
+};
+
+/// Flat nx-by-ny grid over [0,w]x[0,h] at z = 0; `alternate` flips every other
+/// cell's diagonal (a Delaunay-friendly pattern).
+Shape grid(int nx, int ny, double w = 1.0, double h = 1.0, bool alternate = true);
+/// Latitude-longitude sphere of radius r with single-vertex poles at z = -r (vertex 0) and z = +r (last vertex).
+Shape uv_sphere(int n_lat, int n_lon, double r = 1.0);
+/// Icosahedron subdivided `levels` times and projected to the unit sphere.
+Shape icosphere(int levels);
+/// Open cylinder around the z axis, z in [0, height]; ring k (0..n_along) holds vertices k*n_around .. +n_around-1.
+Shape cylinder(int n_around, int n_along, double radius = 1.0, double height = 2.0);
+/// Torus with major radius R (around z) and minor radius r; vertex (i, j) = i*n_minor + j,
+/// i along the major circle, j along the minor one.
+Shape torus(int n_major, int n_minor, double R = 2.0, double r = 0.7);
+/// Closed surface of genus g: a 1-voxel-thick slab of (2g+1) x 3 voxels with g
+/// holes, each voxel face split into sub x sub squares.
+Shape slab_with_holes(int genus, int sub);
+/// Moves every vertex by a random offset of up to `amplitude` times the local
+/// edge scale in each coordinate (deterministic for a seed).
+Shape perturbed(Shape s, double amplitude, unsigned seed);
+
+}  // namespace hquad::shapes
