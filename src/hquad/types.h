@@ -2,6 +2,7 @@
 // Scalar and index types shared by every stage. double throughout; uint32
 // indices into flat arrays (a mesh beyond 4 billion elements is out of scope).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
 #include <vector>

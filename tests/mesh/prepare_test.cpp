@@ -1,0 +1,214 @@
+#include "hquad/mesh/prepare.h"
+
+#include <gtest/gtest.h>
+
+#include "hquad/errors.h"
+#include "shapes.h"
+
+using namespace hquad;
+
+namespace {
+
+// Every triangle gets its own three vertices, as in an STL file.
+PolyMesh soup(const shapes::Shape& s) {
+  PolyMesh p;
+  for (const Triangle& t : s.triangles) {
+    const Index base = Index(p.positions.size());
+    for (Index v : t) p.positions.push_back(s.positions[v]);
+    p.add_face({base, base + 1, base + 2});
+  }
+  return p;
+}
+
+PolyMesh cube_quads() {
+  PolyMesh p;
+  for (int i = 0; i < 8; ++i) p.positions.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  p.add_face({0, 2, 3, 1});
+  p.add_face({4, 5, 7, 6});
+  p.add_face({0, 1, 5, 4});
+  p.add_face({2, 6, 7, 3});
+  p.add_face({0, 4, 6, 2});
+  p.add_face({1, 3, 7, 5});
+  return p;
+}
+
+}  // namespace
+
+TEST(Prepare, CleanMeshIsUnchanged) {
+  const auto s = shapes::icosphere(2);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  EXPECT_EQ(pm.mesh.num_vertices(), s.positions.size());
+  EXPECT_EQ(pm.mesh.num_faces(), s.triangles.size());
+  EXPECT_EQ(pm.repairs.welded + pm.repairs.degenerate_faces + pm.repairs.flipped + pm.repairs.unreferenced +
+                pm.repairs.split_vertices,
+            0u);
+  for (Index v = 0; v < pm.mesh.num_vertices(); ++v) {
+    EXPECT_EQ(pm.input_to_mesh[v], v);
+    EXPECT_LT((pm.mesh.position(v) + pm.mesh.origin() - s.positions[v]).norm(), 1e-15);
+  }
+}
+
+TEST(Prepare, WeldsTriangleSoup) {
+  const auto s = shapes::uv_sphere(10, 12);
+  const PreparedMesh pm = prepare_mesh(soup(s));
+  EXPECT_EQ(pm.mesh.num_vertices(), s.positions.size());
+  EXPECT_EQ(pm.repairs.welded, 3 * s.triangles.size() - s.positions.size());
+  ASSERT_EQ(pm.mesh.num_components(), 1u);
+  EXPECT_EQ(pm.mesh.components()[0].euler_characteristic, 2);
+}
+
+TEST(Prepare, WeldIsRelativeToTheModelSize) {
+  for (double scale : {1e-4, 1.0, 1e5}) {
+    auto s = shapes::torus(16, 8);
+    for (Vec3& p : s.positions) p = p * scale + Vec3(1e6, -2e6, 3e6) * (scale > 1 ? 1.0 : 0.0);
+    const PreparedMesh pm = prepare_mesh(soup(s));
+    EXPECT_EQ(pm.mesh.num_vertices(), s.positions.size()) << scale;
+    EXPECT_EQ(pm.mesh.components()[0].genus, 1) << scale;
+  }
+}
+
+TEST(Prepare, NoWeldWithZeroTolerance) {
+  const auto s = shapes::uv_sphere(6, 8);
+  PrepareOptions o;
+  o.weld_tolerance = 0;
+  const PreparedMesh pm = prepare_mesh(soup(s), o);
+  EXPECT_EQ(pm.repairs.welded, 0u);
+  EXPECT_EQ(pm.mesh.num_components(), s.triangles.size());
+  EXPECT_THROW(prepare_mesh(s.poly(), PrepareOptions{-1.0}), OptionError);
+}
+
+TEST(Prepare, TriangulatesQuads) {
+  const PreparedMesh pm = prepare_mesh(cube_quads());
+  EXPECT_EQ(pm.repairs.triangulated_polygons, 6u);
+  EXPECT_EQ(pm.mesh.num_faces(), 12u);
+  EXPECT_EQ(pm.mesh.components()[0].euler_characteristic, 2);
+  // Outward orientation of the input is kept: the vector area of the +z face points up.
+  double up = 0;
+  for (Index f = 0; f < pm.mesh.num_faces(); ++f) {
+    const Vec3 n = pm.mesh.face_vector_area(f);
+    const Triangle& t = pm.mesh.triangle(f);
+    if (pm.mesh.position(t[0]).z() > 0.4 && pm.mesh.position(t[1]).z() > 0.4 && pm.mesh.position(t[2]).z() > 0.4)
+      up += n.z();
+  }
+  EXPECT_GT(up, 0);
+}
+
+TEST(Prepare, FlipsTheMinority) {
+  auto s = shapes::icosphere(1);
+  for (int f : {0, 5, 17}) std::swap(s.triangles[f][1], s.triangles[f][2]);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  EXPECT_EQ(pm.repairs.flipped, 3u);
+  EXPECT_EQ(pm.mesh.components()[0].euler_characteristic, 2);
+  // A mesh wound inside-out as a whole is consistent: nothing is flipped.
+  auto r = shapes::icosphere(1);
+  for (Triangle& t : r.triangles) std::swap(t[1], t[2]);
+  EXPECT_EQ(prepare_mesh(r.poly()).repairs.flipped, 0u);
+}
+
+TEST(Prepare, DropsDegenerateAndUnreferenced) {
+  auto s = shapes::icosphere(1);
+  PolyMesh p = s.poly();
+  p.positions.emplace_back(5, 5, 5);  // unreferenced
+  p.add_face({0, 0, 1});              // repeated index
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.unreferenced, 1u);
+  EXPECT_EQ(pm.repairs.degenerate_faces, 1u);
+  EXPECT_EQ(pm.input_to_mesh.back(), kInvalid);
+  EXPECT_EQ(pm.mesh.num_vertices(), s.positions.size());
+}
+
+TEST(Prepare, ZeroAreaFaceIsRemovedWithoutLeavingAHole) {
+  PolyMesh p;
+  p.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0}};
+  p.add_face({0, 1, 4});
+  p.add_face({1, 2, 4});
+  p.add_face({0, 2, 3});
+  p.add_face({0, 4, 2});  // zero area: vertex 4 lies on edge 0-2
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.degenerate_faces, 1u);
+  EXPECT_EQ(pm.repairs.edge_splits, 1u);
+  EXPECT_EQ(pm.mesh.num_faces(), 4u);
+  ASSERT_EQ(pm.mesh.boundary_loops().size(), 1u);
+  EXPECT_EQ(pm.mesh.boundary_loops()[0].size(), 4u);
+  for (Index f = 0; f < pm.mesh.num_faces(); ++f) EXPECT_GT(pm.mesh.face_area(f), 0.1);
+}
+
+TEST(Prepare, SplitsPinchedVertex) {
+  // Two tetrahedra sharing one vertex: a closed surface pinched at vertex 0.
+  PolyMesh p;
+  p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+  for (const auto& t : std::vector<Triangle>{{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}})
+    p.add_face({t[0], t[1], t[2]});
+  for (const auto& t : std::vector<Triangle>{{0, 5, 4}, {0, 4, 6}, {0, 6, 5}, {4, 5, 6}})
+    p.add_face({t[0], t[1], t[2]});
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.split_vertices, 1u);
+  ASSERT_EQ(pm.mesh.num_components(), 2u);
+  for (const auto& c : pm.mesh.components()) EXPECT_EQ(c.euler_characteristic, 2);
+  EXPECT_EQ(pm.mesh.num_vertices(), 8u);
+  EXPECT_EQ(pm.mesh_to_input[7], 0u);
+}
+
+TEST(Prepare, SplitsBowtie) {
+  PolyMesh p;
+  p.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};
+  p.add_face({0, 1, 2});
+  p.add_face({0, 3, 4});
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.split_vertices, 1u);
+  EXPECT_EQ(pm.mesh.num_components(), 2u);
+  EXPECT_EQ(pm.mesh.boundary_loops().size(), 2u);
+}
+
+TEST(Prepare, RejectsNonManifoldEdge) {
+  PolyMesh p;
+  p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  p.add_face({0, 1, 2});
+  p.add_face({1, 0, 3});
+  p.add_face({0, 1, 4});
+  try {
+    prepare_mesh(p);
+    FAIL();
+  } catch (const TopologyError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-manifold edge between vertices 0 and 1"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Prepare, RejectsMoebiusStrip) {
+  PolyMesh p;
+  const int n = 12;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n, w = 0.3 * std::cos(a / 2), h = 0.3 * std::sin(a / 2);
+    p.positions.emplace_back((1 + w) * std::cos(a), (1 + w) * std::sin(a), h);
+    p.positions.emplace_back((1 - w) * std::cos(a), (1 - w) * std::sin(a), -h);
+  }
+  for (int i = 0; i < n; ++i) {
+    const Index a = 2 * i, b = 2 * i + 1;
+    Index c = 2 * ((i + 1) % n), d = c + 1;
+    if (i == n - 1) std::swap(c, d);  // the half twist
+    p.add_face({a, c, b});
+    p.add_face({b, c, d});
+  }
+  try {
+    prepare_mesh(p);
+    FAIL();
+  } catch (const TopologyError& e) {
+    EXPECT_NE(std::string(e.what()).find("not orientable"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Prepare, RejectsBadInput) {
+  PolyMesh empty;
+  EXPECT_THROW(prepare_mesh(empty), InputError);
+  PolyMesh nan = shapes::icosphere(0).poly();
+  nan.positions[3].y() = std::nan("");
+  EXPECT_THROW(prepare_mesh(nan), InputError);
+  PolyMesh bad = shapes::icosphere(0).poly();
+  bad.face_vertices[4] = 99;
+  EXPECT_THROW(prepare_mesh(bad), InputError);
+  PolyMesh flat;
+  flat.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  flat.add_face({0, 1, 2});
+  EXPECT_THROW(prepare_mesh(flat), InputError);
+}
