@@ -169,4 +169,14 @@ TriMesh TriMesh::build(std::vector<Vec3> positions, std::vector<Triangle> triang
   return m;
 }
 
+PolyMesh to_poly_mesh(const TriMesh& mesh) {
+  PolyMesh p;
+  p.positions.reserve(mesh.num_vertices());
+  for (const Vec3& x : mesh.positions()) p.positions.push_back(x + mesh.origin());
+  p.face_vertices.reserve(3 * std::size_t(mesh.num_faces()));
+  p.face_start.reserve(std::size_t(mesh.num_faces()) + 1);
+  for (const Triangle& t : mesh.triangles()) p.add_face(t.data(), 3);
+  return p;
+}
+
 }  // namespace hquad

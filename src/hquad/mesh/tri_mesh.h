@@ -6,6 +6,7 @@
 #include <array>
 #include <vector>
 
+#include "hquad/mesh/poly_mesh.h"
 #include "hquad/types.h"
 
 namespace hquad {
@@ -117,5 +118,8 @@ class TriMesh {
   Index num_edges_ = 0;
   Index num_components_ = 0;
 };
+
+/// The triangles as a polygon mesh in model coordinates (position + origin).
+PolyMesh to_poly_mesh(const TriMesh& mesh);
 
 }  // namespace hquad

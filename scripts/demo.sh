@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds hquad, and runs the main job on the
+# project's own sample mesh (data/sample.obj, a trefoil-knot tube made by
+# scripts/make_sample.py). Results go to out/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/build.sh
+mkdir -p out
+./build/hquad info data/sample.obj
+./build/hquad field data/sample.obj -c data/sample_constraints.json -o out/sample_field.ply --json > out/sample_field.json
+echo "demo: wrote out/sample_field.ply (harmonic field as vertex property 'u') and out/sample_field.json"

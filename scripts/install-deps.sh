@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs the Debian packages hquad needs; does nothing when they are there.
+set -euo pipefail
+packages=(
+  cmake make g++ pkg-config
+  libeigen3-dev libsuitesparse-dev libopenblas-dev libmetis-dev
+  libtbb-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libbenchmark-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,317 @@
+#include "hquad/trace/gradient_flow.h"
+
+#include <cmath>
+
+#include "hquad/errors.h"
+
+namespace hquad {
+
+namespace {
+
+// A barycentric coordinate below this is on the face's boundary: the point is
+// snapped onto the edge or vertex, so tiny slivers of a face never stall a line.
+constexpr double kSnap = 1e-9;
+
+// Gradients of the barycentric coordinates of face f, scaled by the face's
+// longest edge so rates are comparable with kSnap whatever the model's units.
+struct FaceFrame {
+  Vec3 grad_bary[3];
+  bool ok = false;
+};
+
+FaceFrame face_frame(const TriMesh& m, Index f) {
+  FaceFrame fr;
+  const Triangle& t = m.triangle(f);
+  const Vec3 n2 = m.face_vector_area(f);  // 2A n
+  const double a2 = n2.squaredNorm();
+  if (!(a2 > 0)) return fr;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 e = m.position(t[(i + 2) % 3]) - m.position(t[(i + 1) % 3]);
+    fr.grad_bary[i] = n2.cross(e) / a2;  // n x e / (2A)
+  }
+  fr.ok = true;
+  return fr;
+}
+
+struct Tracer {
+  const TriMesh& m;
+  const VertexData<double>& u;
+  const FaceData<Vec3>& g1;
+  const int sign;
+  const TraceOptions& opt;
+  const PointFilter& filter;
+  GradientTraceStats* stats;
+  FlowLine line;
+  double length = 0;
+  Vec3 last_pos;
+  std::size_t steps = 0;
+  std::size_t max_steps;
+
+  Tracer(const TriMesh& mesh, const VertexData<double>& uu, const FaceData<Vec3>& g, int s, const TraceOptions& o,
+         const PointFilter& fl, GradientTraceStats* st)
+      : m(mesh), u(uu), g1(g), sign(s), opt(o), filter(fl), stats(st),
+        max_steps(8 * std::size_t(mesh.num_faces()) + 64) {
+    line.family = Family::Gradient;
+  }
+
+  double su(double x) const { return sign * x; }
+  Vec3 dir(Index f) const { return sign * g1[f]; }
+
+  void start(const SurfacePoint& p) {
+    line.points.push_back(p);
+    line.u.push_back(p.interpolate(m, u));
+    last_pos = p.position(m);
+  }
+
+  // Appends the point reached through `face`; false when the line had to stop
+  // (proximity or length), with end_reason set.
+  bool push(const SurfacePoint& p, Index face) {
+    Vec3 q = p.position(m);
+    double seg = (q - last_pos).norm();
+    if (length + seg > opt.max_length) {
+      // Cut the segment where the length runs out: the end is a face point.
+      const double s = seg > 0 ? (opt.max_length - length) / seg : 0.0;
+      const Vec3 b0 = line.points.back().bary_in(m, face), b1 = p.bary_in(m, face);
+      const SurfacePoint cut = SurfacePoint::in_face(face, (1 - s) * b0 + s * b1);
+      if (filter && !filter(cut.position(m), face)) {
+        line.end_reason = StopReason::TooClose;
+        return false;
+      }
+      line.points.push_back(cut);
+      line.u.push_back(cut.interpolate(m, u));
+      line.faces.push_back(face);
+      line.end_reason = StopReason::MaxLength;
+      return false;
+    }
+    if (filter) {
+      if (opt.sample_step > 0 && seg > opt.sample_step) {
+        const int n = int(std::ceil(seg / opt.sample_step));
+        for (int k = 1; k < n; ++k)
+          if (!filter(last_pos + (q - last_pos) * (double(k) / n), face)) {
+            line.end_reason = StopReason::TooClose;
+            return false;
+          }
+      }
+      if (!filter(q, face)) {
+        line.end_reason = StopReason::TooClose;
+        return false;
+      }
+    }
+    line.points.push_back(p);
+    line.u.push_back(p.interpolate(m, u));
+    line.faces.push_back(face);
+    length += seg;
+    last_pos = q;
+    return true;
+  }
+
+  // From barycentric b inside or on face f, move along dir(f) to the exit.
+  // Returns the exit point (edge or vertex). `entered` is false when dir(f)
+  // does not point into f from b.
+  SurfacePoint cross_face(Index f, const Vec3& b, bool& entered) {
+    entered = false;
+    const FaceFrame fr = face_frame(m, f);
+    const Vec3 d = dir(f);
+    const double dn = d.norm();
+    if (!fr.ok || !(dn > 0)) return {};
+    const Vec3 dd = d / dn;
+    double db[3];
+    for (int i = 0; i < 3; ++i) db[i] = dd.dot(fr.grad_bary[i]);
+    double tau = std::numeric_limits<double>::infinity();
+    int hit = -1;
+    for (int i = 0; i < 3; ++i) {
+      if (db[i] >= 0) continue;
+      const double ti = -b[i] / db[i];
+      if (b[i] <= kSnap && db[i] < 0) {
+        // Already on the side this coordinate measures and moving out: not entering f.
+        if (ti <= kSnap) return {};
+      }
+      if (ti < tau) {
+        tau = ti;
+        hit = i;
+      }
+    }
+    if (hit < 0 || !(tau > 0)) return {};
+    Vec3 nb;
+    for (int i = 0; i < 3; ++i) nb[i] = std::max(0.0, b[i] + tau * db[i]);
+    nb[hit] = 0;
+    nb /= nb.sum();
+    entered = true;
+    const Triangle& t = m.triangle(f);
+    for (int i = 0; i < 3; ++i)
+      if (nb[i] >= 1 - kSnap) return SurfacePoint::at_vertex(t[i]);
+    // Exit on the edge opposite corner `hit`: halfedge from corner hit+1 to hit+2.
+    const int a = (hit + 1) % 3, c = (hit + 2) % 3;
+    const Index h = 3 * f + Index(a);
+    return SurfacePoint::on_edge(m, h, nb[c] / (nb[a] + nb[c]));
+  }
+
+  // Does dir(f) enter face f from its halfedge h (point on that edge)?
+  bool enters_from_edge(Index h) const {
+    const Index f = TriMesh::face_of(h);
+    const FaceFrame fr = face_frame(m, f);
+    const Vec3 d = dir(f);
+    const double dn = d.norm();
+    if (!fr.ok || !(dn > 0)) return false;
+    const int opposite = int((h % 3 + 2) % 3);
+    return (d / dn).dot(fr.grad_bary[opposite]) > kSnap;
+  }
+
+  enum class StepKind { None, Face, Edge };
+  struct VertexStep {
+    StepKind kind = StepKind::None;
+    Index halfedge = kInvalid;  // Face: the outgoing halfedge starting the corner; Edge: the edge to follow
+    double rate = 0;
+  };
+
+  // The steepest way out of vertex v: through a face corner whose gradient
+  // points inside the corner, or along an edge (paper Fig. 4b).
+  VertexStep best_step(Index v, std::pair<Index, Index> allowed) const {
+    VertexStep best;
+    bool in_range = allowed.first == kInvalid;
+    const Index start = m.vertex_halfedge(v);
+    if (start == kInvalid) return best;
+    Index h = start;
+    const Vec3 pv = m.position(v);
+    auto consider_edge = [&](Index he, Index w) {
+      const double len = (m.position(w) - pv).norm();
+      if (!(len > 0)) return;
+      const double rate = su(u[w] - u[v]) / len;
+      if (rate > best.rate) best = {StepKind::Edge, he, rate};
+    };
+    do {
+      if (allowed.first != kInvalid && h == allowed.first) in_range = true;
+      if (in_range) {
+        consider_edge(h, m.to(h));
+        const Index f = TriMesh::face_of(h);
+        const FaceFrame fr = face_frame(m, f);
+        const Vec3 d = dir(f);
+        const double dn = d.norm();
+        if (fr.ok && dn > 0) {
+          const int ci = int(h % 3);  // corner of v in f
+          const double r1 = (d / dn).dot(fr.grad_bary[(ci + 1) % 3]);
+          const double r2 = (d / dn).dot(fr.grad_bary[(ci + 2) % 3]);
+          if (r1 > kSnap && r2 > kSnap && dn > best.rate) best = {StepKind::Face, h, dn};
+        }
+        const Index nx = m.ccw_rotate(h);
+        if (nx == kInvalid) consider_edge(TriMesh::prev(h), m.from(TriMesh::prev(h)));
+      }
+      if (allowed.first != kInvalid && h == allowed.second) break;
+      h = m.ccw_rotate(h);
+    } while (h != kInvalid && h != start);
+    return best;
+  }
+
+  void run(const SurfacePoint& s, std::pair<Index, Index> allowed) {
+    start(s);
+    SurfacePoint p = s;
+    Index face_hint = kInvalid;  // for face points: the face they lie in
+    if (p.kind == SurfacePoint::Kind::Face) face_hint = p.element;
+    while (true) {
+      if (++steps > max_steps) {
+        line.end_reason = StopReason::Stalled;
+        return;
+      }
+      if (p.kind == SurfacePoint::Kind::Face) {
+        bool entered = false;
+        const SurfacePoint q = cross_face(face_hint, p.bary, entered);
+        if (!entered) {
+          line.end_reason = StopReason::Stalled;
+          return;
+        }
+        if (stats) ++stats->face_steps;
+        if (!push(q, face_hint)) return;
+        p = q;
+        continue;
+      }
+      if (p.kind == SurfacePoint::Kind::Vertex) {
+        const Index v = p.element;
+        if (stats) ++stats->vertex_passes;
+        const VertexStep st = best_step(v, allowed);
+        allowed = {kInvalid, kInvalid};
+        if (st.kind == StepKind::None) {
+          line.end_reason = m.is_boundary_vertex(v) ? StopReason::HitBoundary : StopReason::ReachedExtremum;
+          // A boundary vertex whose neighbours are all lower (higher) is an extremum too.
+          if (m.is_boundary_vertex(v)) {
+            bool all = true;
+            m.for_each_outgoing(v, [&](Index h) { all = all && su(u[m.to(h)] - u[v]) <= 0; });
+            if (all) line.end_reason = StopReason::ReachedExtremum;
+          }
+          return;
+        }
+        if (st.kind == StepKind::Edge) {
+          const Index h = st.halfedge;
+          const Index w = m.from(h) == v ? m.to(h) : m.from(h);
+          if (stats) ++stats->edge_slides;
+          if (!push(SurfacePoint::at_vertex(w), TriMesh::face_of(h))) return;
+          p = SurfacePoint::at_vertex(w);
+          continue;
+        }
+        const Index f = TriMesh::face_of(st.halfedge);
+        bool entered = false;
+        const SurfacePoint q = cross_face(f, p.bary_in(m, f), entered);
+        if (!entered) {
+          line.end_reason = StopReason::Stalled;
+          return;
+        }
+        if (stats) ++stats->face_steps;
+        if (!push(q, f)) return;
+        p = q;
+        continue;
+      }
+      // Edge point: enter the face the gradient points into; else slide.
+      const Index h = p.element;
+      const Index th = m.twin(h);
+      Index enter = kInvalid;
+      if (enters_from_edge(h)) enter = h;
+      else if (th != kInvalid && enters_from_edge(th)) enter = th;
+      if (enter != kInvalid) {
+        const Index f = TriMesh::face_of(enter);
+        bool entered = false;
+        const SurfacePoint q = cross_face(f, p.bary_in(m, f), entered);
+        if (!entered) {
+          line.end_reason = StopReason::Stalled;
+          return;
+        }
+        if (stats) ++stats->face_steps;
+        if (!push(q, f)) return;
+        p = q;
+        continue;
+      }
+      // Neither face can be entered. If the gradient of the face we came from
+      // points out through the boundary, the line ends there; otherwise the
+      // field converges on this edge: follow it towards larger u (Fig. 4c).
+      if (th == kInvalid) {
+        line.end_reason = StopReason::HitBoundary;
+        return;
+      }
+      const Index a = m.from(h), b = m.to(h);
+      const double ua = su(u[a]), ub = su(u[b]);
+      if (ua == ub) {
+        line.end_reason = StopReason::ReachedExtremum;  // a flat edge: an extremal set
+        return;
+      }
+      const Index w = ua > ub ? a : b;
+      if (su(u[w]) <= su(line.u.back())) {
+        line.end_reason = StopReason::ReachedExtremum;
+        return;
+      }
+      if (stats) ++stats->edge_slides;
+      if (!push(SurfacePoint::at_vertex(w), TriMesh::face_of(h))) return;
+      p = SurfacePoint::at_vertex(w);
+    }
+  }
+};
+
+}  // namespace
+
+FlowLine trace_gradient(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g1,
+                        const SurfacePoint& start, int sign, const TraceOptions& options, const PointFilter& filter,
+                        GradientTraceStats* stats, std::pair<Index, Index> allowed_first) {
+  HQUAD_ASSERT(sign == 1 || sign == -1, "trace_gradient: sign must be +1 or -1");
+  Tracer t(mesh, u, g1, sign, options, filter, stats);
+  t.run(start, allowed_first);
+  return std::move(t.line);
+}
+
+}  // namespace hquad
