@@ -1,0 +1,707 @@
+#include "hquad/extract/flow_graph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <tuple>
+
+#include "hquad/errors.h"
+
+namespace hquad {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+enum class NodeKind : std::uint8_t { Crossing, Critical, Boundary, Flat };
+
+struct Node {
+  SurfacePoint sp;
+  NodeKind kind = NodeKind::Crossing;
+  bool fan_center = false;  // a point extremum: faces around it become fans
+  bool alive = true;
+};
+
+struct Dart {
+  Index tail = kInvalid;
+  Index twin = kInvalid;
+  double angle = 0;   // position in the CCW order around the tail node
+  bool hole = false;  // runs along a boundary with the outside of the surface on its left
+  bool alive = true;
+};
+
+// Angles of directions in the tangent plane of a vertex or edge point, in a
+// frame unfolded around the point, so darts can be put in CCW order.
+class Angles {
+ public:
+  explicit Angles(const TriMesh& m) : m_(m) {}
+
+  double at_vertex(Index v, Index face, const Vec3& d) {
+    const Fan& fan = fan_of(v);
+    for (std::size_t k = 0; k < fan.he.size(); ++k) {
+      if (TriMesh::face_of(fan.he[k]) != face) continue;
+      const Vec3 e = m_.position(m_.to(fan.he[k])) - m_.position(v);
+      const double a = std::atan2(e.cross(d).dot(m_.face_normal(face)), e.dot(d));
+      return fan.theta[k] + std::clamp(a, 0.0, fan.theta[k + 1] - fan.theta[k]);
+    }
+    return 0.0;  // the face does not touch v: cannot happen for segments leaving v
+  }
+
+  // Angle of the edge from v towards its neighbour w.
+  double edge_at_vertex(Index v, Index w) {
+    const Fan& fan = fan_of(v);
+    for (std::size_t k = 0; k < fan.he.size(); ++k)
+      if (m_.to(fan.he[k]) == w) return fan.theta[k];
+    return fan.theta.back();  // the incoming boundary edge closes an open fan
+  }
+
+  double fan_total(Index v) { return fan_of(v).theta.back(); }
+
+  // At an edge point of canonical halfedge h: face(h) spans (0, pi), the twin
+  // face (pi, 2 pi); the edge direction from(h)->to(h) is 0.
+  double at_edge(Index h, Index face, const Vec3& d) const {
+    const Vec3 x = (m_.position(m_.to(h)) - m_.position(m_.from(h))).normalized();
+    double a = std::atan2(x.cross(d).dot(m_.face_normal(face)), x.dot(d));
+    if (face == TriMesh::face_of(h)) return std::clamp(a, 0.0, kPi);
+    if (a > 0) a = a < kPi / 2 ? 0.0 : kPi;
+    return a < 0 ? a + 2 * kPi : a;
+  }
+
+ private:
+  struct Fan {
+    std::vector<Index> he;
+    std::vector<double> theta;  // theta[k] is the angle of he[k]; last entry is the total
+  };
+  const Fan& fan_of(Index v) {
+    auto it = fans_.find(v);
+    if (it != fans_.end()) return it->second;
+    Fan f;
+    double acc = 0;
+    m_.for_each_outgoing(v, [&](Index h) {
+      f.he.push_back(h);
+      f.theta.push_back(acc);
+      const Vec3 a = m_.position(m_.to(h)) - m_.position(v);
+      const Vec3 b = m_.position(m_.from(TriMesh::prev(h))) - m_.position(v);
+      acc += std::atan2(a.cross(b).norm(), a.dot(b));
+    });
+    f.theta.push_back(acc);
+    // Closed fans are scaled to a full turn so angles are comparable across the cut.
+    if (!m_.is_boundary_vertex(v) && acc > 0)
+      for (double& t : f.theta) t *= 2 * kPi / acc;
+    return fans_.emplace(v, std::move(f)).first->second;
+  }
+  const TriMesh& m_;
+  std::map<Index, Fan> fans_;
+};
+
+class GraphBuilder {
+ public:
+  GraphBuilder(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g2, const FlowNet& net,
+               const CriticalSeeds& crit, const VertexData<double>& h, const ExtractOptions& opt)
+      : m_(m), u_(u), g2_(g2), net_(net), h_(h), opt_(opt), angles_(m) {
+    critical_.assign(m.num_vertices(), 0);
+    for (Index v : crit.minima) critical_[v] = 1;
+    for (Index v : crit.maxima) critical_[v] = 1;
+    for (Index v : crit.saddles) critical_[v] = 2;
+    flat_id_.assign(m.num_vertices(), kInvalid);
+    for (Index s = 0; s < crit.flat_extrema.size(); ++s)
+      for (Index v : crit.flat_extrema[s]) flat_id_[v] = s;
+    flat_sets_ = crit.flat_extrema;
+    loop_of_he_.assign(m.num_halfedges(), kInvalid);
+    index_in_loop_.assign(m.num_halfedges(), kInvalid);
+    for (Index l = 0; l < m.boundary_loops().size(); ++l)
+      for (Index k = 0; k < m.boundary_loops()[l].size(); ++k) {
+        loop_of_he_[m.boundary_loops()[l][k]] = l;
+        index_in_loop_[m.boundary_loops()[l][k]] = k;
+      }
+    loop_nodes_.resize(m.boundary_loops().size());
+    flat_nodes_.resize(flat_sets_.size());
+    order_flat_sets();
+  }
+
+  ExtractResult build() {
+    ExtractResult r;
+    add_crossings();
+    add_line_ends();
+    add_line_edges();
+    add_boundary_edges();
+    add_flat_edges();
+    cleanup(r.stats);
+    trace_faces(r);
+    return r;
+  }
+
+ private:
+  // ---- nodes -----------------------------------------------------------------
+  Index new_node(const SurfacePoint& sp, NodeKind kind) {
+    nodes_.push_back({sp, kind, false, true});
+    return Index(nodes_.size() - 1);
+  }
+
+  // Nodes at vertices and edge points are shared by every line ending there.
+  Index shared_node(const SurfacePoint& sp, NodeKind kind) {
+    std::uint64_t tb;
+    std::memcpy(&tb, &sp.t, sizeof tb);
+    const auto key = std::make_tuple(int(sp.kind), sp.element, sp.kind == SurfacePoint::Kind::Edge ? tb : 0);
+    auto it = shared_.find(key);
+    if (it != shared_.end()) return it->second;
+    const Index n = new_node(sp, kind);
+    shared_.emplace(key, n);
+    if (kind == NodeKind::Boundary) register_boundary(n);
+    if (kind == NodeKind::Flat) register_flat(n);
+    return n;
+  }
+
+  void register_boundary(Index n) {
+    const SurfacePoint& sp = nodes_[n].sp;
+    Index he;
+    double t = 0;
+    if (sp.kind == SurfacePoint::Kind::Vertex) he = m_.vertex_halfedge(sp.element);
+    else {
+      he = sp.element;
+      t = sp.t;
+    }
+    const Index l = loop_of_he_[he];
+    HQUAD_ASSERT(l != kInvalid, "boundary node off the boundary");
+    loop_nodes_[l].push_back({double(index_in_loop_[he]) + t, n});
+  }
+
+  void register_flat(Index n) {
+    const SurfacePoint& sp = nodes_[n].sp;
+    Index s, k;
+    double t = 0;
+    if (sp.kind == SurfacePoint::Kind::Vertex) {
+      s = flat_id_[sp.element];
+      k = flat_index_[sp.element];
+    } else {
+      const Index a = m_.from(sp.element), b = m_.to(sp.element);
+      s = flat_id_[a];
+      const Index ka = flat_index_[a], kb = flat_index_[b];
+      const Index n_s = Index(flat_sets_[s].size());
+      if (kb == (ka + 1) % n_s) {
+        k = ka;
+        t = sp.t;
+      } else {
+        k = kb;
+        t = 1 - sp.t;
+      }
+    }
+    flat_nodes_[s].push_back({double(k) + t, n});
+  }
+
+  // Classifies where a line ends; kInvalid when the end is loose (dangling).
+  Index end_node(const SurfacePoint& sp, StopReason why) {
+    if (why != StopReason::ReachedExtremum && why != StopReason::HitBoundary) return kInvalid;
+    if (sp.kind == SurfacePoint::Kind::Vertex) {
+      const Index v = sp.element;
+      if (m_.is_boundary_vertex(v)) return shared_node(sp, NodeKind::Boundary);
+      if (critical_[v]) {
+        const Index n = shared_node(sp, NodeKind::Critical);
+        nodes_[n].fan_center = critical_[v] == 1;
+        return n;
+      }
+      if (flat_id_[v] != kInvalid && flat_ok_[flat_id_[v]]) return shared_node(sp, NodeKind::Flat);
+      return kInvalid;
+    }
+    if (sp.kind == SurfacePoint::Kind::Edge) {
+      const Index h = sp.element;
+      if (m_.twin(h) == kInvalid) return shared_node(sp, NodeKind::Boundary);
+      const Index a = m_.from(h), b = m_.to(h);
+      if (flat_id_[a] != kInvalid && flat_id_[a] == flat_id_[b] && flat_ok_[flat_id_[a]] && on_flat_edge(a, b))
+        return shared_node(sp, NodeKind::Flat);
+    }
+    return kInvalid;
+  }
+
+  // ---- flat extremal sets as polylines -------------------------------------
+  bool on_flat_edge(Index a, Index b) const {
+    const Index s = flat_id_[a];
+    const Index n = Index(flat_sets_[s].size());
+    const Index ka = flat_index_[a], kb = flat_index_[b];
+    return kb == (ka + 1) % n || ka == (kb + 1) % n;
+  }
+
+  // Orders each plateau along its edges when it is a simple cycle or path;
+  // other shapes are left out (their line ends become loose).
+  void order_flat_sets() {
+    flat_index_.assign(m_.num_vertices(), kInvalid);
+    flat_ok_.assign(flat_sets_.size(), 0);
+    flat_cycle_.assign(flat_sets_.size(), 0);
+    for (Index s = 0; s < flat_sets_.size(); ++s) {
+      const auto& set = flat_sets_[s];
+      if (set.size() < 2) continue;
+      // A plateau on the boundary (a constrained boundary loop) is drawn by the boundary itself.
+      if (std::any_of(set.begin(), set.end(), [&](Index v) { return m_.is_boundary_vertex(v); })) continue;
+      auto nbrs = [&](Index v) {
+        std::vector<Index> out;
+        auto add = [&](Index w) {
+          if (flat_id_[w] == s && u_[w] == u_[v] && std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
+        };
+        m_.for_each_outgoing(v, [&](Index h) {
+          add(m_.to(h));
+          if (m_.ccw_rotate(h) == kInvalid) add(m_.from(TriMesh::prev(h)));
+        });
+        return out;
+      };
+      bool simple = true;
+      Index start = set[0];
+      int ends = 0;
+      for (Index v : set) {
+        const auto nb = nbrs(v);
+        if (nb.size() > 2 || nb.empty()) simple = false;
+        if (nb.size() == 1) {
+          ++ends;
+          start = v;
+        }
+      }
+      if (!simple || (ends != 0 && ends != 2)) continue;
+      std::vector<Index> order{start};
+      Index prev = kInvalid, cur = start;
+      while (order.size() < set.size()) {
+        Index nxt = kInvalid;
+        for (Index w : nbrs(cur))
+          if (w != prev && (order.size() < 2 || w != order[order.size() - 2])) {
+            nxt = w;
+            break;
+          }
+        if (nxt == kInvalid || std::find(order.begin(), order.end(), nxt) != order.end()) break;
+        order.push_back(nxt);
+        prev = cur;
+        cur = nxt;
+      }
+      if (order.size() != set.size()) continue;
+      if (ends == 0) {
+        const auto nb = nbrs(order.back());
+        if (std::find(nb.begin(), nb.end(), order.front()) == nb.end()) continue;
+      }
+      flat_sets_[s] = order;
+      for (Index k = 0; k < order.size(); ++k) flat_index_[order[k]] = k;
+      flat_ok_[s] = 1;
+      flat_cycle_[s] = ends == 0;
+    }
+  }
+
+  // ---- crossings -------------------------------------------------------------
+  struct Crossing {
+    Index node;
+    double iso_param;
+    bool iso_forward_is_plus;
+  };
+
+  void add_crossings() {
+    const std::size_t ni = net_.isolines.size();
+    // Isoline segments bucketed by face (CSR).
+    std::vector<Index> start(m_.num_faces() + 1, 0);
+    for (const FlowLine& l : net_.isolines)
+      for (Index f : l.faces) ++start[f + 1];
+    for (Index f = 0; f < m_.num_faces(); ++f) start[f + 1] += start[f];
+    std::vector<std::pair<Index, Index>> seg(start.back());
+    {
+      std::vector<Index> fill(start.begin(), start.end() - 1);
+      for (Index i = 0; i < ni; ++i)
+        for (Index j = 0; j < net_.isolines[i].faces.size(); ++j) seg[fill[net_.isolines[i].faces[j]]++] = {i, j};
+    }
+    grad_nodes_.resize(net_.gradient.size());
+    iso_nodes_.resize(ni);
+    for (Index gi = 0; gi < net_.gradient.size(); ++gi) {
+      const FlowLine& g = net_.gradient[gi];
+      for (Index k = 0; k < g.faces.size(); ++k) {
+        const Index f = g.faces[k];
+        const double ua = g.u[k], ub = g.u[k + 1];
+        for (Index q = start[f]; q < start[f + 1]; ++q) {
+          const auto [ii, j] = seg[q];
+          const FlowLine& iso = net_.isolines[ii];
+          const double c = iso.level;
+          if ((ua >= c) == (ub >= c)) continue;
+          const double s = std::clamp((c - ua) / (ub - ua), 0.0, 1.0);
+          const Vec3 b = (1 - s) * g.points[k].bary_in(m_, f) + s * g.points[k + 1].bary_in(m_, f);
+          const SurfacePoint sp = SurfacePoint::in_face(f, b);
+          const Vec3 p = sp.position(m_);
+          const Vec3 A = iso.points[j].position(m_), B = iso.points[j + 1].position(m_);
+          const double len2 = (B - A).squaredNorm();
+          const double r = len2 > 0 ? std::clamp((p - A).dot(B - A) / len2, 0.0, 1.0) : 0.0;
+          const Index n = new_node(sp, NodeKind::Crossing);
+          grad_nodes_[gi].push_back({double(k) + s, n});
+          iso_nodes_[ii].push_back({double(j) + r, n});
+          iso_plus_.emplace(n, (B - A).dot(g2_[f]) > 0);
+          ++crossings_;
+        }
+      }
+    }
+  }
+
+  // ---- line ends -----------------------------------------------------------
+  void add_line_ends() {
+    for (Index gi = 0; gi < net_.gradient.size(); ++gi) {
+      const FlowLine& g = net_.gradient[gi];
+      const Index a = end_node(g.points.front(), g.start_reason);
+      const Index b = end_node(g.points.back(), g.end_reason);
+      if (a != kInvalid) grad_nodes_[gi].push_back({-1.0, a});
+      if (b != kInvalid && b != a) grad_nodes_[gi].push_back({double(g.points.size()), b});
+      ends_ += (a != kInvalid) + (b != kInvalid);
+    }
+    for (Index ii = 0; ii < net_.isolines.size(); ++ii) {
+      const FlowLine& l = net_.isolines[ii];
+      if (l.closed) continue;
+      const Index a = end_node(l.points.front(), l.start_reason);
+      const Index b = end_node(l.points.back(), l.end_reason);
+      if (a != kInvalid) iso_nodes_[ii].push_back({-1.0, a});
+      if (b != kInvalid && b != a) iso_nodes_[ii].push_back({double(l.points.size()), b});
+      ends_ += (a != kInvalid) + (b != kInvalid);
+    }
+  }
+
+  // The direction a line leaves its end node (param -1: the start; else the end).
+  std::pair<Index, Vec3> line_end_direction(const FlowLine& l, bool at_start) const {
+    const std::size_t n = l.points.size();
+    if (at_start) {
+      const Vec3 p0 = l.points[0].position(m_);
+      for (std::size_t i = 1; i < n; ++i) {
+        const Vec3 d = l.points[i].position(m_) - p0;
+        if (d.squaredNorm() > 0) return {l.faces[i - 1], d};
+      }
+      return {l.faces.empty() ? kInvalid : l.faces[0], Vec3::Zero()};
+    }
+    const Vec3 pn = l.points[n - 1].position(m_);
+    for (std::size_t i = n - 1; i-- > 0;) {
+      const Vec3 d = l.points[i].position(m_) - pn;
+      if (d.squaredNorm() > 0) return {l.faces[i], d};
+    }
+    return {l.faces.empty() ? kInvalid : l.faces.back(), Vec3::Zero()};
+  }
+
+  double angle_of(Index node, Index face, const Vec3& d) {
+    const SurfacePoint& sp = nodes_[node].sp;
+    if (sp.kind == SurfacePoint::Kind::Vertex) return angles_.at_vertex(sp.element, face, d);
+    if (sp.kind == SurfacePoint::Kind::Edge) return angles_.at_edge(sp.element, face, d);
+    return 0.0;
+  }
+
+  void add_edge(Index a, double angle_a, Index b, double angle_b, bool hole_ab = false, bool hole_ba = false) {
+    const Index d0 = Index(darts_.size());
+    darts_.push_back({a, d0 + 1, angle_a, hole_ab, true});
+    darts_.push_back({b, d0, angle_b, hole_ba, true});
+  }
+
+  void add_line_edges() {
+    for (int fam = 0; fam < 2; ++fam) {
+      const auto& lines = fam == 0 ? net_.gradient : net_.isolines;
+      auto& lists = fam == 0 ? grad_nodes_ : iso_nodes_;
+      for (Index li = 0; li < lines.size(); ++li) {
+        auto& list = lists[li];
+        std::sort(list.begin(), list.end());
+        const FlowLine& l = lines[li];
+        // Angle of the dart leaving node n along the line, forwards or backwards.
+        auto dart_angle = [&](Index n, double param, bool forward) {
+          if (nodes_[n].kind == NodeKind::Crossing) {
+            if (fam == 0) return forward ? 0.0 : 2.0;
+            const bool plus = iso_plus_.at(n);
+            return (forward == plus) ? 1.0 : 3.0;
+          }
+          const bool at_start = param < 0;
+          const auto [face, d] = line_end_direction(l, at_start);
+          return face == kInvalid ? 0.0 : angle_of(n, face, d);
+        };
+        const std::size_t k = list.size();
+        for (std::size_t i = 0; i + 1 < k; ++i)
+          add_edge(list[i].second, dart_angle(list[i].second, list[i].first, true), list[i + 1].second,
+                   dart_angle(list[i + 1].second, list[i + 1].first, false));
+        if (l.closed && k >= 1)
+          add_edge(list[k - 1].second, dart_angle(list[k - 1].second, list[k - 1].first, true), list[0].second,
+                   dart_angle(list[0].second, list[0].first, false));
+      }
+    }
+  }
+
+  // ---- boundary loops ------------------------------------------------------
+  void add_boundary_edges() {
+    for (Index l = 0; l < m_.boundary_loops().size(); ++l) {
+      const auto& loop = m_.boundary_loops()[l];
+      const Index n = Index(loop.size());
+      auto& list = loop_nodes_[l];
+      // Arc length along the loop at each vertex, to spot long node-free stretches.
+      std::vector<double> arc(n + 1, 0);
+      for (Index k = 0; k < n; ++k)
+        arc[k + 1] = arc[k] + (m_.position(m_.to(loop[k])) - m_.position(m_.from(loop[k]))).norm();
+      auto arc_at = [&](double param) {
+        const Index k = std::min<Index>(n - 1, Index(param));
+        return arc[k] + (param - k) * (arc[k + 1] - arc[k]);
+      };
+      std::sort(list.begin(), list.end());
+      std::vector<std::pair<double, Index>> extra;
+      if (list.size() < 3) {
+        // A loop that no line reaches still needs corners: three evenly spaced vertices.
+        for (int j = 0; j < 3; ++j) {
+          const Index k = Index((std::size_t(j) * n) / 3);
+          extra.push_back({double(k), kInvalid});
+        }
+      }
+      if (!list.empty()) {
+        for (std::size_t i = 0; i < list.size(); ++i) {
+          const double p0 = list[i].first;
+          const double p1 = i + 1 < list.size() ? list[i + 1].first : list[0].first + n;
+          const double a0 = arc_at(p0), a1 = (p1 >= n ? arc[n] + arc_at(p1 - n) : arc_at(p1));
+          const Index v = m_.from(loop[std::min<Index>(n - 1, Index(p0))]);
+          const double gap = opt_.boundary_gap * h_[v];
+          if (a1 - a0 <= gap) continue;
+          const int pieces = int(std::ceil((a1 - a0) / gap));
+          for (int j = 1; j < pieces; ++j) {
+            const double target = a0 + (a1 - a0) * j / pieces;
+            // The loop vertex nearest the target arc length.
+            const double t = target >= arc[n] ? target - arc[n] : target;
+            const Index k = Index(std::upper_bound(arc.begin(), arc.end(), t) - arc.begin()) - 1;
+            extra.push_back({double(std::min<Index>(k, n - 1)), kInvalid});
+          }
+        }
+      }
+      for (auto& e : extra) {
+        const Index v = m_.from(loop[Index(e.first)]);
+        const Index node = shared_node(SurfacePoint::at_vertex(v), NodeKind::Boundary);  // registers itself
+        (void)node;
+      }
+      auto& all = loop_nodes_[l];
+      std::sort(all.begin(), all.end());
+      all.erase(std::unique(all.begin(), all.end(), [](auto& a, auto& b) { return a.second == b.second; }), all.end());
+      const std::size_t k = all.size();
+      if (k < 2) continue;
+      auto fwd_angle = [&](Index node) {
+        const SurfacePoint& sp = nodes_[node].sp;
+        return sp.kind == SurfacePoint::Kind::Vertex ? 0.0 : 0.0;
+      };
+      auto bwd_angle = [&](Index node) {
+        const SurfacePoint& sp = nodes_[node].sp;
+        return sp.kind == SurfacePoint::Kind::Vertex ? angles_.fan_total(sp.element) : kPi;
+      };
+      for (std::size_t i = 0; i < k; ++i) {
+        const Index a = all[i].second, b = all[(i + 1) % k].second;
+        add_edge(a, fwd_angle(a), b, bwd_angle(b), false, true);
+      }
+    }
+  }
+
+  // ---- extremal plateaus ---------------------------------------------------
+  void add_flat_edges() {
+    for (Index s = 0; s < flat_sets_.size(); ++s) {
+      if (!flat_ok_[s]) continue;
+      const auto& order = flat_sets_[s];
+      const Index n = Index(order.size());
+      auto& list = flat_nodes_[s];
+      // Corners: both ends of an open plateau, and three vertices of a closed one at least.
+      if (!flat_cycle_[s]) {
+        shared_node(SurfacePoint::at_vertex(order.front()), NodeKind::Flat);
+        shared_node(SurfacePoint::at_vertex(order.back()), NodeKind::Flat);
+      } else if (list.size() < 3) {
+        for (int j = 0; j < 3; ++j) shared_node(SurfacePoint::at_vertex(order[(std::size_t(j) * n) / 3]), NodeKind::Flat);
+      }
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end(), [](auto& a, auto& b) { return a.second == b.second; }),
+                 list.end());
+      const std::size_t k = list.size();
+      if (k < 2) continue;
+      // Direction from a node towards the next plateau vertex (forward) or the previous one.
+      auto angle = [&](Index node, double param, bool forward) {
+        const SurfacePoint& sp = nodes_[node].sp;
+        const Index idx = Index(param);
+        if (sp.kind == SurfacePoint::Kind::Vertex) {
+          const Index v = sp.element;
+          const Index w = forward ? order[(idx + 1) % n] : order[(idx + n - 1) % n];
+          return angles_.edge_at_vertex(v, w);
+        }
+        const Index h = sp.element;  // canonical; the plateau edge is order[idx] -> order[idx+1]
+        const bool along = m_.from(h) == order[idx];
+        return (forward == along) ? 0.0 : kPi;
+      };
+      const std::size_t edges = flat_cycle_[s] ? k : k - 1;
+      for (std::size_t i = 0; i < edges; ++i) {
+        const auto& a = list[i];
+        const auto& b = list[(i + 1) % k];
+        add_edge(a.second, angle(a.second, a.first, true), b.second, angle(b.second, b.first, false));
+      }
+    }
+  }
+
+  // ---- clean-up ----------------------------------------------------------------
+  std::vector<std::vector<Index>> darts_at() const {
+    std::vector<std::vector<Index>> at(nodes_.size());
+    for (Index d = 0; d < darts_.size(); ++d)
+      if (darts_[d].alive) at[darts_[d].tail].push_back(d);
+    return at;
+  }
+
+  void kill_edge(Index d) {
+    darts_[d].alive = false;
+    darts_[darts_[d].twin].alive = false;
+  }
+
+  void cleanup(ExtractStats& st) {
+    bool changed = true;
+    while (changed) {
+      changed = false;
+      auto at = darts_at();
+      for (Index n = 0; n < nodes_.size(); ++n) {
+        if (!nodes_[n].alive) continue;
+        const std::size_t deg = at[n].size();
+        const bool pinned = nodes_[n].kind != NodeKind::Crossing;
+        if (deg == 0) {
+          nodes_[n].alive = false;
+          continue;
+        }
+        if (deg == 1 && !pinned) {
+          kill_edge(at[n][0]);
+          nodes_[n].alive = false;
+          ++st.removed_dangling;
+          changed = true;
+          continue;
+        }
+        if (deg == 2 && !pinned) {
+          // A crossing on which only one line remains: not a corner, merge its two edges.
+          const Index x = at[n][0], y = at[n][1];
+          const double ax = darts_[x].angle, ay = darts_[y].angle;
+          if (std::abs(std::abs(ax - ay) - 2.0) > 1e-9) continue;  // an L corner of two line ends: keep
+          const Index ox = darts_[x].twin, oy = darts_[y].twin;
+          if (ox == y) continue;
+          darts_[ox].twin = oy;
+          darts_[oy].twin = ox;
+          darts_[x].alive = darts_[y].alive = false;
+          nodes_[n].alive = false;
+          ++st.merged_degree2;
+          changed = true;
+        }
+      }
+    }
+  }
+
+  // ---- faces -------------------------------------------------------------------
+  void trace_faces(ExtractResult& r) {
+    std::vector<std::vector<Index>> faces;
+    for (int pass = 0; pass < 16; ++pass) {
+      auto at = darts_at();
+      std::vector<Index> pos(darts_.size(), kInvalid);
+      for (auto& list : at) {
+        std::sort(list.begin(), list.end(), [&](Index a, Index b) {
+          return std::tie(darts_[a].angle, a) < std::tie(darts_[b].angle, b);
+        });
+        for (Index i = 0; i < list.size(); ++i) pos[list[i]] = i;
+      }
+      auto next = [&](Index d) {
+        const Index t = darts_[d].twin;
+        const auto& rot = at[darts_[t].tail];
+        return rot[(pos[t] + rot.size() - 1) % rot.size()];
+      };
+      faces.clear();
+      std::vector<char> used(darts_.size(), 0);
+      bool repaired = false;
+      for (Index d0 = 0; d0 < darts_.size(); ++d0) {
+        if (!darts_[d0].alive || used[d0]) continue;
+        std::vector<Index> face;
+        Index d = d0;
+        bool hole = true;
+        while (!used[d]) {
+          used[d] = 1;
+          face.push_back(d);
+          hole = hole && darts_[d].hole;
+          d = next(d);
+          HQUAD_ASSERT(face.size() <= darts_.size(), "face walk does not close");
+        }
+        HQUAD_ASSERT(d == d0, "face walk entered another face");
+        if (hole) continue;
+        if (face.size() <= 2) {
+          // A 1-gon or 2-gon: collapse it so its neighbours share one edge.
+          if (face.size() == 1) kill_edge(face[0]);
+          else {
+            const Index o1 = darts_[face[0]].twin, o2 = darts_[face[1]].twin;
+            if (o1 == face[1]) kill_edge(face[0]);
+            else {
+              darts_[o1].twin = o2;
+              darts_[o2].twin = o1;
+              darts_[o1].hole = darts_[o1].hole || darts_[face[1]].hole;
+              darts_[o2].hole = darts_[o2].hole || darts_[face[0]].hole;
+              darts_[face[0]].alive = darts_[face[1]].alive = false;
+            }
+          }
+          ++r.stats.removed_digons;
+          repaired = true;
+          continue;
+        }
+        faces.push_back(std::move(face));
+      }
+      if (!repaired) break;
+    }
+    emit(faces, r);
+  }
+
+  void emit(const std::vector<std::vector<Index>>& faces, ExtractResult& r) {
+    std::vector<Index> out_id(nodes_.size(), kInvalid);
+    auto vid = [&](Index n) {
+      if (out_id[n] == kInvalid) {
+        out_id[n] = Index(r.mesh.positions.size());
+        r.mesh.positions.push_back(nodes_[n].sp.position(m_) + m_.origin());
+        r.vertex_points.push_back(nodes_[n].sp);
+      }
+      return out_id[n];
+    };
+    auto at = darts_at();
+    std::vector<Index> poly;
+    for (const auto& face : faces) {
+      poly.clear();
+      for (Index d : face) poly.push_back(darts_[d].tail);
+      // Fan around a point extremum that the face touches once (paper section 6.2).
+      std::size_t centre = poly.size();
+      int centres = 0;
+      for (std::size_t i = 0; i < poly.size(); ++i)
+        if (nodes_[poly[i]].fan_center) {
+          centre = i;
+          ++centres;
+        }
+      if (centres == 1 && poly.size() > 3) {
+        std::rotate(poly.begin(), poly.begin() + long(centre), poly.end());
+        for (std::size_t i = 1; i + 1 < poly.size(); ++i) r.mesh.add_face({vid(poly[0]), vid(poly[i]), vid(poly[i + 1])});
+        ++r.stats.fans;
+        continue;
+      }
+      std::vector<Index> ids;
+      for (Index n : poly) ids.push_back(vid(n));
+      r.mesh.add_face(ids);
+    }
+    r.straight_vertices.assign(r.mesh.positions.size(), 0);
+    for (Index n = 0; n < nodes_.size(); ++n)
+      if (out_id[n] != kInvalid && nodes_[n].kind == NodeKind::Crossing && at[n].size() == 3) {
+        r.straight_vertices[out_id[n]] = 1;
+        ++r.stats.t_junctions;
+      }
+    r.stats.crossings = crossings_;
+    r.stats.line_ends = ends_;
+  }
+
+  const TriMesh& m_;
+  const VertexData<double>& u_;
+  const FaceData<Vec3>& g2_;
+  const FlowNet& net_;
+  const VertexData<double>& h_;
+  const ExtractOptions& opt_;
+  Angles angles_;
+  std::vector<Node> nodes_;
+  std::vector<Dart> darts_;
+  std::map<std::tuple<int, Index, std::uint64_t>, Index> shared_;
+  std::vector<char> critical_;
+  std::vector<Index> flat_id_, flat_index_;
+  std::vector<std::vector<Index>> flat_sets_;
+  std::vector<char> flat_ok_, flat_cycle_;
+  std::vector<Index> loop_of_he_, index_in_loop_;
+  std::vector<std::vector<std::pair<double, Index>>> loop_nodes_, flat_nodes_;
+  std::vector<std::vector<std::pair<double, Index>>> grad_nodes_, iso_nodes_;
+  std::map<Index, bool> iso_plus_;
+  std::size_t crossings_ = 0, ends_ = 0;
+};
+
+}  // namespace
+
+ExtractResult extract_mesh(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g2,
+                           const FlowNet& net, const CriticalSeeds& critical, const VertexData<double>& h,
+                           const ExtractOptions& options) {
+  GraphBuilder b(mesh, u, g2, net, critical, h, options);
+  return b.build();
+}
+
+}  // namespace hquad

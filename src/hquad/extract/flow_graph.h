@@ -1,0 +1,43 @@
+#pragma once
+// Output mesh extraction (paper section 6): the crossings of gradient lines
+// and isolines, together with line ends on boundaries, extrema, saddles and
+// extremal plateaus, form a graph embedded on the surface. Its faces, traced
+// with a rotation system, are the output polygons; faces around a point
+// extremum become a triangle fan.
+#include <string>
+#include <vector>
+
+#include "hquad/mesh/poly_mesh.h"
+#include "hquad/trace/seeding.h"
+
+namespace hquad {
+
+struct ExtractOptions {
+  /// On boundaries, extra output vertices are added at input boundary vertices
+  /// where consecutive nodes are farther apart than this many times the local
+  /// spacing, so output boundaries follow input boundaries. Default 1.5.
+  double boundary_gap = 1.5;
+};
+
+struct ExtractStats {
+  std::size_t crossings = 0;     ///< gradient-isoline crossings
+  std::size_t line_ends = 0;     ///< nodes where lines end on boundaries, extrema, saddles, plateaus
+  std::size_t removed_dangling = 0, merged_degree2 = 0, removed_digons = 0;
+  std::size_t fans = 0;          ///< faces around point extrema split into fans
+  std::size_t t_junctions = 0;   ///< degree-3 crossing nodes (a line stopped there)
+};
+
+struct ExtractResult {
+  PolyMesh mesh;                            ///< model coordinates, faces CCW about the surface normal
+  std::vector<SurfacePoint> vertex_points;  ///< where each output vertex lies on the input surface
+  std::vector<char> straight_vertices;      ///< 1 where a vertex is a T-junction (straight angle)
+  ExtractStats stats;
+};
+
+/// Builds the output polygon mesh from the traced lines. `h` is the local
+/// spacing per vertex (for boundary node spacing).
+ExtractResult extract_mesh(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g2,
+                           const FlowNet& net, const CriticalSeeds& critical, const VertexData<double>& h,
+                           const ExtractOptions& options = {});
+
+}  // namespace hquad

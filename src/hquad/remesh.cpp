@@ -1,0 +1,220 @@
+#include "hquad/remesh.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "hquad/errors.h"
+#include "hquad/field/gradient.h"
+#include "hquad/mesh/edge_paths.h"
+
+namespace hquad {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class StageTimer {
+ public:
+  StageTimer(RemeshResult& r, const RemeshOptions& o) : r_(r), o_(o) {}
+  void done(const std::string& stage, const std::string& detail = "") {
+    const double s = std::chrono::duration<double>(Clock::now() - t_).count();
+    bool found = false;
+    for (auto& e : r_.stage_seconds)
+      if (e.first == stage) {
+        e.second += s;
+        found = true;
+      }
+    if (!found) r_.stage_seconds.emplace_back(stage, s);
+    if (o_.progress) o_.progress(stage, s, detail);
+    t_ = Clock::now();
+  }
+
+ private:
+  RemeshResult& r_;
+  const RemeshOptions& o_;
+  Clock::time_point t_ = Clock::now();
+};
+
+void check_options(const RemeshOptions& o) {
+  if (!(o.spacing >= 0) || !std::isfinite(o.spacing))
+    throw OptionError("spacing must be a positive number in model units (got " + std::to_string(o.spacing) + ")");
+  if (o.spacing == 0 && (o.target_vertices < 4 || o.target_vertices > 100000000))
+    throw OptionError("target vertex count must be between 4 and 100000000 (got " + std::to_string(o.target_vertices) +
+                      ")");
+  if (!(o.alpha >= 0) || !std::isfinite(o.alpha)) throw OptionError("alpha must be a finite number >= 0");
+  if (!(o.tau > 0 && o.tau <= 1.5)) throw OptionError("tau must be in (0, 1.5]");
+  if (!(o.critical_factor > 0 && o.critical_factor <= 1)) throw OptionError("critical factor must be in (0, 1]");
+}
+
+Index component_of(const TriMesh& m, const SurfacePoint& p) {
+  switch (p.kind) {
+    case SurfacePoint::Kind::Vertex:
+      return m.vertex_component(p.element);
+    case SurfacePoint::Kind::Edge:
+      return m.face_component(TriMesh::face_of(p.element));
+    case SurfacePoint::Kind::Face:
+      return m.face_component(p.element);
+  }
+  return kInvalid;
+}
+
+// V - E + F of the output per input component.
+std::vector<long> euler_per_input_component(const TriMesh& m, const ExtractResult& ex) {
+  std::vector<long> chi(m.num_components(), 0);
+  std::vector<Index> comp(ex.mesh.num_vertices());
+  for (Index v = 0; v < ex.mesh.num_vertices(); ++v) comp[v] = component_of(m, ex.vertex_points[v]);
+  std::vector<char> used(ex.mesh.num_vertices(), 0);
+  std::vector<std::pair<Index, Index>> edges;
+  for (std::size_t f = 0; f < ex.mesh.num_faces(); ++f) {
+    const Index n = ex.mesh.face_size(f);
+    const Index* fv = ex.mesh.face(f);
+    chi[comp[fv[0]]] += 1;
+    for (Index i = 0; i < n; ++i) {
+      used[fv[i]] = 1;
+      edges.emplace_back(std::min(fv[i], fv[(i + 1) % n]), std::max(fv[i], fv[(i + 1) % n]));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (const auto& e : edges) chi[comp[e.first]] -= 1;
+  for (Index v = 0; v < ex.mesh.num_vertices(); ++v)
+    if (used[v]) chi[comp[v]] += 1;
+  return chi;
+}
+
+CriticalSeeds seeds_from(const CriticalPoints& cp) {
+  CriticalSeeds s;
+  for (const CriticalSet& set : cp.sets) {
+    if (set.vertices.size() == 1) {
+      const Index v = set.vertices[0];
+      if (set.kind == CriticalKind::Minimum) s.minima.push_back(v);
+      else if (set.kind == CriticalKind::Maximum) s.maxima.push_back(v);
+      else if (set.kind == CriticalKind::Saddle) s.saddles.push_back(v);
+      continue;
+    }
+    if (set.lower_link_empty || set.upper_link_empty) s.flat_extrema.push_back(set.vertices);
+  }
+  return s;
+}
+
+// Per-vertex spacing: h, capped on small components so each still gets a few
+// rings of lines, and reduced near critical points (paper section 5.3).
+VertexData<double> spacing_field(const TriMesh& m, double h, const CriticalSeeds& seeds, double factor) {
+  std::vector<double> area(m.num_components(), 0);
+  for (Index f = 0; f < m.num_faces(); ++f) area[m.face_component(f)] += m.face_area(f);
+  VertexData<double> hv(m.num_vertices(), h);
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    const Index c = m.vertex_component(v);
+    if (c != kInvalid) hv[v] = std::min(h, std::sqrt(area[c] / 24.0));
+  }
+  if (factor < 1) {
+    std::vector<Index> sources;
+    for (Index v : seeds.minima) sources.push_back(v);
+    for (Index v : seeds.maxima) sources.push_back(v);
+    for (Index v : seeds.saddles) sources.push_back(v);
+    if (!sources.empty()) {
+      const std::vector<double> d = edge_distances(m, sources);
+      for (Index v = 0; v < m.num_vertices(); ++v) {
+        const double r = 2.0 * hv[v];
+        if (d[v] < r) hv[v] *= factor + (1 - factor) * d[v] / r;
+      }
+    }
+  }
+  return hv;
+}
+
+}  // namespace
+
+RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
+  check_options(options);
+  const TriMesh& m = input.mesh;
+  if (u.size() != m.num_vertices()) throw InternalError("remesh: field has the wrong size");
+  RemeshResult r;
+  StageTimer timer(r, options);
+  const GradientField grad = compute_gradient(m, u);
+  const CriticalPoints cp = classify_critical_points(m, u);
+  r.critical = cp.total;
+  const CriticalSeeds seeds = seeds_from(cp);
+  timer.done("gradient", std::to_string(cp.total.minima) + " minima, " + std::to_string(cp.total.maxima) +
+                             " maxima, " + std::to_string(cp.total.saddles) + " saddles");
+
+  double area = 0;
+  for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
+  double h = options.spacing > 0 ? options.spacing : std::sqrt(area / double(options.target_vertices));
+  if (!(h > 0)) throw InputError("the mesh has zero area");
+  // A spacing far below the input's resolution or above the model's size is not useful.
+  if (h > m.bbox_diagonal()) throw OptionError("spacing " + std::to_string(h) + " is larger than the model (bounding-box diagonal " +
+                                               std::to_string(m.bbox_diagonal()) + ")");
+  if (h < 1e-6 * m.bbox_diagonal())
+    throw OptionError("spacing " + std::to_string(h) + " is below 1e-6 of the model size: the output would be enormous");
+
+  PlacementOptions po = options.placement;
+  po.tau = options.tau;
+  const std::vector<long> want_chi = [&] {
+    std::vector<long> c;
+    for (const auto& info : m.components()) c.push_back(info.euler_characteristic);
+    return c;
+  }();
+
+  bool have = false;
+  double best_err = std::numeric_limits<double>::infinity();
+  int retries = 0;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    ++r.attempts;
+    const VertexData<double> hv = spacing_field(m, h, seeds, options.critical_factor);
+    timer.done("spacing");
+    const FlowNet net = place_flow_lines(m, u, grad.g1, hv, hv, seeds, po);
+    timer.done("tracing", std::to_string(net.gradient.size()) + " gradient lines, " +
+                              std::to_string(net.isolines.size()) + " isolines");
+    ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeds, hv, options.extraction);
+    const MeshCheck chk = check_mesh(ex.mesh);
+    const bool topo_ok = chk.manifold() && euler_per_input_component(m, ex) == want_chi &&
+                         chk.boundary_loops == m.boundary_loops().size();
+    timer.done("extraction", std::to_string(ex.mesh.num_vertices()) + " vertices, " +
+                                 std::to_string(ex.mesh.num_faces()) + " faces" + (topo_ok ? "" : " (retrying)"));
+    if (!topo_ok) {
+      // The net missed part of the topology (a thin handle, a small part):
+      // trace again with a finer spacing.
+      if (++retries > 4) break;
+      h *= 0.85;
+      continue;
+    }
+    const double count = double(ex.mesh.num_vertices());
+    const double err =
+        options.spacing > 0 ? 0.0 : std::abs(count - double(options.target_vertices)) / double(options.target_vertices);
+    if (!have || err < best_err) {
+      have = true;
+      best_err = err;
+      r.mesh = std::move(ex.mesh);
+      r.vertex_points = std::move(ex.vertex_points);
+      r.extraction = ex.stats;
+      r.check = chk;
+      r.spacing = h;
+      r.gradient_lines = net.gradient.size();
+      r.isolines = net.isolines.size();
+    }
+    if (err <= 0.04) break;
+    h *= std::sqrt(count / double(options.target_vertices));
+  }
+  if (!have)
+    throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
+                        "try a smaller spacing");
+  r.u = std::move(u);
+  return r;
+}
+
+RemeshResult remesh(const PreparedMesh& input, const VertexConstraints& constraints, const RemeshOptions& options) {
+  check_options(options);
+  const auto t0 = Clock::now();
+  HarmonicOptions ho;
+  ho.weights = options.weights;
+  VertexData<double> u = solve_harmonic(input.mesh, constraints, ho);
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (options.progress) options.progress("field", s, "");
+  RemeshResult r = remesh_with_field(input, std::move(u), options);
+  r.stage_seconds.insert(r.stage_seconds.begin(), {"field", s});
+  return r;
+}
+
+}  // namespace hquad

@@ -1,0 +1,61 @@
+#pragma once
+// The remeshing pipeline: field -> gradient -> spacing -> flow lines ->
+// extraction -> checks. Each stage is its own module; this file only chains
+// them and times each one.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hquad/extract/check_mesh.h"
+#include "hquad/extract/flow_graph.h"
+#include "hquad/field/critical_points.h"
+#include "hquad/field/harmonic.h"
+#include "hquad/mesh/prepare.h"
+#include "hquad/trace/seeding.h"
+
+namespace hquad {
+
+struct RemeshOptions {
+  /// Isotropic spacing h in model units. 0 = choose h so the output has about
+  /// `target_vertices` vertices. Default 0.
+  double spacing = 0;
+  /// Wanted output vertex count when `spacing` is 0 (hit within 10% by
+  /// estimating h from the area and correcting). Default 5000.
+  std::size_t target_vertices = 5000;
+  /// Curvature sensitivity alpha of paper eq. 13; 0 = isotropic. Default 0.
+  double alpha = 0;
+  /// Stop distance factor tau (paper: 0.5). Default 0.5.
+  double tau = 0.5;
+  /// Laplacian weights of the harmonic field. Default cotan.
+  LaplacianWeights weights = LaplacianWeights::Cotan;
+  /// Near critical points h is multiplied by this (paper section 5.3). Default 0.8.
+  double critical_factor = 0.8;
+  PlacementOptions placement;
+  ExtractOptions extraction;
+  /// Called after each stage with its name and seconds (the CLI prints these).
+  std::function<void(const std::string& stage, double seconds, const std::string& detail)> progress;
+};
+
+struct RemeshResult {
+  PolyMesh mesh;                            ///< model coordinates
+  std::vector<SurfacePoint> vertex_points;  ///< each output vertex as a point of the input surface
+  double spacing = 0;                       ///< the h used
+  CriticalCounts critical;                  ///< of the field
+  MeshCheck check;                          ///< topology of the output
+  ExtractStats extraction;
+  std::size_t gradient_lines = 0, isolines = 0;
+  int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
+  std::vector<std::pair<std::string, double>> stage_seconds;
+  VertexData<double> u;                     ///< the field on the input mesh
+};
+
+/// Remeshes the prepared input under the given constraints (already resolved
+/// to mesh vertices; see resolve_constraints / diameter_constraints).
+/// Throws OptionError on bad options, ConstraintError / SolverError from the
+/// field, InternalError when no valid output could be built.
+RemeshResult remesh(const PreparedMesh& input, const VertexConstraints& constraints, const RemeshOptions& options = {});
+
+/// Remeshes with an already computed field u (e.g. one read back from a file).
+RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options = {});
+
+}  // namespace hquad

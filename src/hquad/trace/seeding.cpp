@@ -1,0 +1,322 @@
+#include "hquad/trace/seeding.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <thread>
+
+#include "hquad/errors.h"
+#include "hquad/trace/gradient_flow.h"
+#include "hquad/trace/isoline_flow.h"
+#include "hquad/trace/proximity_grid.h"
+
+namespace hquad {
+
+namespace {
+
+struct Seed {
+  double key;
+  std::uint64_t order;
+  SurfacePoint point;
+  bool operator<(const Seed& o) const {
+    // Largest spacing first; among equals the oldest first, so propagation
+    // spreads evenly from the initial lines.
+    if (key != o.key) return key < o.key;
+    return order > o.order;
+  }
+};
+
+// Joins a backward half (which starts at the seed) and a forward half.
+FlowLine join(FlowLine back, FlowLine fwd) {
+  FlowLine l;
+  l.family = fwd.family;
+  l.level = fwd.level;
+  l.points.assign(back.points.rbegin(), back.points.rend());
+  l.u.assign(back.u.rbegin(), back.u.rend());
+  l.faces.assign(back.faces.rbegin(), back.faces.rend());
+  l.points.insert(l.points.end(), fwd.points.begin() + 1, fwd.points.end());
+  l.u.insert(l.u.end(), fwd.u.begin() + 1, fwd.u.end());
+  l.faces.insert(l.faces.end(), fwd.faces.begin(), fwd.faces.end());
+  l.start_reason = back.end_reason;
+  l.end_reason = fwd.end_reason;
+  return l;
+}
+
+// Maximal CCW runs of outgoing halfedges of v whose far vertex satisfies pred.
+template <class Pred>
+std::vector<std::pair<Index, Index>> sectors(const TriMesh& m, Index v, Pred pred) {
+  std::vector<Index> ring;
+  m.for_each_outgoing(v, [&](Index h) { ring.push_back(h); });
+  std::vector<std::pair<Index, Index>> out;
+  const std::size_t n = ring.size();
+  if (n == 0) return out;
+  std::vector<char> ok(n);
+  for (std::size_t i = 0; i < n; ++i) ok[i] = pred(m.to(ring[i]));
+  const bool closed = !m.is_boundary_vertex(v);
+  if (closed && std::all_of(ok.begin(), ok.end(), [](char c) { return c; })) return {{ring[0], ring[n - 1]}};
+  // Start scanning after a "false" entry so runs that wrap around are kept whole.
+  std::size_t s = 0;
+  if (closed)
+    while (ok[s]) ++s;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = (s + k) % n;
+    if (!ok[i]) continue;
+    const bool starts = closed ? !ok[(i + n - 1) % n] : (i == 0 || !ok[i - 1]);
+    if (!starts) continue;
+    std::size_t j = i;
+    while (true) {
+      const std::size_t nx = closed ? (j + 1) % n : j + 1;
+      if ((!closed && nx >= n) || !ok[nx] || nx == i) break;
+      j = nx;
+    }
+    out.emplace_back(ring[i], ring[j]);
+  }
+  return out;
+}
+
+class FamilyPlacer {
+ public:
+  FamilyPlacer(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g1, const VertexData<double>& h,
+               Family family, const PlacementOptions& opt)
+      : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0) {
+    face_h_.resize(m.num_faces());
+    face_n_.resize(m.num_faces());
+    std::vector<double> hs;
+    for (Index f = 0; f < m.num_faces(); ++f) {
+      const Triangle& t = m.triangle(f);
+      face_h_[f] = (h[t[0]] + h[t[1]] + h[t[2]]) / 3.0;
+      face_n_[f] = m.face_normal(f);
+    }
+    hs.assign(h.begin(), h.end());
+    std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
+    grid_ = ProximityGrid(std::max(1e-12, opt.tau * hs[hs.size() / 2]));
+    trace_opt_.sample_step = 0.25 * opt.tau * hs[hs.size() / 2];
+  }
+
+  std::vector<FlowLine> run(const CriticalSeeds& crit, const std::vector<FlowLine>* other_family,
+                            PlacementStats* stats) {
+    if (family_ == Family::Gradient) seed_critical(crit);
+    else if (other_family) seed_from_gradient_lines(*other_family);
+    drain(stats);
+    if (opt_.coverage_pass) {
+      // Any face whose centroid is farther than h from every line gets a seed,
+      // so no region is left empty however the propagation went.
+      for (Index f = 0; f < m_.num_faces(); ++f) {
+        const Triangle& t = m_.triangle(f);
+        const Vec3 c = (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
+        if (grid_.any_within(c, face_n_[f], face_h_[f])) continue;
+        push(SurfacePoint::in_face(f, Vec3::Constant(1.0 / 3)), face_h_[f]);
+        drain(stats);
+      }
+    }
+    return std::move(lines_);
+  }
+
+ private:
+  double h_at(const SurfacePoint& p) const { return p.interpolate(m_, h_); }
+
+  Vec3 normal_at(const SurfacePoint& p) const {
+    switch (p.kind) {
+      case SurfacePoint::Kind::Face:
+        return face_n_[p.element];
+      case SurfacePoint::Kind::Edge: {
+        Vec3 n = face_n_[TriMesh::face_of(p.element)];
+        if (m_.twin(p.element) != kInvalid) n += face_n_[TriMesh::face_of(m_.twin(p.element))];
+        return n.normalized();
+      }
+      case SurfacePoint::Kind::Vertex: {
+        Vec3 n = Vec3::Zero();
+        m_.for_each_outgoing(p.element, [&](Index h) { n += m_.face_vector_area(TriMesh::face_of(h)); });
+        return n.normalized();
+      }
+    }
+    return Vec3::UnitZ();
+  }
+
+  PointFilter filter() const {
+    return [this](const Vec3& p, Index face) { return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]); };
+  }
+
+  void push(const SurfacePoint& p, double key) { queue_.push({key, order_++, p}); }
+
+  bool anchored(StopReason r) const {
+    return r == StopReason::ReachedExtremum || r == StopReason::HitBoundary || r == StopReason::Closed;
+  }
+
+  // Keeps a line if long enough (or anchored at both ends), adds it to the
+  // grid and seeds both its sides.
+  void accept(FlowLine line, double h_seed, PlacementStats* stats) {
+    if (line.points.size() < 2) {
+      if (stats) ++stats->lines_dropped[int(family_)];
+      return;
+    }
+    const double len = line.length(m_);
+    const bool both_anchored = anchored(line.start_reason) && anchored(line.end_reason);
+    if (len < opt_.min_length * h_seed && !(both_anchored && len > 0)) {
+      if (stats) ++stats->lines_dropped[int(family_)];
+      return;
+    }
+    const Index id = Index(lines_.size());
+    for (std::size_t i = 0; i + 1 < line.points.size(); ++i)
+      grid_.add_segment(line.points[i].position(m_), line.points[i + 1].position(m_), face_n_[line.faces[i]], id);
+    seed_sides(line);
+    lines_.push_back(std::move(line));
+  }
+
+  // Seeds at the local spacing on both sides of `line`, along the orthogonal flow.
+  void seed_sides(const FlowLine& line) {
+    double since = 0;
+    double next_at = 0;
+    for (std::size_t i = 0; i < line.points.size(); ++i) {
+      if (i > 0) since += (line.points[i].position(m_) - line.points[i - 1].position(m_)).norm();
+      if (since < next_at) continue;
+      const SurfacePoint& q = line.points[i];
+      if (q.kind != SurfacePoint::Kind::Edge) continue;
+      const double h = h_at(q);
+      next_at = since + opt_.seed_step * h;
+      TraceOptions walk;
+      walk.max_length = h;
+      if (family_ == Family::Gradient) {
+        // Walk along the isoline through q, both ways.
+        const double level = line.u[i];
+        const Index e = q.element;
+        if (!level_crosses(u_[m_.from(e)], u_[m_.to(e)], level)) continue;
+        const SurfacePoint start = SurfacePoint::on_edge(m_, e, level_parameter(m_, u_, e, level));
+        for (Index side : {e, m_.twin(e)}) {
+          if (side == kInvalid) continue;
+          const FlowLine w = trace_isoline_half(m_, u_, start, level, side, walk);
+          if (w.end_reason == StopReason::MaxLength) push(w.points.back(), h);
+        }
+      } else {
+        for (int sign : {+1, -1}) {
+          const FlowLine w = trace_gradient(m_, u_, g1_, q, sign, walk);
+          if (w.end_reason == StopReason::MaxLength) push(w.points.back(), h);
+        }
+      }
+    }
+  }
+
+  FlowLine trace_full(const SurfacePoint& s) {
+    const PointFilter f = filter();
+    if (family_ == Family::Isoline) return trace_isoline(m_, u_, s, s.interpolate(m_, u_), trace_opt_, f);
+    FlowLine back = trace_gradient(m_, u_, g1_, s, -1, trace_opt_, f);
+    FlowLine fwd = trace_gradient(m_, u_, g1_, s, +1, trace_opt_, f);
+    return join(std::move(back), std::move(fwd));
+  }
+
+  void drain(PlacementStats* stats) {
+    while (!queue_.empty()) {
+      const Seed s = queue_.top();
+      queue_.pop();
+      if (stats) ++stats->seeds_popped[int(family_)];
+      const double h = h_at(s.point);
+      if (grid_.any_within(s.point.position(m_), normal_at(s.point), opt_.seed_factor * h)) {
+        if (stats) ++stats->seeds_rejected[int(family_)];
+        continue;
+      }
+      accept(trace_full(s.point), h, stats);
+    }
+  }
+
+  void seed_critical(const CriticalSeeds& crit) {
+    const PointFilter f = filter();
+    // Lines leaving one critical vertex are traced against the grid as it was
+    // before any of them, then accepted together: they all start at the same
+    // point and must not stop each other there.
+    std::vector<FlowLine> batch;
+    auto from_vertex = [&](Index v, int sign, std::pair<Index, Index> sector) {
+      FlowLine l = trace_gradient(m_, u_, g1_, SurfacePoint::at_vertex(v), sign, trace_opt_, f, nullptr, sector);
+      l.start_reason = StopReason::ReachedExtremum;
+      if (sign < 0) {  // store gradient lines by increasing u
+        std::reverse(l.points.begin(), l.points.end());
+        std::reverse(l.u.begin(), l.u.end());
+        std::reverse(l.faces.begin(), l.faces.end());
+        std::swap(l.start_reason, l.end_reason);
+      }
+      batch.push_back(std::move(l));
+    };
+    auto flush = [&](Index v) {
+      for (FlowLine& l : batch) accept(std::move(l), h_[v], nullptr);
+      batch.clear();
+    };
+    for (Index v : crit.minima) {
+      from_vertex(v, +1, {kInvalid, kInvalid});
+      flush(v);
+    }
+    for (Index v : crit.maxima) {
+      from_vertex(v, -1, {kInvalid, kInvalid});
+      flush(v);
+    }
+    for (Index v : crit.saddles) {
+      for (auto sec : sectors(m_, v, [&](Index w) { return u_[w] > u_[v]; })) from_vertex(v, +1, sec);
+      for (auto sec : sectors(m_, v, [&](Index w) { return u_[w] < u_[v]; })) from_vertex(v, -1, sec);
+      flush(v);
+    }
+    for (const auto& set : crit.flat_extrema) {
+      if (set.empty()) continue;
+      // Leave the plateau from a few of its vertices into every side (a loop has two).
+      const std::size_t step = std::max<std::size_t>(1, set.size() / 4);
+      for (std::size_t k = 0; k < set.size(); k += step) {
+        const Index v = set[k];
+        auto not_in_set = [&](Index w) { return u_[w] != u_[v]; };
+        bool any_up = false;
+        m_.for_each_outgoing(v, [&](Index h) { any_up = any_up || u_[m_.to(h)] > u_[v]; });
+        for (auto sec : sectors(m_, v, not_in_set)) from_vertex(v, any_up ? +1 : -1, sec);
+        flush(v);
+      }
+    }
+  }
+
+  void seed_from_gradient_lines(const std::vector<FlowLine>& gradient) {
+    // Start from the middle of the longest gradient line: propagation then
+    // spreads isolines evenly from there.
+    std::size_t best = gradient.size();
+    double best_len = -1;
+    for (std::size_t i = 0; i < gradient.size(); ++i) {
+      const double l = gradient[i].length(m_);
+      if (l > best_len) {
+        best_len = l;
+        best = i;
+      }
+    }
+    if (best == gradient.size()) return;
+    const FlowLine& g = gradient[best];
+    const double mid = 0.5 * (g.u.front() + g.u.back());
+    for (std::size_t i = 0; i + 1 < g.points.size(); ++i)
+      if (g.u[i] <= mid && g.u[i + 1] >= mid && g.points[i].kind == SurfacePoint::Kind::Edge) {
+        push(g.points[i], h_at(g.points[i]));
+        break;
+      }
+  }
+
+  const TriMesh& m_;
+  const VertexData<double>& u_;
+  const FaceData<Vec3>& g1_;
+  const VertexData<double>& h_;
+  Family family_;
+  const PlacementOptions& opt_;
+  ProximityGrid grid_;
+  TraceOptions trace_opt_;
+  FaceData<double> face_h_;
+  FaceData<Vec3> face_n_;
+  std::priority_queue<Seed> queue_;
+  std::uint64_t order_ = 0;
+  std::vector<FlowLine> lines_;
+};
+
+}  // namespace
+
+FlowNet place_flow_lines(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g1,
+                         const VertexData<double>& h1, const VertexData<double>& h2, const CriticalSeeds& critical,
+                         const PlacementOptions& options, PlacementStats* stats) {
+  HQUAD_ASSERT(u.size() == mesh.num_vertices() && h1.size() == mesh.num_vertices() && h2.size() == mesh.num_vertices(),
+               "place_flow_lines: per-vertex data of the wrong size");
+  FlowNet net;
+  FamilyPlacer gradient(mesh, u, g1, h1, Family::Gradient, options);
+  net.gradient = gradient.run(critical, nullptr, stats);
+  FamilyPlacer iso(mesh, u, g1, h2, Family::Isoline, options);
+  net.isolines = iso.run(critical, &net.gradient, stats);
+  return net;
+}
+
+}  // namespace hquad

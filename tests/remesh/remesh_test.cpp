@@ -1,0 +1,72 @@
+#include "hquad/remesh.h"
+
+#include <gtest/gtest.h>
+
+#include "hquad/field/resolve_constraints.h"
+#include "hquad/mesh/closest_point.h"
+#include "shapes.h"
+
+using namespace hquad;
+
+namespace {
+
+VertexConstraints points(std::initializer_list<std::pair<Index, double>> list) {
+  VertexConstraints c;
+  for (auto [v, x] : list) {
+    c.vertices.push_back(v);
+    c.values.push_back(x);
+  }
+  return c;
+}
+
+// Properties every output must have: closed/manifold/oriented as the input,
+// same chi, every vertex on the input surface.
+void expect_valid(const PreparedMesh& pm, const RemeshResult& r) {
+  const MeshCheck& c = r.check;
+  EXPECT_TRUE(c.manifold()) << "nonmanifold edges " << c.nonmanifold_edges << ", inconsistent " << c.inconsistent_edges
+                            << ", repeated " << c.repeated_vertex_faces << ", nm vertices " << c.nonmanifold_vertices;
+  long chi = 0;
+  for (const auto& comp : pm.mesh.components()) chi += comp.euler_characteristic;
+  EXPECT_EQ(c.euler_characteristic(), chi);
+  EXPECT_EQ(c.boundary_loops, pm.mesh.boundary_loops().size());
+  for (Index v = 0; v < r.mesh.num_vertices(); v += 7) {
+    const double d = closest_point(pm.mesh, r.mesh.positions[v] - pm.mesh.origin()).distance;
+    EXPECT_LT(d, 1e-9 * pm.mesh.bbox_diagonal());
+  }
+}
+
+}  // namespace
+
+TEST(Remesh, SphereWithPoleConstraints) {
+  const auto s = shapes::uv_sphere(40, 60);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  RemeshOptions o;
+  o.target_vertices = 600;
+  const RemeshResult r = remesh(pm, points({{0, 0.0}, {Index(s.positions.size() - 1), 1.0}}), o);
+  expect_valid(pm, r);
+  EXPECT_TRUE(r.check.closed());
+  std::cerr << "sphere: V " << r.mesh.num_vertices() << " F " << r.mesh.num_faces() << " attempts " << r.attempts
+            << " t-junctions " << r.extraction.t_junctions << "\n";
+  for (std::size_t k = 0; k < r.check.faces_by_size.size(); ++k)
+    if (r.check.faces_by_size[k]) std::cerr << "  " << k << "-gons: " << r.check.faces_by_size[k] << "\n";
+}
+
+TEST(Remesh, TorusWithTwoLoops) {
+  const auto s = shapes::torus(80, 30);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  VertexConstraints c;
+  for (Index j = 0; j < 30; ++j) {
+    c.vertices.push_back(0 * 30 + j);
+    c.values.push_back(0.0);
+    c.vertices.push_back(40 * 30 + j);
+    c.values.push_back(1.0);
+  }
+  RemeshOptions o;
+  o.target_vertices = 800;
+  const RemeshResult r = remesh(pm, c, o);
+  expect_valid(pm, r);
+  EXPECT_EQ(r.critical.minima + r.critical.maxima + r.critical.saddles, 0u);
+  std::cerr << "torus: V " << r.mesh.num_vertices() << " F " << r.mesh.num_faces() << " attempts " << r.attempts << "\n";
+  for (std::size_t k = 0; k < r.check.faces_by_size.size(); ++k)
+    if (r.check.faces_by_size[k]) std::cerr << "  " << k << "-gons: " << r.check.faces_by_size[k] << "\n";
+}
