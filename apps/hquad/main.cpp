@@ -1,1 +1,434 @@
-int main() { return 0; }
+// The hquad command line: parses options, calls the library, prints
+// progress and reports, writes files, and maps errors to exit codes.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hquad/errors.h"
+#include "hquad/field/critical_points.h"
+#include "hquad/field/gradient.h"
+#include "hquad/field/harmonic.h"
+#include "hquad/field/resolve_constraints.h"
+#include "hquad/io/constraint_file.h"
+#include "hquad/io/read_mesh.h"
+#include "hquad/io/write_mesh.h"
+#include "hquad/mesh/prepare.h"
+#include "hquad/remesh.h"
+#include "hquad/version.h"
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+enum ExitCode { kOk = 0, kUsage = 1, kBadInput = 2, kBadOptions = 3, kInternal = 4 };
+
+const char* kExitCodes =
+    "Exit codes: 0 success; 1 usage error; 2 bad input file (unreadable, malformed, non-manifold);\n"
+    "3 bad constraints or options (including an unwritable output path); 4 internal failure.";
+
+// An output file could not be written: the user's path is at fault, not the input.
+struct OutputFailure : hquad::Error {
+  using hquad::Error::Error;
+};
+
+class Progress {
+ public:
+  explicit Progress(bool quiet) : quiet_(quiet) {}
+  void start() { t0_ = Clock::now(); }
+  double stage(const std::string& name, const std::string& detail = "") {
+    const double s = std::chrono::duration<double>(Clock::now() - t0_).count();
+    if (!quiet_) {
+      std::fprintf(stderr, "hquad: %-10s %8.3f s%s%s\n", name.c_str(), s, detail.empty() ? "" : "  ",
+                   detail.c_str());
+    }
+    t0_ = Clock::now();
+    return s;
+  }
+  void note(const std::string& text) const {
+    if (!quiet_) std::fprintf(stderr, "hquad: %s\n", text.c_str());
+  }
+
+ private:
+  bool quiet_;
+  Clock::time_point t0_ = Clock::now();
+};
+
+struct CommonArgs {
+  std::string input;
+  double weld = 1e-7;
+  bool json = false;
+  bool quiet = false;
+};
+
+json repairs_json(const hquad::RepairReport& r) {
+  return {{"welded", r.welded},
+          {"degenerate_faces", r.degenerate_faces},
+          {"unreferenced", r.unreferenced},
+          {"flipped", r.flipped},
+          {"split_vertices", r.split_vertices},
+          {"triangulated_polygons", r.triangulated_polygons},
+          {"edge_splits", r.edge_splits}};
+}
+
+std::string repairs_text(const hquad::RepairReport& r) {
+  std::string s;
+  auto add = [&](hquad::Index n, const char* what) {
+    if (n == 0) return;
+    s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+  };
+  add(r.welded, "vertices welded");
+  add(r.degenerate_faces, "degenerate faces removed");
+  add(r.edge_splits, "edges split to close zero-area gaps");
+  add(r.unreferenced, "unreferenced vertices dropped");
+  add(r.flipped, "faces flipped");
+  add(r.split_vertices, "pinched vertices split");
+  add(r.triangulated_polygons, "polygons triangulated");
+  return s.empty() ? "no repairs needed" : s;
+}
+
+json mesh_json(const std::string& path, const hquad::PolyMesh& input, const hquad::PreparedMesh& pm) {
+  const hquad::TriMesh& m = pm.mesh;
+  long chi = 0, genus = 0;
+  json comps = json::array();
+  for (const auto& c : m.components()) {
+    chi += c.euler_characteristic;
+    genus += c.genus;
+    comps.push_back({{"vertices", c.vertices},
+                     {"faces", c.faces},
+                     {"edges", c.edges},
+                     {"boundary_loops", c.boundary_loops},
+                     {"euler_characteristic", c.euler_characteristic},
+                     {"genus", c.genus}});
+  }
+  double area = 0;
+  for (hquad::Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
+  return {{"file", path},
+          {"input_vertices", input.num_vertices()},
+          {"input_faces", input.num_faces()},
+          {"vertices", m.num_vertices()},
+          {"faces", m.num_faces()},
+          {"edges", m.num_edges()},
+          {"components", m.num_components()},
+          {"boundary_loops", m.boundary_loops().size()},
+          {"euler_characteristic", chi},
+          {"genus", genus},
+          {"surface_area", area},
+          {"bbox_diagonal", m.bbox_diagonal()},
+          {"repairs", repairs_json(pm.repairs)},
+          {"per_component", comps}};
+}
+
+struct Loaded {
+  hquad::PolyMesh input;
+  hquad::PreparedMesh prepared;
+};
+
+Loaded load(const CommonArgs& a, Progress& progress) {
+  Loaded l;
+  progress.start();
+  l.input = hquad::read_mesh(a.input);
+  progress.stage("read", std::to_string(l.input.num_vertices()) + " vertices, " +
+                             std::to_string(l.input.num_faces()) + " faces");
+  hquad::PrepareOptions po;
+  po.weld_tolerance = a.weld;
+  l.prepared = hquad::prepare_mesh(l.input, po);
+  progress.stage("prepare", repairs_text(l.prepared.repairs));
+  return l;
+}
+
+void write_output(const std::string& path, const hquad::PolyMesh& mesh, const hquad::WriteOptions& o) {
+  try {
+    hquad::write_mesh(path, mesh, o);
+  } catch (const hquad::IoError& e) {
+    throw OutputFailure(e.what());
+  } catch (const hquad::InputError& e) {  // unsupported output extension
+    throw OutputFailure(e.what());
+  }
+}
+
+int run_info(const CommonArgs& a) {
+  Progress progress(a.quiet || a.json);
+  const Loaded l = load(a, progress);
+  const json j = mesh_json(a.input, l.input, l.prepared);
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return kOk;
+  }
+  std::cout << "file:                 " << a.input << "\n"
+            << "input:                " << l.input.num_vertices() << " vertices, " << l.input.num_faces()
+            << " faces\n"
+            << "prepared:             " << j["vertices"] << " vertices, " << j["faces"] << " triangles, "
+            << j["edges"] << " edges\n"
+            << "components:           " << j["components"] << "\n"
+            << "boundary loops:       " << j["boundary_loops"] << "\n"
+            << "Euler characteristic: " << j["euler_characteristic"] << "\n"
+            << "genus:                " << j["genus"] << "\n"
+            << "bbox diagonal:        " << j["bbox_diagonal"] << "\n"
+            << "repairs:              " << repairs_text(l.prepared.repairs) << "\n";
+  int k = 0;
+  for (const auto& c : j["per_component"])
+    std::cout << "  component " << k++ << ": " << c["vertices"] << " vertices, " << c["faces"]
+              << " faces, chi " << c["euler_characteristic"] << ", genus " << c["genus"] << ", "
+              << c["boundary_loops"] << " boundary loops\n";
+  return kOk;
+}
+
+struct FieldArgs {
+  CommonArgs common;
+  std::string constraints;
+  std::string output;
+  std::string weights = "cotan";
+};
+
+hquad::LaplacianWeights parse_weights(const std::string& w) {
+  if (w == "cotan") return hquad::LaplacianWeights::Cotan;
+  if (w == "mean-value") return hquad::LaplacianWeights::MeanValue;
+  throw hquad::OptionError("--weights must be cotan or mean-value, not '" + w + "'");
+}
+
+hquad::ConstraintSpec read_spec(const std::string& path) {
+  if (path.empty()) return {};
+  try {
+    return hquad::read_constraints(path);
+  } catch (const hquad::IoError& e) {
+    throw hquad::ConstraintError(e.what());  // the constraint file is an option: exit 3
+  }
+}
+
+hquad::VertexConstraints constraints_for(const hquad::ConstraintSpec& spec, const hquad::PreparedMesh& pm,
+                                         Progress& progress) {
+  hquad::VertexConstraints vc;
+  if (spec.empty()) {
+    vc = hquad::diameter_constraints(pm.mesh);
+    progress.note("no constraints given: a minimum and a maximum at the ends of each component's diameter");
+  } else {
+    vc = hquad::resolve_constraints(spec, pm);
+  }
+  progress.stage("constraints", std::to_string(vc.vertices.size()) + " constrained vertices");
+  return vc;
+}
+
+int run_field(const FieldArgs& a) {
+  Progress progress(a.common.quiet || a.common.json);
+  hquad::HarmonicOptions ho;
+  ho.weights = parse_weights(a.weights);
+  // Read the constraints before the mesh so a typo there fails fast.
+  const hquad::ConstraintSpec spec = read_spec(a.constraints);
+  const Loaded l = load(a.common, progress);
+  const hquad::TriMesh& mesh = l.prepared.mesh;
+  const hquad::VertexConstraints vc = constraints_for(spec, l.prepared, progress);
+  const auto t_solve = Clock::now();
+  const hquad::VertexData<double> u = hquad::solve_harmonic(mesh, vc, ho);
+  const double solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
+  progress.stage("solve", a.weights + " weights");
+  const hquad::CriticalPoints cp = hquad::classify_critical_points(mesh, u);
+  progress.stage("classify", std::to_string(cp.total.minima) + " minima, " + std::to_string(cp.total.maxima) +
+                                 " maxima, " + std::to_string(cp.total.saddles) + " saddles" +
+                                 (cp.morse_ok ? "" : " (Morse check FAILED)"));
+  if (!a.output.empty()) {
+    hquad::WriteOptions wo;
+    wo.vertex_scalar = &u;
+    wo.scalar_name = "u";
+    write_output(a.output, hquad::to_poly_mesh(mesh), wo);
+    progress.stage("write", a.output);
+  }
+  if (a.common.json) {
+    json j = mesh_json(a.common.input, l.input, l.prepared);
+    j["weights"] = a.weights;
+    j["constrained_vertices"] = vc.vertices.size();
+    j["minima"] = cp.total.minima;
+    j["maxima"] = cp.total.maxima;
+    j["saddles"] = cp.total.saddles;
+    j["boundary_minima"] = cp.total.boundary_minima;
+    j["boundary_maxima"] = cp.total.boundary_maxima;
+    j["boundary_saddles"] = cp.total.boundary_saddles;
+    j["morse_ok"] = cp.morse_ok;
+    j["solve_seconds"] = solve_seconds;
+    if (!a.output.empty()) j["output"] = a.output;
+    std::cout << j.dump(2) << "\n";
+  }
+  return kOk;
+}
+
+struct RemeshArgs {
+  CommonArgs common;
+  std::string output;
+  std::string constraints;
+  std::string weights = "cotan";
+  std::string report;
+  double spacing = 0;
+  long long target_vertices = 5000;
+  double alpha = 0;
+  double tau = 0.5;
+};
+
+json faces_by_size_json(const hquad::MeshCheck& c) {
+  json j = json::object();
+  for (std::size_t k = 0; k < c.faces_by_size.size(); ++k)
+    if (c.faces_by_size[k]) j[std::to_string(k)] = c.faces_by_size[k];
+  return j;
+}
+
+int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
+  Progress progress(a.common.quiet);
+  if (spacing_given && target_given) throw hquad::OptionError("give --spacing or --target-vertices, not both");
+  hquad::RemeshOptions ro;
+  ro.weights = parse_weights(a.weights);
+  if (spacing_given) {
+    if (!(a.spacing > 0) || !std::isfinite(a.spacing))
+      throw hquad::OptionError("--spacing must be a positive number in model units");
+    ro.spacing = a.spacing;
+  }
+  if (a.target_vertices < 4 || a.target_vertices > 100000000)
+    throw hquad::OptionError("--target-vertices must be between 4 and 100000000");
+  ro.target_vertices = std::size_t(a.target_vertices);
+  ro.alpha = a.alpha;
+  ro.tau = a.tau;
+  ro.progress = [&](const std::string& stage, double seconds, const std::string& detail) {
+    (void)seconds;
+    progress.stage(stage, detail);
+  };
+  hquad::format_from_path(a.output);  // an unsupported output extension fails before any work
+  const hquad::ConstraintSpec spec = read_spec(a.constraints);
+  const Loaded l = load(a.common, progress);
+  const hquad::VertexConstraints vc = constraints_for(spec, l.prepared, progress);
+  progress.start();
+  const hquad::RemeshResult r = hquad::remesh(l.prepared, vc, ro);
+  progress.start();
+  write_output(a.output, r.mesh, {});
+  const double write_s = progress.stage("write", a.output);
+  json stages = json::object();
+  for (const auto& [name, sec] : r.stage_seconds) stages[name] = sec;
+  stages["write"] = write_s;
+  json rep = {{"input", a.common.input},
+              {"output", a.output},
+              {"options",
+               {{"spacing", spacing_given ? json(a.spacing) : json(nullptr)},
+                {"target_vertices", spacing_given ? json(nullptr) : json(a.target_vertices)},
+                {"alpha", a.alpha},
+                {"tau", a.tau},
+                {"weights", a.weights},
+                {"weld", a.common.weld},
+                {"constraints", a.constraints.empty() ? json(nullptr) : json(a.constraints)}}},
+              {"stages", stages},
+              {"vertices", r.mesh.num_vertices()},
+              {"faces", r.mesh.num_faces()},
+              {"faces_by_size", faces_by_size_json(r.check)},
+              {"minima", r.critical.minima},
+              {"maxima", r.critical.maxima},
+              {"saddles", r.critical.saddles},
+              {"spacing", r.spacing},
+              {"euler_characteristic", r.check.euler_characteristic()},
+              {"closed", r.check.closed()},
+              {"manifold", r.check.manifold()},
+              {"boundary_loops", r.check.boundary_loops},
+              {"t_junctions", r.extraction.t_junctions},
+              {"gradient_lines", r.gradient_lines},
+              {"isolines", r.isolines},
+              {"attempts", r.attempts},
+              {"repairs", repairs_json(l.prepared.repairs)}};
+  if (!a.report.empty()) {
+    try {
+      hquad::write_file_atomically(a.report, rep.dump(2) + "\n");
+    } catch (const hquad::IoError& e) {
+      throw OutputFailure(e.what());
+    }
+  }
+  if (a.common.json) std::cout << rep.dump(2) << "\n";
+  return kOk;
+}
+
+void add_common(CLI::App* cmd, CommonArgs& a) {
+  cmd->add_option("input", a.input, "Input mesh (.obj, .off, .ply, .stl)")->required();
+  cmd->add_option("--weld", a.weld,
+                  "Merge vertices closer than this fraction of the bounding-box diagonal (0 = off)")
+      ->capture_default_str();
+  cmd->add_flag("--json", a.json, "Print one JSON object on stdout instead of text");
+  cmd->add_flag("-q,--quiet", a.quiet, "No progress output on stderr");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{std::string("hquad ") + hquad::version() +
+               " - quad-dominant remeshing of triangle meshes with harmonic fields"};
+  app.footer(kExitCodes);
+  app.set_version_flag("--version", std::string("hquad ") + hquad::version());
+  app.require_subcommand(1);
+
+  CommonArgs info_args;
+  CLI::App* info = app.add_subcommand("info", "Read and prepare a mesh; report its topology and repairs");
+  add_common(info, info_args);
+
+  FieldArgs field_args;
+  CLI::App* field = app.add_subcommand("field", "Solve the harmonic field under constraints and write it");
+  add_common(field, field_args.common);
+  field->add_option("-c,--constraints", field_args.constraints,
+                    "Constraint file (JSON; see README). Without it: min and max at the ends of a diameter");
+  field->add_option("-o,--output", field_args.output, "Output mesh with the field as vertex property 'u' (.ply)");
+  field->add_option("--weights", field_args.weights, "Laplacian weights: cotan or mean-value")
+      ->capture_default_str();
+
+  RemeshArgs remesh_args;
+  CLI::App* rem = app.add_subcommand("remesh", "Remesh IN into a quad-dominant mesh OUT (.obj, .off, .ply)");
+  add_common(rem, remesh_args.common);
+  rem->add_option("output", remesh_args.output, "Output mesh (.obj, .off or .ply)")->required();
+  rem->add_option("-c,--constraints", remesh_args.constraints,
+                  "Constraint file (JSON; see README). Without it: min and max at the ends of a diameter");
+  CLI::Option* spacing_opt =
+      rem->add_option("--spacing", remesh_args.spacing, "Isotropic spacing h in model units");
+  CLI::Option* target_opt = rem->add_option("--target-vertices", remesh_args.target_vertices,
+                                            "Choose h so the output has about N vertices (default 5000)");
+  rem->add_option("--alpha", remesh_args.alpha, "Curvature sensitivity (paper eq. 13); 0 = isotropic")
+      ->capture_default_str();
+  rem->add_option("--tau", remesh_args.tau, "Lines stop closer than tau*h to a line of their family")
+      ->capture_default_str();
+  rem->add_option("--weights", remesh_args.weights, "Laplacian weights: cotan or mean-value")->capture_default_str();
+  rem->add_option("--report", remesh_args.report, "Write a JSON report (options, stage times, counts)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "hquad: error: " << e.what() << "\nRun 'hquad --help' for usage.\n";
+    return kUsage;
+  }
+
+  try {
+    if (*info) return run_info(info_args);
+    if (*field) return run_field(field_args);
+    if (*rem) return run_remesh(remesh_args, spacing_opt->count() > 0, target_opt->count() > 0);
+  } catch (const hquad::InputError& e) {
+    std::cerr << "hquad: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const hquad::TopologyError& e) {
+    std::cerr << "hquad: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const hquad::IoError& e) {
+    std::cerr << "hquad: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const hquad::ConstraintError& e) {
+    std::cerr << "hquad: error: " << e.what() << "\n";
+    return kBadOptions;
+  } catch (const hquad::OptionError& e) {
+    std::cerr << "hquad: error: " << e.what() << "\n";
+    return kBadOptions;
+  } catch (const OutputFailure& e) {
+    std::cerr << "hquad: error: " << e.what() << "\n";
+    return kBadOptions;
+  } catch (const hquad::Error& e) {
+    std::cerr << "hquad: internal error: " << e.what() << "\n";
+    return kInternal;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hquad: internal error: out of memory\n";
+    return kInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "hquad: internal error: " << e.what() << "\n";
+    return kInternal;
+  }
+  return kUsage;
+}

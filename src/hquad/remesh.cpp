@@ -171,8 +171,20 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     const MeshCheck chk = check_mesh(ex.mesh);
     const bool topo_ok = chk.manifold() && euler_per_input_component(m, ex) == want_chi &&
                          chk.boundary_loops == m.boundary_loops().size();
+    std::string why;
+    if (!topo_ok) {
+      const std::vector<long> got = euler_per_input_component(m, ex);
+      long gs = 0, ws = 0;
+      for (long x : got) gs += x;
+      for (long x : want_chi) ws += x;
+      why = " (retrying: nonmanifold edges " + std::to_string(chk.nonmanifold_edges) + ", inconsistent " +
+            std::to_string(chk.inconsistent_edges) + ", repeated-vertex faces " +
+            std::to_string(chk.repeated_vertex_faces) + ", pinched vertices " + std::to_string(chk.nonmanifold_vertices) +
+            ", chi " + std::to_string(gs) + " vs " + std::to_string(ws) + ", boundary loops " +
+            std::to_string(chk.boundary_loops) + " vs " + std::to_string(m.boundary_loops().size()) + ")";
+    }
     timer.done("extraction", std::to_string(ex.mesh.num_vertices()) + " vertices, " +
-                                 std::to_string(ex.mesh.num_faces()) + " faces" + (topo_ok ? "" : " (retrying)"));
+                                 std::to_string(ex.mesh.num_faces()) + " faces" + why);
     if (!topo_ok) {
       // The net missed part of the topology (a thin handle, a small part):
       // trace again with a finer spacing.

@@ -404,6 +404,10 @@ class GraphBuilder {
           return face == kInvalid ? 0.0 : angle_of(n, face, d);
         };
         const std::size_t k = list.size();
+        // A closed isoline crossed by fewer than three lines (typically a small
+        // loop close to an extremum) cannot bound proper polygons: leave it out,
+        // so the fan is built on the next isoline out.
+        if (fam == 1 && l.closed && k < 3) continue;
         for (std::size_t i = 0; i + 1 < k; ++i)
           add_edge(list[i].second, dart_angle(list[i].second, list[i].first, true), list[i + 1].second,
                    dart_angle(list[i + 1].second, list[i + 1].first, false));

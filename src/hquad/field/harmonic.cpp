@@ -1,0 +1,286 @@
+#include "hquad/field/harmonic.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "hquad/errors.h"
+
+namespace hquad {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string number(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+// Smallest vertex id of each component, to name it in messages.
+std::vector<Index> first_vertex_of_components(const TriMesh& mesh) {
+  std::vector<Index> first(mesh.num_components(), kInvalid);
+  for (Index v = mesh.num_vertices(); v-- > 0;) {
+    const Index c = mesh.vertex_component(v);
+    if (c != kInvalid) first[c] = v;
+  }
+  return first;
+}
+
+std::string component_name(const TriMesh& mesh, Index c, Index example_vertex) {
+  return "component " + std::to_string(c) + " (" + std::to_string(mesh.components()[c].vertices) +
+         " vertices, e.g. vertex " + std::to_string(example_vertex) + ")";
+}
+
+void check_vertex_ids(const TriMesh& mesh, const std::vector<Index>& vertices) {
+  for (std::size_t k = 0; k < vertices.size(); ++k)
+    if (vertices[k] >= mesh.num_vertices())
+      throw ConstraintError("constraint " + std::to_string(k) + ": vertex " + std::to_string(vertices[k]) +
+                            " is out of range (the mesh has " + std::to_string(mesh.num_vertices()) +
+                            " vertices)");
+}
+
+void check_options(const HarmonicOptions& o) {
+  if (o.weights != LaplacianWeights::Cotan && o.weights != LaplacianWeights::MeanValue)
+    throw OptionError("harmonic field: unknown Laplacian weights");
+  if (o.solver != HarmonicSolverKind::Auto && o.solver != HarmonicSolverKind::Direct &&
+      o.solver != HarmonicSolverKind::Iterative)
+    throw OptionError("harmonic field: unknown solver kind");
+  if (!(o.tolerance > 0.0 && o.tolerance < 1.0))
+    throw OptionError("harmonic field: tolerance must be in (0, 1), got " + number(o.tolerance));
+  if (o.max_iterations <= 0)
+    throw OptionError("harmonic field: max_iterations must be positive, got " + std::to_string(o.max_iterations));
+}
+
+}  // namespace
+
+struct HarmonicSolver::Impl {
+  Index num_entries = 0;              // length of the constructor's list
+  std::vector<Index> constrained;     // distinct constrained vertices, ascending
+  std::vector<Index> entry_slot;      // constructor entry k -> slot in `constrained`
+  std::vector<Index> free_vertices;   // free slot -> vertex
+  VertexData<Index> free_index;       // vertex -> free slot or kInvalid
+  Eigen::SparseMatrix<double> A_fc;   // L restricted to free rows, constrained columns
+  SparseSolver solver;
+  SetupTimes times;
+  explicit Impl(const SparseSolverOptions& o) : solver(o) {}
+};
+
+HarmonicSolver::HarmonicSolver(const TriMesh& mesh, std::vector<Index> constrained_vertices,
+                               const HarmonicOptions& options)
+    : mesh_(&mesh), options_(options) {
+  check_options(options);
+  check_vertex_ids(mesh, constrained_vertices);
+  const Index nv = mesh.num_vertices();
+
+  // Distinct constrained vertices and each entry's slot among them.
+  std::vector<Index> sorted = constrained_vertices;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+
+  // Every component needs a constraint, or its field is undetermined (the
+  // reduced matrix would be singular).
+  std::vector<char> has_constraint(mesh.num_components(), 0);
+  for (Index v : sorted)
+    if (mesh.vertex_component(v) != kInvalid) has_constraint[mesh.vertex_component(v)] = 1;
+  for (Index c = 0; c < mesh.num_components(); ++c)
+    if (!has_constraint[c]) {
+      const std::vector<Index> first = first_vertex_of_components(mesh);
+      throw ConstraintError(component_name(mesh, c, first[c]) +
+                            " has no constraint; every connected component needs constrained vertices");
+    }
+
+  // Solver choice: direct below the threshold, multigrid iteration above.
+  std::vector<char> is_constrained(nv, 0);
+  for (Index v : sorted) is_constrained[v] = 1;
+  Index num_free = 0;
+  for (Index v = 0; v < nv; ++v)
+    if (!is_constrained[v] && mesh.vertex_halfedge(v) != kInvalid) ++num_free;
+  const bool iterative = options.solver == HarmonicSolverKind::Iterative ||
+                         (options.solver == HarmonicSolverKind::Auto && num_free >= options.iterative_threshold);
+  const bool cotan = options.weights == LaplacianWeights::Cotan;
+  SparseSolverOptions so;
+  so.method = iterative ? (cotan ? SparseSolverMethod::AmgCg : SparseSolverMethod::AmgBicgstab)
+                        : (cotan ? SparseSolverMethod::Cholesky : SparseSolverMethod::LU);
+  so.ordering = options.ordering;
+  so.tolerance = options.tolerance;
+  so.max_iterations = options.max_iterations;
+  impl_ = std::make_unique<Impl>(so);
+  Impl& m = *impl_;
+
+  m.num_entries = Index(constrained_vertices.size());
+  m.constrained = std::move(sorted);
+  m.entry_slot.resize(constrained_vertices.size());
+  for (std::size_t k = 0; k < constrained_vertices.size(); ++k)
+    m.entry_slot[k] = Index(std::lower_bound(m.constrained.begin(), m.constrained.end(), constrained_vertices[k]) -
+                            m.constrained.begin());
+  VertexData<Index> cons_index(nv, kInvalid);
+  for (Index s = 0; s < m.constrained.size(); ++s) cons_index[m.constrained[s]] = s;
+  m.free_index.assign(nv, kInvalid);
+  m.free_vertices.reserve(num_free);
+  for (Index v = 0; v < nv; ++v)
+    if (!is_constrained[v] && mesh.vertex_halfedge(v) != kInvalid) {
+      m.free_index[v] = Index(m.free_vertices.size());
+      m.free_vertices.push_back(v);
+    }
+
+  // Assemble L and split it into the free block A_FF and the coupling A_FC
+  // (paper eq. 8 with the constrained rows eliminated, which keeps A_FF
+  // symmetric for cotan weights). free_index is increasing in v, so copied
+  // columns keep sorted row indices.
+  auto t0 = Clock::now();
+  Eigen::SparseMatrix<double> A_ff;
+  {
+    LaplacianOptions lo;
+    lo.weights = options.weights;
+    const Eigen::SparseMatrix<double> L = laplacian(mesh, lo);
+    const int* outer = L.outerIndexPtr();
+    const int* inner = L.innerIndexPtr();
+    const double* val = L.valuePtr();
+    const Index nf = num_free;
+    A_ff.resize(nf, nf);
+    std::vector<int> start(std::size_t(nf) + 1, 0);
+    tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
+      for (Index c = r.begin(); c != r.end(); ++c) {
+        const Index v = m.free_vertices[c];
+        int n = 0;
+        for (int k = outer[v]; k < outer[v + 1]; ++k) n += m.free_index[inner[k]] != kInvalid;
+        start[c + 1] = n;
+      }
+    });
+    for (Index c = 0; c < nf; ++c) start[c + 1] += start[c];
+    A_ff.resizeNonZeros(start[nf]);
+    std::copy(start.begin(), start.end(), A_ff.outerIndexPtr());
+    int* rows = A_ff.innerIndexPtr();
+    double* vals = A_ff.valuePtr();
+    tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
+      for (Index c = r.begin(); c != r.end(); ++c) {
+        const Index v = m.free_vertices[c];
+        int p = start[c];
+        for (int k = outer[v]; k < outer[v + 1]; ++k) {
+          const Index f = m.free_index[inner[k]];
+          if (f == kInvalid) continue;
+          rows[p] = int(f);
+          vals[p++] = val[k];
+        }
+      }
+    });
+    std::vector<Eigen::Triplet<double>> coupling;
+    for (Index s = 0; s < m.constrained.size(); ++s) {
+      const Index v = m.constrained[s];
+      for (int k = outer[v]; k < outer[v + 1]; ++k) {
+        const Index f = m.free_index[inner[k]];
+        if (f != kInvalid) coupling.emplace_back(int(f), int(s), val[k]);
+      }
+    }
+    m.A_fc.resize(nf, Eigen::Index(m.constrained.size()));
+    m.A_fc.setFromTriplets(coupling.begin(), coupling.end());
+  }
+  m.times.assembly = seconds_since(t0);
+
+  if (num_free > 0) {
+    t0 = Clock::now();
+    m.solver.analyze(A_ff);
+    m.times.analysis = seconds_since(t0);
+    t0 = Clock::now();
+    m.solver.factorize(A_ff);
+    m.times.factorization = seconds_since(t0);
+  }
+}
+
+HarmonicSolver::~HarmonicSolver() = default;
+HarmonicSolver::HarmonicSolver(HarmonicSolver&&) noexcept = default;
+HarmonicSolver& HarmonicSolver::operator=(HarmonicSolver&&) noexcept = default;
+
+Index HarmonicSolver::num_constrained() const { return Index(impl_->constrained.size()); }
+Index HarmonicSolver::num_free() const { return Index(impl_->free_vertices.size()); }
+const SparseSolver& HarmonicSolver::linear_solver() const { return impl_->solver; }
+const HarmonicSolver::SetupTimes& HarmonicSolver::setup_times() const { return impl_->times; }
+
+VertexData<double> HarmonicSolver::solve(const std::vector<double>& values) const {
+  return solve(values, VertexData<double>());
+}
+
+VertexData<double> HarmonicSolver::solve(const std::vector<double>& values, const VertexData<double>& rhs) const {
+  const Impl& m = *impl_;
+  const Index nv = mesh_->num_vertices();
+  if (values.size() != m.num_entries)
+    throw ConstraintError("harmonic field: got " + std::to_string(values.size()) + " constraint values for " +
+                          std::to_string(m.num_entries) + " constrained vertices");
+  if (!rhs.empty() && rhs.size() != nv)
+    throw ConstraintError("harmonic field: right-hand side has " + std::to_string(rhs.size()) +
+                          " entries, the mesh " + std::to_string(nv) + " vertices");
+  Eigen::VectorXd c(Eigen::Index(m.constrained.size()));
+  std::vector<char> assigned(m.constrained.size(), 0);
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const Index s = m.entry_slot[k];
+    const Index v = m.constrained[s];
+    if (!std::isfinite(values[k]))
+      throw ConstraintError("constraint " + std::to_string(k) + ": vertex " + std::to_string(v) +
+                            " has a non-finite value");
+    if (assigned[s] && c[s] != values[k])
+      throw ConstraintError("vertex " + std::to_string(v) + " is constrained twice, to " + number(c[s]) +
+                            " and " + number(values[k]));
+    c[s] = values[k];
+    assigned[s] = 1;
+  }
+
+  VertexData<double> u(nv, 0.0);
+  for (Index s = 0; s < m.constrained.size(); ++s) u[m.constrained[s]] = c[s];
+  const Index nf = Index(m.free_vertices.size());
+  if (nf == 0) return u;
+  Eigen::VectorXd b = -(m.A_fc * c);
+  if (!rhs.empty())
+    for (Index f = 0; f < nf; ++f) b[f] += rhs[m.free_vertices[f]];
+  const Eigen::VectorXd x = m.solver.solve(b);
+  for (Index f = 0; f < nf; ++f) u[m.free_vertices[f]] = x[f];
+  return u;
+}
+
+VertexData<double> solve_harmonic(const TriMesh& mesh, const VertexConstraints& constraints,
+                                  const HarmonicOptions& options) {
+  const std::vector<Index>& vs = constraints.vertices;
+  const std::vector<double>& xs = constraints.values;
+  if (vs.size() != xs.size())
+    throw ConstraintError("harmonic field: " + std::to_string(vs.size()) + " constrained vertices but " +
+                          std::to_string(xs.size()) + " values");
+  check_vertex_ids(mesh, vs);
+  for (std::size_t k = 0; k < xs.size(); ++k)
+    if (!std::isfinite(xs[k]))
+      throw ConstraintError("constraint " + std::to_string(k) + ": vertex " + std::to_string(vs[k]) +
+                            " has a non-finite value");
+  // Per component: the range of constraint values. Fewer than two distinct
+  // values would give a constant field, with no gradient to trace.
+  const Index nc = mesh.num_components();
+  std::vector<double> lo(nc, INFINITY), hi(nc, -INFINITY);
+  std::vector<Index> count(nc, 0);
+  for (std::size_t k = 0; k < vs.size(); ++k) {
+    const Index c = mesh.vertex_component(vs[k]);
+    if (c == kInvalid) continue;  // a vertex without faces takes no part
+    lo[c] = std::min(lo[c], xs[k]);
+    hi[c] = std::max(hi[c], xs[k]);
+    ++count[c];
+  }
+  const std::vector<Index> first = first_vertex_of_components(mesh);
+  for (Index c = 0; c < nc; ++c) {
+    if (count[c] == 0)
+      throw ConstraintError(component_name(mesh, c, first[c]) +
+                            " has no constraint; a harmonic field needs at least two distinct values per component");
+    if (!(lo[c] < hi[c]))
+      throw ConstraintError(component_name(mesh, c, first[c]) + " has fewer than two distinct constraint values (all " +
+                            std::to_string(count[c]) + " are " + number(lo[c]) +
+                            "); a harmonic field needs at least two");
+  }
+  return HarmonicSolver(mesh, vs, options).solve(xs);
+}
+
+}  // namespace hquad

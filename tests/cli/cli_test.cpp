@@ -1,0 +1,262 @@
+// End-to-end tests of the hquad program: exit codes, JSON reports, error
+// lines and output files, on generated meshes and (when present) the shared
+// real meshes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "hquad/io/read_mesh.h"
+#include "hquad/io/write_mesh.h"
+#include "shapes.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace hquad;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hquad_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Run run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string(HQUAD_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    Run r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+  fs::path write(const std::string& name, const std::string& content) const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  }
+  fs::path write_mesh_file(const std::string& name, const PolyMesh& m) const {
+    const fs::path p = dir_ / name;
+    write_mesh(p.string(), m);
+    return p;
+  }
+  std::size_t files_in_dir() const {
+    std::size_t n = 0;
+    for (const auto& e : fs::directory_iterator(dir_))
+      if (e.path().filename() != "stdout.txt" && e.path().filename() != "stderr.txt") ++n;
+    return n;
+  }
+  fs::path dir_;
+};
+
+std::size_t lines(const std::string& s) {
+  std::size_t n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+}  // namespace
+
+TEST_F(Cli, HelpAndUsage) {
+  Run r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("Exit codes"), std::string::npos);
+  EXPECT_NE(r.out.find("field"), std::string::npos);
+  EXPECT_EQ(run("").code, 1);
+  EXPECT_EQ(run("info").code, 1);
+  EXPECT_EQ(run("info x.obj --no-such-option").code, 1);
+  EXPECT_EQ(run("frobnicate").code, 1);
+  EXPECT_EQ(run("--version").code, 0);
+}
+
+TEST_F(Cli, InfoJson) {
+  const fs::path in = write_mesh_file("torus.obj", shapes::torus(24, 12).poly());
+  Run r = run("info " + in.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  for (const char* k : {"vertices", "faces", "components", "boundary_loops", "euler_characteristic", "genus", "repairs"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"welded", "degenerate_faces", "unreferenced", "flipped", "split_vertices"})
+    EXPECT_TRUE(j["repairs"].contains(k)) << k;
+  EXPECT_EQ(j["vertices"], 288);
+  EXPECT_EQ(j["genus"], 1);
+  EXPECT_EQ(j["euler_characteristic"], 0);
+  EXPECT_EQ(j["components"], 1);
+  // Text mode works too, and progress goes to stderr only.
+  r = run("info " + in.string());
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("genus:                1"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, InfoReportsRepairs) {
+  auto s = shapes::icosphere(1);
+  PolyMesh p;  // triangle soup: every vertex triplicated
+  for (const Triangle& t : s.triangles) {
+    const Index b = Index(p.positions.size());
+    for (Index v : t) p.positions.push_back(s.positions[v]);
+    p.add_face({b, b + 1, b + 2});
+  }
+  const fs::path in = write_mesh_file("soup.ply", p);
+  Run r = run("info " + in.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["repairs"]["welded"], 3 * s.triangles.size() - s.positions.size());
+  EXPECT_EQ(j["vertices"], s.positions.size());
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  r = run("info " + in.string());
+  EXPECT_NE(r.err.find("vertices welded"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, BadInputFilesExitTwoWithOneLine) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"empty.obj", ""},
+      {"truncated.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n"},
+      {"nan.obj", "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n"},
+      {"index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+      {"zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
+      {"garbage.ply", std::string("\x01\x02\x03garbage\xff", 11)},
+      {"nonmanifold.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n"},
+      {"unknown.xyz", "v 0 0 0\n"},
+  };
+  for (const auto& [name, content] : cases) {
+    const fs::path in = write(name, content);
+    const Run r = run("info " + in.string());
+    EXPECT_EQ(r.code, 2) << name << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << name << ": " << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << name;
+  }
+  const Run missing = run("info " + (dir_ / "does_not_exist.obj").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("does_not_exist.obj"), std::string::npos);
+}
+
+TEST_F(Cli, FieldWritesPlyAndJson) {
+  const auto s = shapes::uv_sphere(16, 24);
+  const fs::path in = write_mesh_file("sphere.obj", s.poly());
+  const fs::path c = write("c.json", R"({"points": [{"vertex": 0, "value": "min"}, {"vertex": )" +
+                                          std::to_string(s.positions.size() - 1) + R"(, "value": "max"}]})");
+  const fs::path out = dir_ / "field.ply";
+  const Run r = run("field " + in.string() + " -c " + c.string() + " -o " + out.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  for (const char* k : {"minima", "maxima", "saddles", "morse_ok", "solve_seconds", "vertices", "genus"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["minima"], 1);
+  EXPECT_EQ(j["maxima"], 1);
+  EXPECT_EQ(j["saddles"], 0);
+  EXPECT_EQ(j["morse_ok"], true);
+  std::vector<double> u;
+  const PolyMesh back = read_mesh(out.string(), &u, "u");
+  ASSERT_EQ(u.size(), s.positions.size());
+  EXPECT_EQ(back.num_faces(), s.triangles.size());
+  EXPECT_EQ(u.front(), 0.0);
+  EXPECT_EQ(u.back(), 1.0);
+  // Mean-value weights through the same command.
+  const Run mv = run("field " + in.string() + " -c " + c.string() + " --weights mean-value --json");
+  ASSERT_EQ(mv.code, 0) << mv.err;
+  EXPECT_EQ(json::parse(mv.out)["morse_ok"], true);
+}
+
+TEST_F(Cli, FieldWithoutConstraintsUsesTheDiameter) {
+  const fs::path in = write_mesh_file("cyl.off", shapes::cylinder(12, 30, 1.0, 8.0).poly());
+  const Run r = run("field " + in.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["morse_ok"], true);
+}
+
+TEST_F(Cli, BadConstraintsExitThreeAndWriteNothing) {
+  const fs::path in = write_mesh_file("ico.obj", shapes::icosphere(2).poly());
+  const fs::path out = dir_ / "never.ply";
+  const std::vector<std::string> bad = {
+      R"({"points": [{"vertex": 0, "value": "min"}, {"vertex": 99999, "value": "max"}]})",
+      R"({"points": [{"vertex": 0, "value": "min"}]})",
+      R"({"points": [{"vertex": 0, "value": 0.5}, {"vertex": 7, "value": 0.5}]})",
+      R"({"points": [{"vertex": 0, "value": "bottom"}]})",
+      R"({"points": )",
+  };
+  for (const std::string& text : bad) {
+    const fs::path c = write("c.json", text);
+    const std::size_t before = files_in_dir();
+    const Run r = run("field " + in.string() + " -c " + c.string() + " -o " + out.string());
+    EXPECT_EQ(r.code, 3) << text << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << text;
+    EXPECT_EQ(files_in_dir(), before) << text;
+    EXPECT_NE(r.err.find("error"), std::string::npos);
+  }
+  const Run weights = run("field " + in.string() + " --weights tangent -o " + out.string());
+  EXPECT_EQ(weights.code, 3);
+  const Run missing_c = run("field " + in.string() + " -c " + (dir_ / "nope.json").string());
+  EXPECT_EQ(missing_c.code, 3);
+  const Run weld = run("info " + in.string() + " --weld -1");
+  EXPECT_EQ(weld.code, 3);
+}
+
+TEST_F(Cli, UnwritableOutputExitsThree) {
+  const fs::path in = write_mesh_file("ico.obj", shapes::icosphere(1).poly());
+  const Run r = run("field " + in.string() + " -o " + (dir_ / "no" / "such" / "dir" / "f.ply").string());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+}
+
+TEST(CliShared, InfoOnEverySharedMesh) {
+  const fs::path dir = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes";
+  if (!fs::exists(dir)) GTEST_SKIP() << "no shared meshes at " << dir;
+  // genus summed over components and boundary loops, from the meshes' README.
+  const std::map<std::string, std::pair<int, int>> expected = {
+      {"hand", {0, 0}},     {"octopus", {0, 0}},  {"knot", {1, 0}},        {"fertility", {4, 0}},
+      {"botijo", {5, 0}},   {"camelhead", {0, 1}}, {"eight_hole", {2, 1}}, {"fandisk", {0, 0}},
+      {"rocker-arm", {1, 0}}, {"joint", {2, 0}}};
+  const fs::path tmp = fs::temp_directory_path() / ("hquad_shared_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  int seen = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".obj") continue;
+    ++seen;
+    const std::string name = e.path().stem().string();
+    const std::string cmd = std::string(HQUAD_CLI_PATH) + " info " + e.path().string() + " --json >" +
+                            (tmp / "o.json").string() + " 2>" + (tmp / "e.txt").string();
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << name << ": " << slurp(tmp / "e.txt");
+    const json j = json::parse(slurp(tmp / "o.json"));
+    EXPECT_EQ(j["euler_characteristic"].get<long>(),
+              [&] {
+                long chi = 0;
+                for (const auto& c : j["per_component"]) chi += c["euler_characteristic"].get<long>();
+                return chi;
+              }())
+        << name;
+    auto it = expected.find(name);
+    if (it != expected.end()) {
+      EXPECT_EQ(j["genus"], it->second.first) << name;
+      EXPECT_EQ(j["boundary_loops"], it->second.second) << name;
+    }
+    if (name == "octopus") EXPECT_EQ(j["components"], 4);
+    if (name == "plane_holes") EXPECT_EQ(j["boundary_loops"], 27);
+  }
+  fs::remove_all(tmp);
+  EXPECT_GE(seen, 1);
+}
