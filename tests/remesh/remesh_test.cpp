@@ -70,3 +70,36 @@ TEST(Remesh, TorusWithTwoLoops) {
   for (std::size_t k = 0; k < r.check.faces_by_size.size(); ++k)
     if (r.check.faces_by_size[k]) std::cerr << "  " << k << "-gons: " << r.check.faces_by_size[k] << "\n";
 }
+
+TEST(Remesh, GenusTwoIsClosedAndManifold) {
+  auto s = shapes::slab_with_holes(2, 6);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  for (double h : {0.08, 0.05}) {
+    RemeshOptions o;
+    o.spacing = h * pm.mesh.bbox_diagonal();
+    const RemeshResult r = remesh(pm, diameter_constraints(pm.mesh), o);
+    expect_valid(pm, r);
+    EXPECT_EQ(r.check.euler_characteristic(), -2);
+    EXPECT_TRUE(r.check.closed());
+  }
+}
+
+TEST(Remesh, OpenCylinderKeepsItsBoundaryLoops) {
+  const auto s = shapes::cylinder(40, 30, 1.0, 3.0);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  VertexConstraints c;
+  for (Index j = 0; j < 40; ++j) {
+    c.vertices.push_back(j);
+    c.values.push_back(0.0);
+    c.vertices.push_back(30 * 40 + j);
+    c.values.push_back(1.0);
+  }
+  RemeshOptions o;
+  o.target_vertices = 500;
+  const RemeshResult r = remesh(pm, c, o);
+  expect_valid(pm, r);
+  EXPECT_EQ(r.check.boundary_loops, 2u);
+  // Diameter constraints on the same cylinder: extrema on the boundary.
+  const RemeshResult d = remesh(pm, diameter_constraints(pm.mesh), o);
+  expect_valid(pm, d);
+}

@@ -1,7 +1,10 @@
 #include "hquad/extract/flow_graph.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <tuple>
@@ -128,6 +131,7 @@ class GraphBuilder {
     add_boundary_edges();
     add_flat_edges();
     cleanup(r.stats);
+    if (std::getenv("HQUAD_DEBUG_EXTRACT")) debug_rotations();
     trace_faces(r);
     return r;
   }
@@ -325,6 +329,7 @@ class GraphBuilder {
           grad_nodes_[gi].push_back({double(k) + s, n});
           iso_nodes_[ii].push_back({double(j) + r, n});
           iso_plus_.emplace(n, (B - A).dot(g2_[f]) > 0);
+          if (std::getenv("HQUAD_DEBUG_EXTRACT")) debug_cross_[n] = {gi, k, ii, j};
           ++crossings_;
         }
       }
@@ -546,7 +551,10 @@ class GraphBuilder {
       for (Index n = 0; n < nodes_.size(); ++n) {
         if (!nodes_[n].alive) continue;
         const std::size_t deg = at[n].size();
-        const bool pinned = nodes_[n].kind != NodeKind::Crossing;
+        // Boundary, plateau and extremum nodes stay (an extremum with one line is
+        // the centre of its fan); a saddle left with one line is a spike: remove it.
+        const bool pinned = nodes_[n].kind != NodeKind::Crossing &&
+                            !(nodes_[n].kind == NodeKind::Critical && !nodes_[n].fan_center);
         if (deg == 0) {
           nodes_[n].alive = false;
           continue;
@@ -576,10 +584,62 @@ class GraphBuilder {
     }
   }
 
+  // Debug aid: compares the combinatorial order at each node with the order of
+  // the directions towards its neighbours, projected on the node's face.
+  void debug_rotations() {
+    auto at = darts_at();
+    std::size_t bad = 0;
+    for (Index n = 0; n < nodes_.size(); ++n) {
+      if (!nodes_[n].alive || at[n].size() < 3) continue;
+      auto& list = at[n];
+      std::sort(list.begin(), list.end(), [&](Index a, Index b) { return darts_[a].angle < darts_[b].angle; });
+      const Vec3 p = nodes_[n].sp.position(m_);
+      Vec3 nrm = Vec3::Zero();
+      if (nodes_[n].sp.kind == SurfacePoint::Kind::Face) nrm = m_.face_normal(nodes_[n].sp.element);
+      else continue;
+      std::vector<double> geo;
+      for (Index d : list) {
+        const Vec3 q = nodes_[darts_[darts_[d].twin].tail].sp.position(m_) - p;
+        geo.push_back(std::atan2(nrm.cross(Vec3::UnitX()).dot(q) * 0 + q.dot(nrm.cross(q.cross(nrm)).normalized()) * 0 +
+                                     (nrm.cross(Vec3(1, 0.3, 0.1)).normalized()).dot(q),
+                                 (Vec3(1, 0.3, 0.1) - nrm * nrm.dot(Vec3(1, 0.3, 0.1))).normalized().dot(q)));
+      }
+      // The geometric angles must be cyclically increasing.
+      int descents = 0;
+      for (std::size_t i = 0; i < geo.size(); ++i)
+        if (geo[(i + 1) % geo.size()] < geo[i]) ++descents;
+      if (descents != 1) {
+        ++bad;
+        if (bad < 10) {
+          std::fprintf(stderr, "node %u deg %zu at (%g %g %g):", n, list.size(), p.x(), p.y(), p.z());
+          for (std::size_t i = 0; i < list.size(); ++i)
+            std::fprintf(stderr, " [slot %g geo %.2f -> %u kind %d]", darts_[list[i]].angle, geo[i],
+                         darts_[darts_[list[i]].twin].tail, int(nodes_[darts_[darts_[list[i]].twin].tail].kind));
+          std::fprintf(stderr, "\n");
+          auto it = debug_cross_.find(n);
+          if (it != debug_cross_.end()) {
+            const auto [gi, k, ii, j] = it->second;
+            const FlowLine& g = net_.gradient[gi];
+            const FlowLine& iso = net_.isolines[ii];
+            std::fprintf(stderr, "  grad %u seg %u face %u: kinds %d->%d u %g->%g | iso %u seg %u face %u level %g plus %d\n", gi, k,
+                         g.faces[k], int(g.points[k].kind), int(g.points[k + 1].kind), g.u[k], g.u[k + 1], ii, j,
+                         iso.faces[j], iso.level, int(iso_plus_.at(n)));
+            const Vec3 gd = g.points[k + 1].position(m_) - g.points[k].position(m_);
+            const Vec3 idir = iso.points[j + 1].position(m_) - iso.points[j].position(m_);
+            const Index f = g.faces[k];
+            std::fprintf(stderr, "  n.(gd x idir) = %g, g2.idir = %g, g1.gd=%g\n", m_.face_normal(f).dot(gd.cross(idir)),
+                         g2_[f].dot(idir), g2_[f].cross(m_.face_normal(f)).dot(gd));
+          }
+        }
+      }
+    }
+    std::fprintf(stderr, "debug_rotations: %zu nodes out of order\n", bad);
+  }
+
   // ---- faces -------------------------------------------------------------------
   void trace_faces(ExtractResult& r) {
     std::vector<std::vector<Index>> faces;
-    for (int pass = 0; pass < 16; ++pass) {
+    for (int pass = 0; pass < 64; ++pass) {
       auto at = darts_at();
       std::vector<Index> pos(darts_.size(), kInvalid);
       for (auto& list : at) {
@@ -594,8 +654,8 @@ class GraphBuilder {
         return rot[(pos[t] + rot.size() - 1) % rot.size()];
       };
       faces.clear();
+      std::vector<std::vector<Index>> small;
       std::vector<char> used(darts_.size(), 0);
-      bool repaired = false;
       for (Index d0 = 0; d0 < darts_.size(); ++d0) {
         if (!darts_[d0].alive || used[d0]) continue;
         std::vector<Index> face;
@@ -606,31 +666,37 @@ class GraphBuilder {
           face.push_back(d);
           hole = hole && darts_[d].hole;
           d = next(d);
-          HQUAD_ASSERT(face.size() <= darts_.size(), "face walk does not close");
         }
         HQUAD_ASSERT(d == d0, "face walk entered another face");
         if (hole) continue;
-        if (face.size() <= 2) {
-          // A 1-gon or 2-gon: collapse it so its neighbours share one edge.
-          if (face.size() == 1) kill_edge(face[0]);
-          else {
-            const Index o1 = darts_[face[0]].twin, o2 = darts_[face[1]].twin;
-            if (o1 == face[1]) kill_edge(face[0]);
-            else {
-              darts_[o1].twin = o2;
-              darts_[o2].twin = o1;
-              darts_[o1].hole = darts_[o1].hole || darts_[face[1]].hole;
-              darts_[o2].hole = darts_[o2].hole || darts_[face[0]].hole;
-              darts_[face[0]].alive = darts_[face[1]].alive = false;
-            }
-          }
-          ++r.stats.removed_digons;
-          repaired = true;
-          continue;
-        }
-        faces.push_back(std::move(face));
+        if (face.size() <= 2) small.push_back(std::move(face));
+        else faces.push_back(std::move(face));
       }
-      if (!repaired) break;
+      if (small.empty()) break;
+      // 1-gons and 2-gons are collapsed so their neighbours share one edge;
+      // a repair touching a dart another repair changed waits for the next pass.
+      std::vector<char> touched(darts_.size(), 0);
+      for (const auto& face : small) {
+        bool clash = false;
+        for (Index d : face) clash = clash || touched[d] || touched[darts_[d].twin] || !darts_[d].alive;
+        if (clash) continue;
+        for (Index d : face) touched[d] = touched[darts_[d].twin] = 1;
+        if (face.size() == 1) {
+          kill_edge(face[0]);
+        } else {
+          const Index o1 = darts_[face[0]].twin, o2 = darts_[face[1]].twin;
+          if (o1 == face[1]) {
+            kill_edge(face[0]);
+          } else {
+            darts_[o1].twin = o2;
+            darts_[o2].twin = o1;
+            darts_[o1].hole = darts_[o1].hole || darts_[face[1]].hole;
+            darts_[o2].hole = darts_[o2].hole || darts_[face[0]].hole;
+            darts_[face[0]].alive = darts_[face[1]].alive = false;
+          }
+        }
+        ++r.stats.removed_digons;
+      }
     }
     emit(faces, r);
   }
@@ -696,6 +762,7 @@ class GraphBuilder {
   std::vector<std::vector<std::pair<double, Index>>> loop_nodes_, flat_nodes_;
   std::vector<std::vector<std::pair<double, Index>>> grad_nodes_, iso_nodes_;
   std::map<Index, bool> iso_plus_;
+  std::map<Index, std::array<Index, 4>> debug_cross_;
   std::size_t crossings_ = 0, ends_ = 0;
 };
 

@@ -24,8 +24,10 @@ GradientField compute_gradient(const TriMesh& mesh, const VertexData<double>& u)
   HQUAD_ASSERT(u.size() == mesh.num_vertices(), "compute_gradient: u needs one value per vertex");
   const Index nf = mesh.num_faces();
   GradientField g;
-  g.g1.assign(nf, Vec3::Zero());
-  g.g2.assign(nf, Vec3::Zero());
+  // resize() leaves Eigen vectors uninitialised: the parallel loop below is
+  // the first to touch the memory and writes every slot exactly once.
+  g.g1.resize(nf);
+  g.g2.resize(nf);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
     for (Index f = r.begin(); f != r.end(); ++f) {
       const Triangle& t = mesh.triangle(f);
@@ -36,7 +38,10 @@ GradientField compute_gradient(const TriMesh& mesh, const VertexData<double>& u)
       const Vec3 N = e2.cross(-e1);  // (x1 - x0) x (x2 - x0) = 2 * area * n
       const double N2 = N.squaredNorm();
       const double longest2 = std::max({e0.squaredNorm(), e1.squaredNorm(), e2.squaredNorm()});
-      if (!(N2 > kDegenerateRatio * kDegenerateRatio * longest2 * longest2)) continue;
+      if (!(N2 > kDegenerateRatio * kDegenerateRatio * longest2 * longest2)) {
+        g.g1[f] = g.g2[f] = Vec3::Zero();
+        continue;
+      }
       // grad u = sum_i u_i (n x e_i) / (2 area) with e_i the CCW edge opposite
       // corner i; the e_i sum to zero, so only differences of u enter (no
       // cancellation when u is large compared with its variation).

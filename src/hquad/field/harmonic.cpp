@@ -6,9 +6,6 @@
 #include <sstream>
 #include <string>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "hquad/errors.h"
 
 namespace hquad {
@@ -133,66 +130,21 @@ HarmonicSolver::HarmonicSolver(const TriMesh& mesh, std::vector<Index> constrain
       m.free_vertices.push_back(v);
     }
 
-  // Assemble L and split it into the free block A_FF and the coupling A_FC
-  // (paper eq. 8 with the constrained rows eliminated, which keeps A_FF
-  // symmetric for cotan weights). free_index is increasing in v, so copied
-  // columns keep sorted row indices.
+  // The reduced system (paper eq. 8 with the constrained rows eliminated,
+  // which keeps it symmetric for cotan weights): A_FF u_F = f_F - A_FC c.
   auto t0 = Clock::now();
-  Eigen::SparseMatrix<double> A_ff;
-  {
-    LaplacianOptions lo;
-    lo.weights = options.weights;
-    const Eigen::SparseMatrix<double> L = laplacian(mesh, lo);
-    const int* outer = L.outerIndexPtr();
-    const int* inner = L.innerIndexPtr();
-    const double* val = L.valuePtr();
-    const Index nf = num_free;
-    A_ff.resize(nf, nf);
-    std::vector<int> start(std::size_t(nf) + 1, 0);
-    tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
-      for (Index c = r.begin(); c != r.end(); ++c) {
-        const Index v = m.free_vertices[c];
-        int n = 0;
-        for (int k = outer[v]; k < outer[v + 1]; ++k) n += m.free_index[inner[k]] != kInvalid;
-        start[c + 1] = n;
-      }
-    });
-    for (Index c = 0; c < nf; ++c) start[c + 1] += start[c];
-    A_ff.resizeNonZeros(start[nf]);
-    std::copy(start.begin(), start.end(), A_ff.outerIndexPtr());
-    int* rows = A_ff.innerIndexPtr();
-    double* vals = A_ff.valuePtr();
-    tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
-      for (Index c = r.begin(); c != r.end(); ++c) {
-        const Index v = m.free_vertices[c];
-        int p = start[c];
-        for (int k = outer[v]; k < outer[v + 1]; ++k) {
-          const Index f = m.free_index[inner[k]];
-          if (f == kInvalid) continue;
-          rows[p] = int(f);
-          vals[p++] = val[k];
-        }
-      }
-    });
-    std::vector<Eigen::Triplet<double>> coupling;
-    for (Index s = 0; s < m.constrained.size(); ++s) {
-      const Index v = m.constrained[s];
-      for (int k = outer[v]; k < outer[v + 1]; ++k) {
-        const Index f = m.free_index[inner[k]];
-        if (f != kInvalid) coupling.emplace_back(int(f), int(s), val[k]);
-      }
-    }
-    m.A_fc.resize(nf, Eigen::Index(m.constrained.size()));
-    m.A_fc.setFromTriplets(coupling.begin(), coupling.end());
-  }
+  LaplacianOptions lo;
+  lo.weights = options.weights;
+  LaplacianBlocks blocks = laplacian_blocks(mesh, m.free_index, cons_index, lo);
+  m.A_fc = std::move(blocks.free_fixed);
   m.times.assembly = seconds_since(t0);
 
   if (num_free > 0) {
     t0 = Clock::now();
-    m.solver.analyze(A_ff);
+    m.solver.analyze(blocks.free_free);
     m.times.analysis = seconds_since(t0);
     t0 = Clock::now();
-    m.solver.factorize(A_ff);
+    m.solver.factorize(std::move(blocks.free_free));  // the multigrid keeps it without a copy
     m.times.factorization = seconds_since(t0);
   }
 }

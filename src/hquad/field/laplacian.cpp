@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "hquad/errors.h"
+#include "hquad/field/sparse_solver.h"
 
 namespace hquad {
 
@@ -33,16 +34,21 @@ double tan_half_angle(const Vec3& a, const Vec3& b) {
 
 // Per-halfedge contributions of the halfedge's own face: fwd[h] adds to the
 // weight of the directed edge from(h) -> to(h), bwd[h] to to(h) -> from(h).
+// Cotan weights are symmetric, so they keep one array (bwd aliases fwd).
 struct HalfedgeWeights {
-  std::vector<double> fwd, bwd;
+  detail::LargeVector<double> fwd, bwd_storage;
+  bool symmetric = true;
+  double to(Index h) const { return fwd[h]; }  // contribution to w(from(h) -> to(h))
+  double back(Index h) const { return symmetric ? fwd[h] : bwd_storage[h]; }  // to w(to(h) -> from(h))
 };
 
 HalfedgeWeights face_weights(const TriMesh& mesh, const LaplacianOptions& options) {
   const Index nf = mesh.num_faces();
   HalfedgeWeights w;
-  w.fwd.resize(3 * std::size_t(nf));
-  w.bwd.resize(3 * std::size_t(nf));
   const bool cotan = options.weights == LaplacianWeights::Cotan;
+  w.symmetric = cotan;
+  w.fwd.resize(3 * std::size_t(nf));
+  if (!cotan) w.bwd_storage.resize(3 * std::size_t(nf));
   const double diag = mesh.bbox_diagonal() > 0.0 ? mesh.bbox_diagonal() : 1.0;
   tbb::parallel_for(tbb::blocked_range<Index>(0, nf, kFaceGrain), [&](const tbb::blocked_range<Index>& r) {
     for (Index f = r.begin(); f != r.end(); ++f) {
@@ -57,25 +63,25 @@ HalfedgeWeights face_weights(const TriMesh& mesh, const LaplacianOptions& option
       if (!(twice_area > options.degenerate_tolerance * longest2) || longest2 == 0.0) {
         double fallback = options.degenerate_weight;
         if (!cotan) fallback /= longest2 > 0.0 ? std::sqrt(longest2) : diag;
-        for (int i = 0; i < 3; ++i) w.fwd[h0 + i] = w.bwd[h0 + i] = fallback;
+        for (int i = 0; i < 3; ++i) {
+          w.fwd[h0 + i] = fallback;
+          if (!cotan) w.bwd_storage[h0 + i] = fallback;
+        }
         continue;
       }
       if (cotan) {
         // The angle opposite halfedge i sits at corner i+2, between the edges
         // leaving that corner: -e[i+1] and e[i+2]. cot = dot / |cross| and
         // |cross| = 2 * area at every corner.
-        for (int i = 0; i < 3; ++i) {
-          const double cot = -e[(i + 1) % 3].dot(e[(i + 2) % 3]) / twice_area;
-          w.fwd[h0 + i] = w.bwd[h0 + i] = 0.5 * cot;
-        }
+        for (int i = 0; i < 3; ++i) w.fwd[h0 + i] = -0.5 * e[(i + 1) % 3].dot(e[(i + 2) % 3]) / twice_area;
       } else {
         // Corner i lies between e[i] (leaving it) and -e[i+2] (arriving).
         double th[3];
         for (int i = 0; i < 3; ++i) th[i] = tan_half_angle(e[i], -e[(i + 2) % 3]);
         for (int i = 0; i < 3; ++i) {
           const double inv_len = 1.0 / std::sqrt(len2[i]);
-          w.fwd[h0 + i] = th[i] * inv_len;            // angle at from(h)
-          w.bwd[h0 + i] = th[(i + 1) % 3] * inv_len;  // angle at to(h)
+          w.fwd[h0 + i] = th[i] * inv_len;                      // angle at from(h)
+          w.bwd_storage[h0 + i] = th[(i + 1) % 3] * inv_len;    // angle at to(h)
         }
       }
     }
@@ -108,9 +114,76 @@ Index incoming_boundary_halfedge(const TriMesh& mesh, Index v) {
   return TriMesh::prev(last);
 }
 
-}  // namespace
+// Calls f(i, w(j -> i), w(i -> j)) for every neighbour i of vertex j: both
+// directions of every edge at j are reachable from j's ring.
+template <class F>
+void for_each_edge_weight(const TriMesh& mesh, const HalfedgeWeights& w, Index j, F&& f) {
+  mesh.for_each_outgoing(j, [&](Index g) {  // g: j -> i
+    const Index t = mesh.twin(g);
+    const double out = w.to(g) + (t != kInvalid ? w.back(t) : 0.0);
+    const double in = w.back(g) + (t != kInvalid ? w.to(t) : 0.0);
+    f(mesh.to(g), out, in);
+  });
+  if (mesh.is_boundary_vertex(j)) {
+    const Index g = incoming_boundary_halfedge(mesh, j);  // i -> j, no twin
+    f(mesh.from(g), w.back(g), w.to(g));
+  }
+}
 
-Eigen::SparseMatrix<double> laplacian(const TriMesh& mesh, const LaplacianOptions& options) {
+// Columns `columns[c]` (vertex ids) of L, restricted to the rows of vertices
+// with row_of[v] != kInvalid (renumbered to row_of[v]; nullptr: all rows,
+// unrenumbered), as an nrows x columns.size() matrix. Column j holds
+// L_ij = -w(i -> j) for each neighbour i and L_jj = sum_k w(j -> k).
+Eigen::SparseMatrix<double> assemble_columns(const TriMesh& mesh, const HalfedgeWeights& w,
+                                             const std::vector<Index>& columns, const VertexData<Index>* row_of,
+                                             Index nrows) {
+  const Index nc = Index(columns.size());
+  auto row = [&](Index v) { return row_of ? (*row_of)[v] : v; };
+  std::vector<int> col_start(std::size_t(nc) + 1, 0);
+  tbb::parallel_for(tbb::blocked_range<Index>(0, nc, kVertexGrain), [&](const tbb::blocked_range<Index>& r) {
+    for (Index c = r.begin(); c != r.end(); ++c) {
+      const Index j = columns[c];
+      if (mesh.vertex_halfedge(j) == kInvalid) continue;
+      int n = row(j) != kInvalid ? 1 : 0;
+      for_each_edge_weight(mesh, w, j, [&](Index i, double, double) { n += row(i) != kInvalid; });
+      col_start[c + 1] = n;
+    }
+  });
+  for (Index c = 0; c < nc; ++c) col_start[c + 1] += col_start[c];
+  const std::size_t nnz = std::size_t(col_start[nc]);
+  HQUAD_ASSERT(nnz < std::size_t(std::numeric_limits<int>::max()), "laplacian has too many nonzeros");
+
+  Eigen::SparseMatrix<double> L(nrows, nc);
+  L.resizeNonZeros(Eigen::Index(nnz));
+  std::copy(col_start.begin(), col_start.end(), L.outerIndexPtr());
+  int* rows = L.innerIndexPtr();
+  double* vals = L.valuePtr();
+  tbb::parallel_for(tbb::blocked_range<Index>(0, nc, kVertexGrain), [&](const tbb::blocked_range<Index>& r) {
+    for (Index c = r.begin(); c != r.end(); ++c) {
+      const Index j = columns[c];
+      if (mesh.vertex_halfedge(j) == kInvalid) continue;
+      int k = col_start[c];
+      double diagonal = 0.0;
+      int diag_slot = -1;
+      if (row(j) != kInvalid) {
+        rows[k] = int(row(j));
+        diag_slot = k++;
+      }
+      for_each_edge_weight(mesh, w, j, [&](Index i, double out, double in) {
+        diagonal += out;
+        if (row(i) == kInvalid) return;
+        rows[k] = int(row(i));
+        vals[k++] = -in;
+      });
+      if (diag_slot >= 0) vals[diag_slot] = diagonal;
+      HQUAD_ASSERT(k == col_start[c + 1], "laplacian column count mismatch");
+      sort_column(rows + col_start[c], vals + col_start[c], col_start[c + 1] - col_start[c]);
+    }
+  });
+  return L;
+}
+
+void check_options(const LaplacianOptions& options) {
   if (!(options.degenerate_tolerance >= 0.0) || !std::isfinite(options.degenerate_tolerance))
     throw OptionError("laplacian: degenerate_tolerance must be finite and >= 0, got " +
                       std::to_string(options.degenerate_tolerance));
@@ -119,58 +192,48 @@ Eigen::SparseMatrix<double> laplacian(const TriMesh& mesh, const LaplacianOption
                       std::to_string(options.degenerate_weight));
   if (options.weights != LaplacianWeights::Cotan && options.weights != LaplacianWeights::MeanValue)
     throw OptionError("laplacian: unknown weights");
+}
 
-  const Index nv = mesh.num_vertices();
+// The vertices with index[v] != kInvalid, ordered by index; checks that the
+// indices are exactly 0..n-1.
+std::vector<Index> invert(const VertexData<Index>& index, const char* name) {
+  std::vector<Index> order;
+  for (Index v = 0; v < index.size(); ++v)
+    if (index[v] != kInvalid) order.push_back(v);
+  std::vector<Index> inverse(order.size(), kInvalid);
+  for (Index v : order) {
+    HQUAD_ASSERT(index[v] < order.size() && inverse[index[v]] == kInvalid,
+                 std::string("laplacian_blocks: ") + name + " is not a numbering 0..n-1");
+    inverse[index[v]] = v;
+  }
+  return inverse;
+}
+
+}  // namespace
+
+Eigen::SparseMatrix<double> laplacian(const TriMesh& mesh, const LaplacianOptions& options) {
+  check_options(options);
+  std::vector<Index> all(mesh.num_vertices());
+  for (Index v = 0; v < mesh.num_vertices(); ++v) all[v] = v;
+  return assemble_columns(mesh, face_weights(mesh, options), all, nullptr, mesh.num_vertices());
+}
+
+LaplacianBlocks laplacian_blocks(const TriMesh& mesh, const VertexData<Index>& free_index,
+                                 const VertexData<Index>& fixed_index, const LaplacianOptions& options) {
+  check_options(options);
+  HQUAD_ASSERT(free_index.size() == mesh.num_vertices() && fixed_index.size() == mesh.num_vertices(),
+               "laplacian_blocks: index arrays need one entry per vertex");
+  for (Index v = 0; v < mesh.num_vertices(); ++v)
+    HQUAD_ASSERT(free_index[v] == kInvalid || fixed_index[v] == kInvalid,
+                 "laplacian_blocks: a vertex is both free and fixed");
+  const std::vector<Index> free_vertices = invert(free_index, "free_index");
+  const std::vector<Index> fixed_vertices = invert(fixed_index, "fixed_index");
   const HalfedgeWeights w = face_weights(mesh, options);
-
-  // Column j holds L_ij = -w(i -> j) for each neighbour i and L_jj = sum_k w(j -> k);
-  // both directions of every edge at j are reachable from j's ring. Count first.
-  std::vector<int> col_start(std::size_t(nv) + 1, 0);
-  tbb::parallel_for(tbb::blocked_range<Index>(0, nv, kVertexGrain), [&](const tbb::blocked_range<Index>& r) {
-    for (Index v = r.begin(); v != r.end(); ++v) {
-      if (mesh.vertex_halfedge(v) == kInvalid) continue;
-      int n = 1;  // diagonal
-      mesh.for_each_outgoing(v, [&](Index) { ++n; });
-      if (mesh.is_boundary_vertex(v)) ++n;
-      col_start[v + 1] = n;
-    }
-  });
-  for (Index v = 0; v < nv; ++v) col_start[v + 1] += col_start[v];
-  const std::size_t nnz = std::size_t(col_start[nv]);
-  HQUAD_ASSERT(nnz < std::size_t(std::numeric_limits<int>::max()), "laplacian has too many nonzeros");
-
-  Eigen::SparseMatrix<double> L(nv, nv);
-  L.resizeNonZeros(Eigen::Index(nnz));
-  std::copy(col_start.begin(), col_start.end(), L.outerIndexPtr());
-  int* rows = L.innerIndexPtr();
-  double* vals = L.valuePtr();
-  tbb::parallel_for(tbb::blocked_range<Index>(0, nv, kVertexGrain), [&](const tbb::blocked_range<Index>& r) {
-    for (Index j = r.begin(); j != r.end(); ++j) {
-      if (mesh.vertex_halfedge(j) == kInvalid) continue;
-      int k = col_start[j];
-      double diagonal = 0.0;
-      rows[k] = int(j);
-      const int diag_slot = k++;
-      mesh.for_each_outgoing(j, [&](Index g) {  // g: j -> i
-        const Index t = mesh.twin(g);
-        const double out = w.fwd[g] + (t != kInvalid ? w.bwd[t] : 0.0);  // w(j -> i)
-        const double in = w.bwd[g] + (t != kInvalid ? w.fwd[t] : 0.0);   // w(i -> j)
-        diagonal += out;
-        rows[k] = int(mesh.to(g));
-        vals[k++] = -in;
-      });
-      if (mesh.is_boundary_vertex(j)) {
-        const Index g = incoming_boundary_halfedge(mesh, j);  // i -> j, no twin
-        diagonal += w.bwd[g];                                 // w(j -> i)
-        rows[k] = int(mesh.from(g));
-        vals[k++] = -w.fwd[g];  // w(i -> j)
-      }
-      vals[diag_slot] = diagonal;
-      HQUAD_ASSERT(k == col_start[j + 1], "laplacian column count mismatch");
-      sort_column(rows + col_start[j], vals + col_start[j], col_start[j + 1] - col_start[j]);
-    }
-  });
-  return L;
+  const Index nfree = Index(free_vertices.size());
+  LaplacianBlocks blocks;
+  blocks.free_free = assemble_columns(mesh, w, free_vertices, &free_index, nfree);
+  blocks.free_fixed = assemble_columns(mesh, w, fixed_vertices, &free_index, nfree);
+  return blocks;
 }
 
 }  // namespace hquad

@@ -54,4 +54,22 @@ struct LaplacianOptions {
 /// Throws OptionError for a negative or non-finite tolerance or weight.
 Eigen::SparseMatrix<double> laplacian(const TriMesh& mesh, const LaplacianOptions& options = {});
 
+/// The blocks of L for a split of the vertices into free and fixed ones (the
+/// reduced Dirichlet system of eq. 8), assembled without the full matrix.
+struct LaplacianBlocks {
+  /// #free x #free: rows and columns of the free vertices (symmetric for cotan).
+  Eigen::SparseMatrix<double> free_free;
+  /// #free x #fixed: free rows, fixed columns (L_FC; the system is
+  /// free_free * u_F = f_F - free_fixed * u_C).
+  Eigen::SparseMatrix<double> free_fixed;
+};
+
+/// free_index[v] is vertex v's row/column among the free vertices, fixed_index[v]
+/// its column among the fixed ones, kInvalid where v is not in that set; each
+/// must number its vertices 0..n-1 and no vertex may be in both (vertices in
+/// neither are left out). Entries equal laplacian()'s. Throws OptionError as
+/// laplacian(), InternalError for inconsistent index arrays.
+LaplacianBlocks laplacian_blocks(const TriMesh& mesh, const VertexData<Index>& free_index,
+                                 const VertexData<Index>& fixed_index, const LaplacianOptions& options = {});
+
 }  // namespace hquad

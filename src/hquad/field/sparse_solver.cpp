@@ -1,14 +1,14 @@
 #include "hquad/field/sparse_solver.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include <sys/mman.h>
 
 #include <cholmod.h>
 #include <umfpack.h>
@@ -246,33 +246,75 @@ class UmfpackBackend final : public DirectBackend {
 // P = (I - omega D_F^{-1} A_F) P0: P0 maps each aggregate (a node and its
 // strong neighbours, found greedily) to the constant on its nodes - the
 // near-kernel of a Laplacian - and one damped-Jacobi step on the filtered
-// matrix A_F (weak couplings lumped into the diagonal) smooths it. R = P^T.
-// Smoothing is a Chebyshev polynomial in D^{-1} A, which is symmetric (so one
-// V-cycle is a valid CG preconditioner), parallel and deterministic, unlike
-// Gauss-Seidel. The coarsest level is factorised directly.
+// matrix A_F (weak and positive couplings lumped into the diagonal) smooths
+// it. R = P^T. Smoothing is a Chebyshev polynomial in D^{-1} A, which is
+// symmetric (so one V-cycle is a valid CG preconditioner), parallel and
+// deterministic, unlike Gauss-Seidel. The coarsest level is factorised.
 // All parallel loops write fixed slots and every reduction sums fixed chunks
 // in a fixed order, so results do not depend on the thread count.
 // ---------------------------------------------------------------------------
 
-// Tuning constants (measured on cotan and mean-value Laplacians of 10k-1M
-// vertex meshes; see docs/PERFORMANCE.md).
-static double kStrengthTheta = getenv("T_THETA") ? atof(getenv("T_THETA")) : 0.08;   // |a_ij| >= theta sqrt(a_ii a_jj): standard SA value
-constexpr Index kCoarsestRows = 1000;     // factorise directly below this size
+// Tuning constants, measured on cotan and mean-value Laplacians of 10k-1M
+// vertex grids, tori (anisotropic cells up to 10:1) and perturbed meshes; see
+// docs/PERFORMANCE.md.
+// Strength: j is a strong neighbour of i when -a_ij >= theta * max_k(-a_ik)
+// (the classical measure: only negative couplings, relative to the row's
+// largest). Iteration counts are flat for theta in [0.05, 0.4]; 0.1 keeps the
+// operator complexity lowest. (The SA measure |a_ij| >= theta sqrt(a_ii a_jj)
+// leaves most nodes of dense coarse stencils without a strong neighbour.)
+static double kStrengthTheta = getenv("T_THETA") ? atof(getenv("T_THETA")) : 0.1;
+constexpr Index kCoarsestRows = 1000;    // factorise directly below this size
 constexpr int kMaxLevels = 25;
-constexpr double kMinCoarsening = 0.85;   // stop when a level shrinks by less than this factor
-static int kChebyshevDegree = getenv("T_DEG") ? atoi(getenv("T_DEG")) : 2;       // smoothing steps per pre- and post-smoothing
-static double kChebyshevRatio = getenv("T_RATIO") ? atof(getenv("T_RATIO")) : 30.0;  // smooth eigenvalues in [lambda_max / ratio, lambda_max]
-static int kPowerIterations = getenv("T_POW") ? atoi(getenv("T_POW")) : 12;      // for lambda_max(D^{-1} A)
-constexpr double kLambdaSafety = 1.1;     // power iteration underestimates lambda_max
+constexpr double kMinCoarsening = 0.85;  // stop when a level shrinks by less than this factor
+constexpr int kChebyshevDegree = 2;      // smoothing steps per pre- and post-smoothing
+constexpr double kChebyshevRatio = 30.0; // smooth eigenvalues in [lambda_max / ratio, lambda_max]
+constexpr int kPowerIterations = 10;     // for lambda_max(D^{-1} A) and rho(D_F^{-1} A_F)
+constexpr double kLambdaSafety = 1.1;    // power iteration underestimates lambda_max
 constexpr Index kRowGrain = 2048;
-constexpr Index kChunk = 8192;            // fixed reduction chunk: determinism
+constexpr Index kChunk = 8192;           // fixed reduction chunk: determinism
 
+using detail::LargeVector;
+
+// Row-compressed matrix with int indices (as Eigen's): either views another
+// matrix's arrays (level 0 views the caller's matrix) or owns its own.
 struct Csr {
   Index rows = 0, cols = 0;
-  std::vector<Index> ptr;  // rows + 1
-  std::vector<Index> col;
-  std::vector<double> val;
-  std::size_t nnz() const { return col.size(); }
+  std::size_t nnz = 0;
+  const int* ptr = nullptr;
+  const int* col = nullptr;
+  const double* val = nullptr;
+  LargeVector<int> own_ptr, own_col;
+  LargeVector<double> own_val;
+
+  Csr() = default;
+  Csr(Csr&&) = default;  // vector moves keep their buffers, so the views stay valid
+  Csr& operator=(Csr&&) = default;
+  Csr(const Csr&) = delete;
+  Csr& operator=(const Csr&) = delete;
+
+  // Owned storage: ptr first (rows + 1 entries), then entries once counted.
+  void start(Index r, Index c) {
+    rows = r;
+    cols = c;
+    own_ptr.assign(std::size_t(r) + 1, 0);
+  }
+  void allocate_entries() {
+    for (Index i = 0; i < rows; ++i) own_ptr[i + 1] += own_ptr[i];
+    nnz = std::size_t(own_ptr[rows]);
+    own_col.resize(nnz);
+    own_val.resize(nnz);
+    ptr = own_ptr.data();
+    col = own_col.data();
+    val = own_val.data();
+  }
+  void view(Index r, Index c, const int* p, const int* ci, const double* v) {
+    rows = r;
+    cols = c;
+    ptr = p;
+    col = ci;
+    val = v;
+    nnz = std::size_t(p[r]);
+  }
 };
 
 template <class F>
@@ -306,7 +348,7 @@ double dot(const double* a, const double* b, Index n) {
 
 inline double row_dot(const Csr& A, Index i, const double* x) {
   double s = 0.0;
-  for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k) s += A.val[k] * x[A.col[k]];
+  for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k) s += A.val[k] * x[A.col[k]];
   return s;
 }
 
@@ -314,28 +356,10 @@ void spmv(const Csr& A, const double* x, double* y) {
   parallel_rows(A.rows, [&](Index i) { y[i] = row_dot(A, i, x); });
 }
 
-Csr from_eigen(const Eigen::SparseMatrix<double>& A, bool symmetric) {
-  Csr C;
-  C.rows = Index(A.rows());
-  C.cols = Index(A.cols());
-  if (symmetric) {  // column storage of a symmetric matrix is its row storage
-    C.ptr.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
-    C.col.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-    C.val.assign(A.valuePtr(), A.valuePtr() + A.nonZeros());
-  } else {
-    const Eigen::SparseMatrix<double, Eigen::RowMajor> R = A;
-    C.ptr.assign(R.outerIndexPtr(), R.outerIndexPtr() + R.outerSize() + 1);
-    C.col.assign(R.innerIndexPtr(), R.innerIndexPtr() + R.nonZeros());
-    C.val.assign(R.valuePtr(), R.valuePtr() + R.nonZeros());
-  }
-  return C;
-}
-
 Eigen::SparseMatrix<double> to_eigen(const Csr& C) {
-  // Row storage of C is the column storage of C^T; transpose back.
+  // Row storage of C is the column storage of C^T; convert.
   Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> R(
-      Eigen::Index(C.rows), Eigen::Index(C.cols), Eigen::Index(C.nnz()),
-      reinterpret_cast<const int*>(C.ptr.data()), reinterpret_cast<const int*>(C.col.data()), C.val.data());
+      Eigen::Index(C.rows), Eigen::Index(C.cols), Eigen::Index(C.nnz), C.ptr, C.col, C.val);
   Eigen::SparseMatrix<double> A = R;
   A.makeCompressed();
   return A;
@@ -343,28 +367,24 @@ Eigen::SparseMatrix<double> to_eigen(const Csr& C) {
 
 Csr transpose(const Csr& A) {
   Csr T;
-  T.rows = A.cols;
-  T.cols = A.rows;
-  T.ptr.assign(std::size_t(T.rows) + 1, 0);
-  for (Index c : A.col) ++T.ptr[c + 1];
-  for (Index r = 0; r < T.rows; ++r) T.ptr[r + 1] += T.ptr[r];
-  T.col.resize(A.nnz());
-  T.val.resize(A.nnz());
-  std::vector<Index> fill(T.ptr.begin(), T.ptr.end() - 1);
+  T.start(A.cols, A.rows);
+  for (std::size_t k = 0; k < A.nnz; ++k) ++T.own_ptr[A.col[k] + 1];
+  T.allocate_entries();
+  std::vector<int> fill(T.own_ptr.begin(), T.own_ptr.end() - 1);
   for (Index i = 0; i < A.rows; ++i)  // increasing i: rows of T come out sorted
-    for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k) {
-      const Index p = fill[A.col[k]]++;
-      T.col[p] = i;
-      T.val[p] = A.val[k];
+    for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k) {
+      const int p = fill[A.col[k]]++;
+      T.own_col[p] = int(i);
+      T.own_val[p] = A.val[k];
     }
   return T;
 }
 
-void sort_row(Index* cols, double* vals, Index n) {
-  for (Index i = 1; i < n; ++i) {
-    const Index c = cols[i];
+void sort_row(int* cols, double* vals, int n) {
+  for (int i = 1; i < n; ++i) {
+    const int c = cols[i];
     const double v = vals[i];
-    Index j = i;
+    int j = i;
     while (j > 0 && cols[j - 1] > c) {
       cols[j] = cols[j - 1];
       vals[j] = vals[j - 1];
@@ -379,109 +399,128 @@ void sort_row(Index* cols, double* vals, Index n) {
 Csr multiply(const Csr& A, const Csr& B) {
   HQUAD_ASSERT(A.cols == B.rows, "multigrid: product shape mismatch");
   Csr C;
-  C.rows = A.rows;
-  C.cols = B.cols;
-  C.ptr.assign(std::size_t(C.rows) + 1, 0);
+  C.start(A.rows, B.cols);
   struct Marker {
-    std::vector<Index> row, pos;
+    std::vector<Index> row;
+    std::vector<int> pos;
   };
-  tbb::enumerable_thread_specific<Marker> markers([&] {
-    return Marker{std::vector<Index>(B.cols, kInvalid), std::vector<Index>(B.cols, 0)};
-  });
+  tbb::enumerable_thread_specific<Marker> markers(
+      [&] { return Marker{std::vector<Index>(B.cols, kInvalid), std::vector<int>(B.cols, 0)}; });
   tbb::parallel_for(tbb::blocked_range<Index>(0, A.rows, kRowGrain), [&](const tbb::blocked_range<Index>& r) {
     Marker& m = markers.local();
     for (Index i = r.begin(); i != r.end(); ++i) {
-      Index n = 0;
-      for (Index ka = A.ptr[i]; ka < A.ptr[i + 1]; ++ka) {
-        const Index k = A.col[ka];
-        for (Index kb = B.ptr[k]; kb < B.ptr[k + 1]; ++kb) {
-          const Index j = B.col[kb];
+      int n = 0;
+      for (int ka = A.ptr[i]; ka < A.ptr[i + 1]; ++ka) {
+        const int k = A.col[ka];
+        for (int kb = B.ptr[k]; kb < B.ptr[k + 1]; ++kb) {
+          const int j = B.col[kb];
           if (m.row[j] != i) {
             m.row[j] = i;
             ++n;
           }
         }
       }
-      C.ptr[i + 1] = n;
+      C.own_ptr[i + 1] = n;
     }
   });
-  for (Index i = 0; i < C.rows; ++i) C.ptr[i + 1] += C.ptr[i];
-  C.col.resize(C.ptr[C.rows]);
-  C.val.resize(C.ptr[C.rows]);
+  HQUAD_ASSERT(std::size_t(A.rows) < std::size_t(std::numeric_limits<int>::max()), "multigrid: too many rows");
+  C.allocate_entries();
   for (Marker& m : markers) std::fill(m.row.begin(), m.row.end(), kInvalid);
+  int* ccol = C.own_col.data();
+  double* cval = C.own_val.data();
   tbb::parallel_for(tbb::blocked_range<Index>(0, A.rows, kRowGrain), [&](const tbb::blocked_range<Index>& r) {
     Marker& m = markers.local();
     for (Index i = r.begin(); i != r.end(); ++i) {
-      Index p = C.ptr[i];
-      for (Index ka = A.ptr[i]; ka < A.ptr[i + 1]; ++ka) {
-        const Index k = A.col[ka];
+      int p = C.ptr[i];
+      for (int ka = A.ptr[i]; ka < A.ptr[i + 1]; ++ka) {
+        const int k = A.col[ka];
         const double a = A.val[ka];
-        for (Index kb = B.ptr[k]; kb < B.ptr[k + 1]; ++kb) {
-          const Index j = B.col[kb];
+        for (int kb = B.ptr[k]; kb < B.ptr[k + 1]; ++kb) {
+          const int j = B.col[kb];
           if (m.row[j] != i) {
             m.row[j] = i;
             m.pos[j] = p;
-            C.col[p] = j;
-            C.val[p++] = a * B.val[kb];
+            ccol[p] = j;
+            cval[p++] = a * B.val[kb];
           } else {
-            C.val[m.pos[j]] += a * B.val[kb];
+            cval[m.pos[j]] += a * B.val[kb];
           }
         }
       }
-      sort_row(C.col.data() + C.ptr[i], C.val.data() + C.ptr[i], C.ptr[i + 1] - C.ptr[i]);
+      sort_row(ccol + C.ptr[i], cval + C.ptr[i], C.ptr[i + 1] - C.ptr[i]);
     }
   });
   return C;
 }
 
-Index diagonal_position(const Csr& A, Index i) {
-  for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
-    if (A.col[k] == i) return k;
-  return kInvalid;
+int diagonal_position(const Csr& A, Index i) {
+  for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
+    if (A.col[k] == int(i)) return k;
+  return -1;
+}
+
+// Largest eigenvalue magnitude of the operator apply(v, w): w = M v, by power
+// iteration from a deterministic pseudo-random start: an estimate from below.
+template <class Apply>
+double power_estimate(Index n, Apply&& apply) {
+  LargeVector<double> v(n), w(n);
+  for (Index i = 0; i < n; ++i)  // Knuth's multiplicative hash
+    v[i] = double((std::uint32_t(i) * 2654435761u) >> 8) / double(1u << 24) - 0.5;
+  double estimate = 0.0;
+  for (int it = 0; it < kPowerIterations; ++it) {
+    const double vn = std::sqrt(dot(v.data(), v.data(), n));
+    if (!(vn > 0.0)) break;
+    parallel_rows(n, [&](Index i) { v[i] /= vn; });
+    apply(v.data(), w.data());
+    estimate = std::sqrt(dot(w.data(), w.data(), n));
+    std::swap(v, w);
+  }
+  return estimate;
 }
 
 struct Level {
   Csr A;
-  std::vector<double> inv_diag;
-  double lambda_max = 2.0;  // of D^{-1} A
+  LargeVector<double> inv_diag;
+  double lambda_max = 2.0;  // upper estimate of the spectrum of D^{-1} A
   Csr P, R;                 // to the next coarser level; empty on the coarsest
   // Work vectors of one V-cycle.
-  mutable std::vector<double> x, b, r, d;
+  mutable LargeVector<double> x, b, r, d;
 };
 
 class Multigrid {
  public:
-  void setup(Csr A, bool symmetric) {
-#define PROF(name) if (getenv("HQUAD_PROFILE")) fprintf(stderr, "  %-12s %8.1f ms\n", name, 1e3*std::chrono::duration<double>(std::chrono::steady_clock::now()-tp).count()); tp = std::chrono::steady_clock::now();
-    auto tp = std::chrono::steady_clock::now();
+  /// Builds the hierarchy of A (square, compressed). symmetric: A is kept and
+  /// its column storage used as row storage; otherwise a row-major copy is kept.
+  void setup(Eigen::SparseMatrix<double> A, bool symmetric) {
     levels_.clear();
+    col_major_ = Eigen::SparseMatrix<double>();
+    row_major_ = Eigen::SparseMatrix<double, Eigen::RowMajor>();
     levels_.emplace_back();
-    levels_.back().A = std::move(A);
+    const Index n0 = Index(A.rows());
+    if (symmetric) {
+      col_major_ = std::move(A);
+      levels_[0].A.view(n0, n0, col_major_.outerIndexPtr(), col_major_.innerIndexPtr(), col_major_.valuePtr());
+    } else {
+      row_major_ = A;
+      A = Eigen::SparseMatrix<double>();
+      levels_[0].A.view(n0, n0, row_major_.outerIndexPtr(), row_major_.innerIndexPtr(), row_major_.valuePtr());
+    }
     for (;;) {
       Level& L = levels_.back();
       const Index n = L.A.rows;
       prepare_smoother(L, int(levels_.size()) - 1);
-      PROF("smoother")
       L.x.assign(n, 0.0);
       L.b.assign(n, 0.0);
       L.r.assign(n, 0.0);
       L.d.assign(n, 0.0);
-      PROF("vectors")
       if (n <= kCoarsestRows || int(levels_.size()) >= kMaxLevels) break;
       std::vector<std::uint8_t> strong;
       Index nc = 0;
       const std::vector<Index> agg = aggregate(L.A, strong, nc);
-      PROF("aggregate")
       if (nc == 0 || double(nc) > kMinCoarsening * double(n)) break;
       L.P = smoothed_prolongator(L.A, strong, agg, nc);
-      PROF("P")
       L.R = transpose(L.P);
-      PROF("R")
-      Csr AP = multiply(L.A, L.P);
-      PROF("AP")
-      Csr coarse = multiply(L.R, AP);
-      PROF("RAP")
-      if (getenv("HQUAD_PROFILE")) fprintf(stderr, "level %zu: n=%u nnz=%zu -> nc=%u nnz(P)=%zu nnz(AP)=%zu nnz(Ac)=%zu\n", levels_.size()-1, n, L.A.nnz(), nc, L.P.nnz(), AP.nnz(), coarse.nnz());
+      Csr coarse = multiply(L.R, multiply(L.A, L.P));
       levels_.emplace_back();  // invalidates L
       levels_.back().A = std::move(coarse);
     }
@@ -498,12 +537,11 @@ class Multigrid {
       throw SolverError(std::string("multigrid coarsest level (") + std::to_string(last.A.rows) +
                         " rows): " + e.what());
     }
-    PROF("coarsest")
   }
 
   /// z = one V-cycle applied to r (the preconditioner M^{-1} r).
   void apply(const double* r, double* z) const {
-    Level& top = const_cast<Level&>(levels_[0]);
+    const Level& top = levels_[0];
     std::copy_n(r, top.A.rows, top.b.data());
     cycle(0);
     std::copy_n(top.x.data(), top.A.rows, z);
@@ -512,50 +550,30 @@ class Multigrid {
   int levels() const { return int(levels_.size()); }
   double operator_complexity() const {
     double s = 0.0;
-    for (const Level& L : levels_) s += double(L.A.nnz());
-    return levels_.empty() ? 0.0 : s / double(levels_[0].A.nnz());
+    for (const Level& L : levels_) s += double(L.A.nnz);
+    return levels_.empty() ? 0.0 : s / double(levels_[0].A.nnz);
   }
   const Csr& matrix() const { return levels_[0].A; }
 
  private:
-  // Largest eigenvalue magnitude of the operator apply(v, w): w = M v, by
-  // power iteration from a deterministic pseudo-random start; an estimate
-  // from below (exact on convergence).
-  template <class Apply>
-  static double power_estimate(Index n, Apply&& apply) {
-    std::vector<double> v(n), w(n);
-    for (Index i = 0; i < n; ++i)  // Knuth's multiplicative hash
-      v[i] = double((std::uint32_t(i) * 2654435761u) >> 8) / double(1u << 24) - 0.5;
-    double estimate = 0.0;
-    for (int it = 0; it < kPowerIterations; ++it) {
-      const double vn = std::sqrt(dot(v.data(), v.data(), n));
-      if (!(vn > 0.0)) break;
-      for (double& x : v) x /= vn;
-      apply(v.data(), w.data());
-      estimate = std::sqrt(dot(w.data(), w.data(), n));
-      std::swap(v, w);
-    }
-    return estimate;
-  }
-
   static void prepare_smoother(Level& L, int level) {
     const Index n = L.A.rows;
     L.inv_diag.resize(n);
     for (Index i = 0; i < n; ++i) {
-      const Index k = diagonal_position(L.A, i);
-      const double d = k == kInvalid ? 0.0 : L.A.val[k];
+      const int k = diagonal_position(L.A, i);
+      const double d = k < 0 ? 0.0 : L.A.val[k];
       if (!(d > 0.0))
         throw SolverError("multigrid setup failed: level " + std::to_string(level) + " row " +
                           std::to_string(i) + " has a non-positive diagonal (" + std::to_string(d) + ")");
       L.inv_diag[i] = 1.0 / d;
     }
-    // Gershgorin bound on the spectrum of D^{-1} A (guaranteed) and a power
-    // iteration estimate (usually tighter); Chebyshev needs an upper bound,
-    // so the estimate is inflated by a safety factor and capped by Gershgorin.
-    std::vector<double> row_bound(n);
+    // Chebyshev needs an upper bound of the spectrum of D^{-1} A: Gershgorin
+    // is one but can be far off (rows of obtuse triangles); the power
+    // estimate, inflated by a safety factor, is tighter. Take the smaller.
+    LargeVector<double> row_bound(n);
     parallel_rows(n, [&](Index i) {
       double s = 0.0;
-      for (Index k = L.A.ptr[i]; k < L.A.ptr[i + 1]; ++k) s += std::abs(L.A.val[k]);
+      for (int k = L.A.ptr[i]; k < L.A.ptr[i + 1]; ++k) s += std::abs(L.A.val[k]);
       row_bound[i] = s * L.inv_diag[i];
     });
     const double gershgorin = *std::max_element(row_bound.begin(), row_bound.end());
@@ -563,30 +581,26 @@ class Multigrid {
       parallel_rows(n, [&](Index i) { w[i] = row_dot(L.A, i, v) * L.inv_diag[i]; });
     });
     L.lambda_max = std::min(gershgorin, kLambdaSafety * estimate);
-    if (getenv("HQUAD_PROFILE")) fprintf(stderr, "smoother level %d: gersh %.3g estimate %.3g\n", level, gershgorin, estimate);
     if (!(L.lambda_max > 0.0)) L.lambda_max = gershgorin > 0.0 ? gershgorin : 1.0;
   }
 
   // Greedy aggregation on the strength graph (Vanek et al., phases 1-3).
-  // Nodes without strong couplings stay unaggregated (kInvalid): the smoother
-  // alone handles them.
+  // Nodes without strong couplings (no negative off-diagonal) stay
+  // unaggregated (kInvalid): the smoother alone handles them.
   static std::vector<Index> aggregate(const Csr& A, std::vector<std::uint8_t>& strong, Index& count) {
     const Index n = A.rows;
-    strong.assign(A.nnz(), 0);
-    std::vector<double> diag(n);
-    parallel_rows(n, [&](Index i) {
-      const Index k = diagonal_position(A, i);
-      diag[i] = k == kInvalid ? 0.0 : std::abs(A.val[k]);
-    });
+    strong.assign(A.nnz, 0);
     std::vector<std::uint8_t> has_strong(n, 0);
     parallel_rows(n, [&](Index i) {
-      for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k) {
-        const Index j = A.col[k];
-        if (j != i && std::abs(A.val[k]) >= kStrengthTheta * std::sqrt(diag[i] * diag[j])) {
+      double biggest = 0.0;
+      for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
+        if (A.col[k] != int(i)) biggest = std::max(biggest, -A.val[k]);
+      if (!(biggest > 0.0)) return;
+      for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
+        if (A.col[k] != int(i) && (getenv("T_OLD") ? std::abs(A.val[k]) >= kStrengthTheta * std::sqrt(std::abs(A.val[diagonal_position(A,i)] * A.val[diagonal_position(A,A.col[k])])) : -A.val[k] >= kStrengthTheta * biggest)) {
           strong[k] = 1;
           has_strong[i] = 1;
         }
-      }
     });
     std::vector<Index> agg(n, kInvalid);
     count = 0;
@@ -594,23 +608,23 @@ class Multigrid {
     for (Index i = 0; i < n; ++i) {
       if (!has_strong[i] || agg[i] != kInvalid) continue;
       bool free = true;
-      for (Index k = A.ptr[i]; k < A.ptr[i + 1] && free; ++k)
+      for (int k = A.ptr[i]; k < A.ptr[i + 1] && free; ++k)
         if (strong[k] && agg[A.col[k]] != kInvalid) free = false;
       if (!free) continue;
       agg[i] = count;
-      for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
+      for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
         if (strong[k]) agg[A.col[k]] = count;
       ++count;
     }
-    // Phase 2: leftovers join the aggregate they are most strongly coupled to.
+    // Phase 2: leftovers join the phase-1 aggregate they are most strongly coupled to.
     const std::vector<Index> phase1 = agg;
     for (Index i = 0; i < n; ++i) {
       if (!has_strong[i] || agg[i] != kInvalid) continue;
       double best = -1.0;
-      for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k) {
-        const Index j = A.col[k];
-        if (strong[k] && phase1[j] != kInvalid && std::abs(A.val[k]) > best) {
-          best = std::abs(A.val[k]);
+      for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k) {
+        const int j = A.col[k];
+        if (strong[k] && phase1[j] != kInvalid && -A.val[k] > best) {
+          best = -A.val[k];
           agg[i] = phase1[j];
         }
       }
@@ -619,7 +633,7 @@ class Multigrid {
     for (Index i = 0; i < n; ++i) {
       if (!has_strong[i] || agg[i] != kInvalid) continue;
       agg[i] = count;
-      for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
+      for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
         if (strong[k] && agg[A.col[k]] == kInvalid) agg[A.col[k]] = count;
       ++count;
     }
@@ -629,76 +643,72 @@ class Multigrid {
   static Csr smoothed_prolongator(const Csr& A, const std::vector<std::uint8_t>& strong,
                                   const std::vector<Index>& agg, Index nc) {
     const Index n = A.rows;
-    // Filtered diagonal: weak couplings lumped in, so P0's constants survive
-    // the smoothing where the row sums of A vanish.
-    std::vector<double> dF(n), bound(n);
+    // Filtered diagonal: the dropped couplings (weak or positive) lumped in,
+    // so A_F keeps A's row sums and P0's constants survive the smoothing.
+    LargeVector<double> dF(n), bound(n);
     parallel_rows(n, [&](Index i) {
-      double d = 0.0, weak = 0.0, off = 0.0;
-      for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k) {
-        if (A.col[k] == i)
+      double d = 0.0, dropped = 0.0, kept = 0.0;
+      for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k) {
+        if (A.col[k] == int(i))
           d = A.val[k];
         else if (strong[k])
-          off += std::abs(A.val[k]);
+          kept += std::abs(A.val[k]);
         else
-          weak += A.val[k];
+          dropped += A.val[k];
       }
-      const double lumped = d + weak;
+      const double lumped = d + dropped;
       dF[i] = lumped > 0.0 ? lumped : d;
-      bound[i] = (std::abs(dF[i]) + off) / std::abs(dF[i]);
+      bound[i] = (dF[i] + kept) / dF[i];
     });
-    // omega = 4 / (3 rho(D_F^{-1} A_F)). Gershgorin bounds rho, but on cotan
-    // matrices of meshes with obtuse triangles (positive off-diagonals) one bad
-    // row makes that bound huge and omega ~ 0 on the whole level, which
-    // degrades smoothed to plain aggregation; a power iteration estimates rho.
+    // omega = 4 / (3 rho(D_F^{-1} A_F)), rho by power iteration (bounded by
+    // Gershgorin, which alone would be far too pessimistic on bad meshes).
     const double gershgorin = *std::max_element(bound.begin(), bound.end());
     const double rho = std::min(gershgorin, power_estimate(n, [&](const double* v, double* w) {
-      parallel_rows(n, [&](Index i) {
-        double s = dF[i] * v[i];
-        for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
-          if (strong[k]) s += A.val[k] * v[A.col[k]];
-        w[i] = s / dF[i];
-      });
-    }));
-    const double omega = 4.0 / (3.0 * (rho > 0.0 ? rho : gershgorin));
-    if (getenv("HQUAD_PROFILE")) { Index un = 0; for (Index i = 0; i < n; ++i) un += agg[i] == kInvalid; fprintf(stderr, "P: gersh %.3g rho %.3g omega %.3g unaggregated %u\n", gershgorin, rho, omega, un); }
+                                  parallel_rows(n, [&](Index i) {
+                                    double s = dF[i] * v[i];
+                                    for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
+                                      if (strong[k]) s += A.val[k] * v[A.col[k]];
+                                    w[i] = s / dF[i];
+                                  });
+                                }));
+    double omega = 4.0 / (3.0 * (rho > 0.0 ? rho : gershgorin));
+    if (getenv("T_GERSH")) omega = 4.0 / (3.0 * gershgorin);
 
     Csr P;
-    P.rows = n;
-    P.cols = nc;
-    P.ptr.assign(std::size_t(n) + 1, 0);
+    P.start(n, nc);
     // Columns of row i: the aggregates of i and of its strong neighbours.
-    auto row_aggregates = [&](Index i, Index* out) {
-      Index m = 0;
+    auto row_aggregates = [&](Index i, int* out) {
+      int m = 0;
       auto add = [&](Index a) {
         if (a == kInvalid) return;
-        for (Index t = 0; t < m; ++t)
-          if (out[t] == a) return;
-        out[m++] = a;
+        for (int t = 0; t < m; ++t)
+          if (out[t] == int(a)) return;
+        out[m++] = int(a);
       };
       add(agg[i]);
-      for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
+      for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
         if (strong[k]) add(agg[A.col[k]]);
       return m;
     };
-    Index max_row = 0;
+    int max_row = 0;
     for (Index i = 0; i < n; ++i) max_row = std::max(max_row, A.ptr[i + 1] - A.ptr[i]);
-    tbb::enumerable_thread_specific<std::vector<Index>> buffers([&] { return std::vector<Index>(max_row + 1); });
-    parallel_rows(n, [&](Index i) { P.ptr[i + 1] = row_aggregates(i, buffers.local().data()); });
-    for (Index i = 0; i < n; ++i) P.ptr[i + 1] += P.ptr[i];
-    P.col.resize(P.ptr[n]);
-    P.val.resize(P.ptr[n]);
+    tbb::enumerable_thread_specific<std::vector<int>> buffers([&] { return std::vector<int>(max_row + 1); });
+    parallel_rows(n, [&](Index i) { P.own_ptr[i + 1] = row_aggregates(i, buffers.local().data()); });
+    P.allocate_entries();
     parallel_rows(n, [&](Index i) {
-      Index* cols = P.col.data() + P.ptr[i];
-      double* vals = P.val.data() + P.ptr[i];
-      const Index m = row_aggregates(i, cols);
-      for (Index t = 0; t < m; ++t) vals[t] = cols[t] == agg[i] ? 1.0 - omega : 0.0;  // (I - omega) P0, diag part
+      int* cols = P.own_col.data() + P.ptr[i];
+      double* vals = P.own_val.data() + P.ptr[i];
+      const int m = row_aggregates(i, cols);
+      // (I - omega D_F^{-1} A_F) P0: the diagonal of A_F gives 1 - omega in i's
+      // own aggregate, each strong a_ij gives -omega a_ij / dF_i in j's.
+      for (int t = 0; t < m; ++t) vals[t] = cols[t] == int(agg[i]) ? 1.0 - omega : 0.0;
       const double s = omega / dF[i];
-      for (Index k = A.ptr[i]; k < A.ptr[i + 1]; ++k) {
+      for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k) {
         if (!strong[k]) continue;
         const Index a = agg[A.col[k]];
         if (a == kInvalid) continue;
-        for (Index t = 0; t < m; ++t)
-          if (cols[t] == a) {
+        for (int t = 0; t < m; ++t)
+          if (cols[t] == int(a)) {
             vals[t] -= s * A.val[k];
             break;
           }
@@ -709,7 +719,8 @@ class Multigrid {
   }
 
   // Chebyshev smoothing of A x = b on D^{-1} A over [lambda_max/ratio, lambda_max]
-  // (Saad, Iterative Methods, alg. 12.1). x_is_zero skips the first residual.
+  // (Saad, Iterative Methods, alg. 12.1). x_is_zero starts from x = 0 and
+  // skips the first residual.
   static void smooth(const Level& L, bool x_is_zero) {
     const Index n = L.A.rows;
     const double lmax = L.lambda_max, lmin = lmax / kChebyshevRatio;
@@ -718,25 +729,28 @@ class Multigrid {
     double rho = 1.0 / sigma;
     double* x = L.x.data();
     double* d = L.d.data();
+    double* r = L.r.data();
     const double* b = L.b.data();
     const double* inv = L.inv_diag.data();
     if (x_is_zero)
       parallel_rows(n, [&](Index i) {
-        x[i] = 0.0;
         d[i] = inv[i] * b[i] / theta;
+        x[i] = d[i];
       });
     else
-      parallel_rows(n, [&](Index i) { d[i] = inv[i] * (b[i] - row_dot(L.A, i, x)) / theta; });
-    for (int step = 0; step < kChebyshevDegree; ++step) {
+      parallel_rows(n, [&](Index i) {
+        d[i] = inv[i] * (b[i] - row_dot(L.A, i, x)) / theta;
+      });
+    for (int step = x_is_zero ? 1 : 0; step < kChebyshevDegree; ++step) {
+      if (step > 0) {
+        const double rho_new = 1.0 / (2.0 * sigma - rho);
+        const double c1 = rho_new * rho, c2 = 2.0 * rho_new / delta;
+        // The residual reads x everywhere, so it goes to r before d is updated.
+        parallel_rows(n, [&](Index i) { r[i] = inv[i] * (b[i] - row_dot(L.A, i, x)); });
+        parallel_rows(n, [&](Index i) { d[i] = c1 * d[i] + c2 * r[i]; });
+        rho = rho_new;
+      }
       parallel_rows(n, [&](Index i) { x[i] += d[i]; });
-      if (step + 1 == kChebyshevDegree) break;
-      const double rho_new = 1.0 / (2.0 * sigma - rho);
-      const double c1 = rho_new * rho, c2 = 2.0 * rho_new / delta;
-      // The residual reads x everywhere, so it goes to r before d is updated.
-      double* r = L.r.data();
-      parallel_rows(n, [&](Index i) { r[i] = inv[i] * (b[i] - row_dot(L.A, i, x)); });
-      parallel_rows(n, [&](Index i) { d[i] = c1 * d[i] + c2 * r[i]; });
-      rho = rho_new;
     }
   }
 
@@ -751,15 +765,18 @@ class Multigrid {
     const Level& C = levels_[l + 1];
     smooth(L, /*x_is_zero=*/true);
     double* r = L.r.data();
-    const double* x = L.x.data();
+    double* x = L.x.data();
     const double* b = L.b.data();
     parallel_rows(n, [&](Index i) { r[i] = b[i] - row_dot(L.A, i, x); });
     spmv(L.R, r, C.b.data());
     cycle(l + 1);
-    parallel_rows(n, [&](Index i) { L.x[i] += row_dot(L.P, i, C.x.data()); });
+    const double* xc = C.x.data();
+    parallel_rows(n, [&](Index i) { x[i] += row_dot(L.P, i, xc); });
     smooth(L, /*x_is_zero=*/false);
   }
 
+  Eigen::SparseMatrix<double> col_major_;                  // level 0, symmetric case
+  Eigen::SparseMatrix<double, Eigen::RowMajor> row_major_;  // level 0, nonsymmetric case
   std::vector<Level> levels_;
   std::unique_ptr<DirectBackend> coarse_;
 };
@@ -775,7 +792,7 @@ SolveStats pcg(const Multigrid& M, const double* b, double* x, Index n, double t
     std::fill_n(x, n, 0.0);
     return st;
   }
-  std::vector<double> r(n), z(n), p(n), q(n);
+  LargeVector<double> r(n), z(n), p(n), q(n);
   for (int restart = 0; restart < 3; ++restart) {
     parallel_rows(n, [&](Index i) { r[i] = b[i] - row_dot(A, i, x); });
     double rnorm = std::sqrt(dot(r.data(), r.data(), n));
@@ -827,7 +844,7 @@ SolveStats bicgstab(const Multigrid& M, const double* b, double* x, Index n, dou
     std::fill_n(x, n, 0.0);
     return st;
   }
-  std::vector<double> r(n), r0(n), p(n, 0.0), v(n, 0.0), ph(n), s(n), sh(n), t(n);
+  LargeVector<double> r(n), r0(n), p(n, 0.0), v(n, 0.0), ph(n), s(n), sh(n), t(n);
   for (int restart = 0; restart < 5; ++restart) {
     parallel_rows(n, [&](Index i) { r[i] = b[i] - row_dot(A, i, x); });
     st.relative_residual = std::sqrt(dot(r.data(), r.data(), n)) / bnorm;
@@ -888,6 +905,31 @@ SolveStats bicgstab(const Multigrid& M, const double* b, double* x, Index n, dou
 
 }  // namespace
 
+namespace detail {
+
+namespace {
+constexpr std::size_t kHugePage = std::size_t(2) << 20;
+}
+
+void* allocate_large(std::size_t bytes) {
+  if (bytes < kHugePage) return ::operator new(bytes == 0 ? 1 : bytes);
+  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  void* p = std::aligned_alloc(kHugePage, rounded);
+  if (!p) throw std::bad_alloc();
+  // Advice only: where THP is off or unsupported it fails harmlessly.
+  madvise(p, rounded, MADV_HUGEPAGE);
+  return p;
+}
+
+void deallocate_large(void* p, std::size_t bytes) noexcept {
+  if (bytes < kHugePage)
+    ::operator delete(p);
+  else
+    std::free(p);
+}
+
+}  // namespace detail
+
 struct SparseSolver::Impl {
   std::unique_ptr<DirectBackend> direct;
   Multigrid multigrid;
@@ -924,17 +966,29 @@ void SparseSolver::analyze(const Eigen::SparseMatrix<double>& A) {
 }
 
 void SparseSolver::factorize(const Eigen::SparseMatrix<double>& A) {
+  if (impl_->direct || !impl_->analysed) {
+    factorize_impl(A, nullptr);
+  } else {
+    Eigen::SparseMatrix<double> copy = A;
+    factorize_impl(copy, &copy);
+  }
+}
+
+void SparseSolver::factorize(Eigen::SparseMatrix<double>&& A) { factorize_impl(A, &A); }
+
+void SparseSolver::factorize_impl(const Eigen::SparseMatrix<double>& A, Eigen::SparseMatrix<double>* owned) {
   if (!impl_->analysed) analyze(A);
   check_square(A, "sparse solver");
   if (Index(A.rows()) != impl_->n)
     throw SolverError("sparse solver: factorize() got " + std::to_string(A.rows()) +
                       " rows but the analysed matrix has " + std::to_string(impl_->n));
   impl_->factorised = false;
-  if (impl_->direct)
+  if (impl_->direct) {
     impl_->direct->factorize(A);
-  else
-    impl_->multigrid.setup(from_eigen(A, options_.method == SparseSolverMethod::AmgCg),
-                           options_.method == SparseSolverMethod::AmgCg);
+  } else {
+    Eigen::SparseMatrix<double> M = owned ? std::move(*owned) : Eigen::SparseMatrix<double>(A);
+    impl_->multigrid.setup(std::move(M), options_.method == SparseSolverMethod::AmgCg);
+  }
   impl_->factorised = true;
   ++factorizations_;
 }

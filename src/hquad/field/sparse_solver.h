@@ -3,7 +3,10 @@
 // (CHOLMOD, UMFPACK) and the iterative solvers behind factor-once /
 // solve-many calls. Every factorisation and solve is checked; a failure
 // throws SolverError naming the method and what failed.
+#include <cstddef>
 #include <memory>
+#include <new>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -62,6 +65,36 @@ struct SolveStats {
 /// multigrid hierarchy), then solve() any number of right-hand sides. A new
 /// matrix with the same pattern needs only factorize(). Not safe to use from
 /// several threads at once (CHOLMOD keeps its workspace in the object).
+namespace detail {
+/// Storage for the field stage's large internal arrays (multigrid matrices and
+/// vectors, assembly scratch). Blocks of 2 MiB or more are 2 MiB-aligned and
+/// advised for transparent huge pages (madvise(MADV_HUGEPAGE); ignored where
+/// THP is off), which makes first-touch page faults 512 times rarer and
+/// shortens TLB walks in the sparse kernels. Smaller blocks use operator new.
+void* allocate_large(std::size_t bytes);
+void deallocate_large(void* p, std::size_t bytes) noexcept;
+
+template <class T>
+struct LargeAllocator {
+  using value_type = T;
+  LargeAllocator() = default;
+  template <class U>
+  LargeAllocator(const LargeAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    if (n > std::size_t(-1) / sizeof(T)) throw std::bad_alloc();
+    return static_cast<T*>(allocate_large(n * sizeof(T)));
+  }
+  void deallocate(T* p, std::size_t n) noexcept { deallocate_large(p, n * sizeof(T)); }
+  template <class U>
+  bool operator==(const LargeAllocator<U>&) const noexcept { return true; }
+  template <class U>
+  bool operator!=(const LargeAllocator<U>&) const noexcept { return false; }
+};
+
+template <class T>
+using LargeVector = std::vector<T, LargeAllocator<T>>;
+}  // namespace detail
+
 class SparseSolver {
  public:
   explicit SparseSolver(const SparseSolverOptions& options = {});
@@ -81,6 +114,9 @@ class SparseSolver {
   /// positive definite (Cholesky, naming the column), singular (LU), or has a
   /// non-positive diagonal (multigrid).
   void factorize(const Eigen::SparseMatrix<double>& A);
+  /// The same, but may keep A's storage instead of copying it (the
+  /// multigrid and UMFPACK keep the matrix; saves a copy of the largest array).
+  void factorize(Eigen::SparseMatrix<double>&& A);
   /// analyze() then factorize().
   void compute(const Eigen::SparseMatrix<double>& A);
 
@@ -108,6 +144,7 @@ class SparseSolver {
   double operator_complexity() const;
 
  private:
+  void factorize_impl(const Eigen::SparseMatrix<double>& A, Eigen::SparseMatrix<double>* owned);
   struct Impl;
   SparseSolverOptions options_;
   std::unique_ptr<Impl> impl_;

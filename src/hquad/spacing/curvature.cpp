@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -44,6 +45,33 @@ double corner_angle(const TriMesh& mesh, Index f, int i) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
+// An uninitialised scratch array: its pages are first touched by the parallel
+// pass that fills it (on these VMs a fresh page costs about as much as the
+// arithmetic done on it, and zero-filling first would pay that twice and
+// serially). Every element a later pass reads is written before.
+template <class T>
+std::unique_ptr<T[]> scratch(std::size_t n) {
+  return std::unique_ptr<T[]>(new T[n]);
+}
+
+// Solves the symmetric 3x3 system M x = b by Cramer's rule; false when M is
+// singular to working precision (det <= 1e-14 * the product of the diagonal,
+// about 100 eps relative: the fit of a sliver whose edges hardly span the plane).
+bool solve_symmetric3(const Eigen::Matrix3d& M, const Vec3& b, Vec3* x) {
+  const double c00 = M(1, 1) * M(2, 2) - M(1, 2) * M(1, 2);
+  const double c01 = M(0, 2) * M(1, 2) - M(0, 1) * M(2, 2);
+  const double c02 = M(0, 1) * M(1, 2) - M(0, 2) * M(1, 1);
+  const double c11 = M(0, 0) * M(2, 2) - M(0, 2) * M(0, 2);
+  const double c12 = M(0, 1) * M(0, 2) - M(0, 0) * M(1, 2);
+  const double c22 = M(0, 0) * M(1, 1) - M(0, 1) * M(0, 1);
+  const double det = M(0, 0) * c00 + M(0, 1) * c01 + M(0, 2) * c02;
+  if (!(det > 1e-14 * M(0, 0) * M(1, 1) * M(2, 2))) return false;
+  *x = Vec3(c00 * b[0] + c01 * b[1] + c02 * b[2], c01 * b[0] + c11 * b[1] + c12 * b[2],
+            c02 * b[0] + c12 * b[1] + c22 * b[2]) /
+       det;
+  return x->allFinite();
+}
+
 // Orthonormal tangent pair for a unit normal.
 void tangent_frame(const Vec3& n, Vec3* t1, Vec3* t2) {
   const Vec3 axis = std::abs(n.x()) <= std::abs(n.y()) && std::abs(n.x()) <= std::abs(n.z()) ? Vec3::UnitX()
@@ -59,16 +87,20 @@ CurvatureField estimate_curvature(const TriMesh& mesh) {
   const Index nv = mesh.num_vertices();
   const Index nf = mesh.num_faces();
   CurvatureField out;
-  out.tensor.assign(nv, Eigen::Matrix3d::Zero());
-  out.normal.assign(nv, Vec3::Zero());
+  // Fixed-size Eigen types are not initialised by resize(): every element is
+  // written by the passes below.
+  out.tensor.resize(nv);
+  out.normal.resize(nv);
 
   // 0. Face normals (zero on degenerate faces) and corner angles, once per
   //    face rather than once per corner visit.
-  FaceData<Vec3> face_normal(nf, Vec3::Zero());
-  FaceData<Vec3> corner(nf, Vec3::Zero());  // angles now, Voronoi weights after step 2
+  const auto face_normal = scratch<Vec3>(nf);
+  const auto corner = scratch<Vec3>(nf);  // angles now, Voronoi weights after step 2
   tbb::parallel_for(tbb::blocked_range<Index>(0, nf, kGrain), [&](const tbb::blocked_range<Index>& r) {
     for (Index f = r.begin(); f != r.end(); ++f) {
       Vec3 n;
+      face_normal[f].setZero();
+      corner[f].setZero();
       if (!face_normal_checked(mesh, f, &n)) continue;
       face_normal[f] = n;
       for (int i = 0; i < 3; ++i) corner[f][i] = corner_angle(mesh, f, i);
@@ -77,7 +109,7 @@ CurvatureField estimate_curvature(const TriMesh& mesh) {
 
   // 1. Vertex normals, angle-weighted (independent of how finely the fan is
   //    split, unlike face-count or area weights).
-  VertexData<Vec3> raw(nv, Vec3::Zero());
+  const auto raw = scratch<Vec3>(nv);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nv, kGrain), [&](const tbb::blocked_range<Index>& r) {
     for (Index v = r.begin(); v != r.end(); ++v) {
       Vec3 sum = Vec3::Zero();
@@ -87,7 +119,7 @@ CurvatureField estimate_curvature(const TriMesh& mesh) {
       });
       const double len = sum.norm();
       // A fan whose normals cancel (a fold) has no defined normal either.
-      if (len > 0.0 && std::isfinite(len)) raw[v] = sum / len;
+      raw[v] = len > 0.0 && std::isfinite(len) ? Vec3(sum / len) : Vec3::Zero();
     }
   });
   // A vertex whose faces are all degenerate borrows from its neighbours (read
@@ -98,6 +130,7 @@ CurvatureField estimate_curvature(const TriMesh& mesh) {
         out.normal[v] = raw[v];
         continue;
       }
+      out.normal[v].setZero();
       Vec3 sum = Vec3::Zero();
       mesh.for_each_outgoing(v, [&](Index h) {
         sum += raw[mesh.to(h)];
@@ -107,14 +140,15 @@ CurvatureField estimate_curvature(const TriMesh& mesh) {
       if (len > 0.0 && std::isfinite(len)) out.normal[v] = sum / len;
     }
   });
-  raw = VertexData<Vec3>();
   const VertexData<Vec3>& normal = out.normal;
 
   // 2. Per-face second fundamental form II = [a b; b c] in the face frame
   //    (u, n_f x u) from normal differences, and the mixed Voronoi area of
   //    each corner as its weight (zero when the face is unusable).
-  FaceData<Vec3> face_u(nf, Vec3::Zero()), face_abc(nf, Vec3::Zero());
-  FaceData<Vec3>& corner_weight = corner;
+  // face_u and face_abc are read only where the corner weight is positive.
+  const auto face_u = scratch<Vec3>(nf);
+  const auto face_abc = scratch<Vec3>(nf);
+  Vec3* const corner_weight = corner.get();
   tbb::parallel_for(tbb::blocked_range<Index>(0, nf, kGrain), [&](const tbb::blocked_range<Index>& r) {
     for (Index f = r.begin(); f != r.end(); ++f) {
       const Vec3 nf_unit = face_normal[f];
@@ -152,10 +186,10 @@ CurvatureField estimate_curvature(const TriMesh& mesh) {
       }
       M(1, 0) = M(0, 1);
       M(2, 1) = M(1, 2);
-      const Vec3 abc = M.ldlt().solve(rhs) / L;
-      if (!abc.allFinite()) continue;
+      Vec3 abc;
+      if (!solve_symmetric3(M, rhs, &abc)) continue;
       face_u[f] = u;
-      face_abc[f] = abc;
+      face_abc[f] = abc / L;
 
       // Mixed Voronoi areas (Meyer et al. 2003): the Voronoi share of each
       // corner on a non-obtuse face, area/2 at an obtuse corner and area/4 at
@@ -190,6 +224,7 @@ CurvatureField estimate_curvature(const TriMesh& mesh) {
   tbb::parallel_for(tbb::blocked_range<Index>(0, nv, kGrain), [&](const tbb::blocked_range<Index>& r) {
     for (Index v = r.begin(); v != r.end(); ++v) {
       const Vec3& n = normal[v];
+      out.tensor[v].setZero();
       if (n == Vec3::Zero()) continue;
       Vec3 t1, t2;
       tangent_frame(n, &t1, &t2);

@@ -51,7 +51,8 @@ struct PrincipalCurvatures {
 /// with the mixed Voronoi area of the vertex's corner as weight (Meyer et al.
 /// 2003). Robustness: zero-area and near-zero-area faces (2 * area <= 1e-12 *
 /// (longest edge)^2) carry no weight; faces folded against the vertex normal
-/// (n_f . n_v <= 0) are skipped; slivers enter with their (small) area weight;
+/// (n_f . n_v <= 0) are skipped, and so are faces whose 3x3 fit is singular to
+/// working precision; other slivers enter with their (small) area weight;
 /// boundary vertices use their one-sided fan. The result is always finite.
 /// Positions are the mesh's (recentred) positions; curvature is translation
 /// invariant and scales as 1/length. Deterministic, parallel over faces and

@@ -174,6 +174,9 @@ struct Tracer {
     Index h = start;
     const Vec3 pv = m.position(v);
     auto consider_edge = [&](Index he, Index w) {
+      // A line never runs along the boundary: where the flow leaves the
+      // surface the line ends (it would otherwise double the boundary polyline).
+      if (m.twin(he) == kInvalid) return;
       const double len = (m.position(w) - pv).norm();
       if (!(len > 0)) return;
       const double rate = su(u[w] - u[v]) / len;

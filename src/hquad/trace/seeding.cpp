@@ -219,12 +219,16 @@ class FamilyPlacer {
   }
 
   void seed_critical(const CriticalSeeds& crit) {
-    const PointFilter f = filter();
-    // Lines leaving one critical vertex are traced against the grid as it was
-    // before any of them, then accepted together: they all start at the same
-    // point and must not stop each other there.
-    std::vector<FlowLine> batch;
+    // Lines leaving one critical vertex all start at the same point: near it
+    // they must not stop each other, but farther out they must, or two of them
+    // could merge onto one path and cross the net without a node.
     auto from_vertex = [&](Index v, int sign, std::pair<Index, Index> sector) {
+      const Vec3 centre = m_.position(v);
+      const double free_radius = opt_.tau * h_[v];
+      const PointFilter f = [this, centre, free_radius](const Vec3& p, Index face) {
+        if ((p - centre).norm() < free_radius) return true;
+        return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]);
+      };
       FlowLine l = trace_gradient(m_, u_, g1_, SurfacePoint::at_vertex(v), sign, trace_opt_, f, nullptr, sector);
       l.start_reason = StopReason::ReachedExtremum;
       if (sign < 0) {  // store gradient lines by increasing u
@@ -233,12 +237,9 @@ class FamilyPlacer {
         std::reverse(l.faces.begin(), l.faces.end());
         std::swap(l.start_reason, l.end_reason);
       }
-      batch.push_back(std::move(l));
+      accept(std::move(l), h_[v], nullptr);
     };
-    auto flush = [&](Index v) {
-      for (FlowLine& l : batch) accept(std::move(l), h_[v], nullptr);
-      batch.clear();
-    };
+    auto flush = [](Index) {};
     for (Index v : crit.minima) {
       from_vertex(v, +1, {kInvalid, kInvalid});
       flush(v);
