@@ -330,6 +330,8 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
               {"gradient_lines", r.gradient_lines},
               {"isolines", r.isolines},
               {"attempts", r.attempts},
+              {"weights_used", r.weights_used == hquad::LaplacianWeights::Cotan ? "cotan" : "mean-value"},
+              {"spurious_cotan_extrema", r.spurious_extrema},
               {"repairs", repairs_json(l.prepared.repairs)}};
   if (!a.report.empty()) {
     try {

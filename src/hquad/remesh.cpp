@@ -1,5 +1,6 @@
 #include "hquad/remesh.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -160,7 +161,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   bool have = false;
   double best_err = std::numeric_limits<double>::infinity();
   int retries = 0;
-  for (int attempt = 0; attempt < 8; ++attempt) {
+  for (int attempt = 0; attempt < 12; ++attempt) {
     ++r.attempts;
     const VertexData<double> hv = spacing_field(m, h, seeds, options.critical_factor);
     timer.done("spacing");
@@ -188,8 +189,10 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     if (!topo_ok) {
       // The net missed part of the topology (a thin handle, a small part):
       // trace again with a finer spacing.
-      if (++retries > 4) break;
-      h *= 0.85;
+      // Failures are local (a thin handle or a tangle near a critical point), so
+      // a slightly different net usually clears them.
+      if (++retries > 6) break;
+      h *= 0.93;
       continue;
     }
     const double count = double(ex.mesh.num_vertices());
@@ -222,10 +225,30 @@ RemeshResult remesh(const PreparedMesh& input, const VertexConstraints& constrai
   HarmonicOptions ho;
   ho.weights = options.weights;
   VertexData<double> u = solve_harmonic(input.mesh, constraints, ho);
+  Index spurious = 0;
+  if (options.weights == LaplacianWeights::Cotan && options.mean_value_fallback) {
+    std::vector<char> constrained(input.mesh.num_vertices(), 0);
+    for (Index v : constraints.vertices) constrained[v] = 1;
+    const CriticalPoints cp = classify_critical_points(input.mesh, u);
+    for (const CriticalSet& set : cp.sets) {
+      if (set.kind != CriticalKind::Minimum && set.kind != CriticalKind::Maximum) continue;
+      if (std::none_of(set.vertices.begin(), set.vertices.end(), [&](Index v) { return constrained[v]; })) ++spurious;
+    }
+    if (spurious > 0) {
+      ho.weights = LaplacianWeights::MeanValue;
+      u = solve_harmonic(input.mesh, constraints, ho);
+    }
+  }
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (options.progress) options.progress("field", s, "");
+  if (options.progress)
+    options.progress("field", s,
+                     spurious ? std::to_string(spurious) +
+                                    " extrema at unconstrained vertices with cotan weights: solved with mean-value weights"
+                              : std::string());
   RemeshResult r = remesh_with_field(input, std::move(u), options);
   r.stage_seconds.insert(r.stage_seconds.begin(), {"field", s});
+  r.weights_used = ho.weights;
+  r.spurious_extrema = spurious;
   return r;
 }
 

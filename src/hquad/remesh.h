@@ -28,6 +28,10 @@ struct RemeshOptions {
   double tau = 0.5;
   /// Laplacian weights of the harmonic field. Default cotan.
   LaplacianWeights weights = LaplacianWeights::Cotan;
+  /// When cotan weights create extrema at unconstrained vertices (negative
+  /// weights on obtuse triangles, paper section 9.3), solve again with
+  /// mean-value weights, which cannot. Default true.
+  bool mean_value_fallback = true;
   /// Near critical points h is multiplied by this (paper section 5.3). Default 0.8.
   double critical_factor = 0.8;
   PlacementOptions placement;
@@ -47,6 +51,8 @@ struct RemeshResult {
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
   std::vector<std::pair<std::string, double>> stage_seconds;
   VertexData<double> u;                     ///< the field on the input mesh
+  LaplacianWeights weights_used = LaplacianWeights::Cotan;
+  Index spurious_extrema = 0;               ///< unconstrained extrema of the first (cotan) field
 };
 
 /// Remeshes the prepared input under the given constraints (already resolved

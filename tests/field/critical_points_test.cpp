@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
+#include <set>
 
 #include "hquad/field/harmonic.h"
 #include "shapes.h"
@@ -245,4 +247,134 @@ TEST(CriticalPoints, ZeroAreaFacesAndFacelessVertices) {
     EXPECT_EQ(cp.vertex_kind[6], CriticalKind::Regular);
     EXPECT_EQ(cp.vertex_set[6], kInvalid);
   }
+}
+
+namespace {
+
+// The brief's definition, evaluated by brute force from its parts: index(P) =
+// chi(P) - chi(L-(P)), doubled across the boundary. Returns the doubled index
+// and whether P's link is "nice" (every link vertex on at most two link edges,
+// no link edge opposite P in both of its faces).
+struct LinkIndex {
+  int index_doubled;
+  bool nice;
+};
+
+LinkIndex link_formula(const TriMesh& m, const VertexData<double>& u, const std::vector<Index>& plateau) {
+  const Index nv = m.num_vertices();
+  std::vector<char> in(nv, 0);
+  for (Index v : plateau) in[v] = 1;
+  const double c = u[plateau[0]];
+  auto boundary_edge = [&](Index a, Index b) {
+    bool found = false;
+    for (Index h = 0; h < m.num_halfedges(); ++h)
+      if (m.is_boundary_halfedge(h) && ((m.from(h) == a && m.to(h) == b) || (m.from(h) == b && m.to(h) == a)))
+        found = true;
+    return found;
+  };
+  long chiP = 0, chiPb = 0;
+  bool touches = false;
+  for (Index v : plateau) {
+    ++chiP;
+    if (m.is_boundary_vertex(v)) {
+      ++chiPb;
+      touches = true;
+    }
+  }
+  std::map<std::pair<Index, Index>, int> link_edges;  // edge -> faces it is opposite P in
+  std::set<Index> link_vertices;
+  for (Index h = 0; h < m.num_halfedges(); ++h) {  // edges of P, each once
+    const Index a = m.from(h), b = m.to(h);
+    if (in[a] && in[b] && (m.is_boundary_halfedge(h) || a < b)) {
+      --chiP;
+      if (m.is_boundary_halfedge(h)) --chiPb;
+    }
+  }
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Triangle& t = m.triangle(f);
+    const int k = in[t[0]] + in[t[1]] + in[t[2]];
+    if (k == 3) ++chiP;
+    if (k == 0) continue;
+    for (int i = 0; i < 3; ++i)
+      if (!in[t[i]]) link_vertices.insert(t[i]);
+    if (k == 1)
+      for (int i = 0; i < 3; ++i)
+        if (in[t[i]]) ++link_edges[std::minmax(t[(i + 1) % 3], t[(i + 2) % 3])];
+  }
+  bool nice = true;
+  std::map<Index, int> degree;
+  for (const auto& [e, faces] : link_edges) {
+    if (faces > 1) nice = false;
+    ++degree[e.first];
+    ++degree[e.second];
+  }
+  for (const auto& [v, d] : degree)
+    if (d > 2) nice = false;
+  long chiL = 0, chiLb = 0;
+  for (Index w : link_vertices)
+    if (u[w] < c) {
+      ++chiL;
+      if (m.is_boundary_vertex(w)) ++chiLb;
+    }
+  for (const auto& [e, faces] : link_edges)
+    if (u[e.first] < c && u[e.second] < c) {
+      --chiL;
+      if (boundary_edge(e.first, e.second)) --chiLb;
+    }
+  const long d = touches ? (2 * chiP - chiPb) - (2 * chiL - chiLb) : 2 * (chiP - chiL);
+  return {int(d), nice};
+}
+
+}  // namespace
+
+TEST(CriticalPoints, LowerStarIndexEqualsTheLinkFormula) {
+  std::mt19937 rng(7);
+  int compared = 0, nice_mismatches = 0, other_mismatches = 0, not_nice = 0;
+  for (const shapes::Shape& s : {shapes::icosphere(1), shapes::torus(10, 6), shapes::grid(7, 6), shapes::cylinder(8, 4)}) {
+    const TriMesh m = s.mesh();
+    for (int levels : {2, 3, 4, 8, 1000000}) {
+      std::uniform_int_distribution<int> d(0, levels - 1);
+      VertexData<double> u(m.num_vertices());
+      for (double& x : u) x = d(rng);
+      const CriticalPoints cp = classify_critical_points(m, u);
+      // Plateaus by flood fill over flat edges.
+      std::vector<char> seen(m.num_vertices(), 0);
+      for (Index v0 = 0; v0 < m.num_vertices(); ++v0) {
+        if (seen[v0]) continue;
+        std::vector<Index> plateau = {v0}, stack = {v0};
+        seen[v0] = 1;
+        while (!stack.empty()) {
+          const Index v = stack.back();
+          stack.pop_back();
+          for (Index h = 0; h < m.num_halfedges(); ++h) {
+            Index w = kInvalid;
+            if (m.from(h) == v) w = m.to(h);
+            if (m.to(h) == v) w = m.from(h);
+            if (w != kInvalid && !seen[w] && u[w] == u[v]) {
+              seen[w] = 1;
+              plateau.push_back(w);
+              stack.push_back(w);
+            }
+          }
+        }
+        const LinkIndex ref = link_formula(m, u, plateau);
+        const Index set = cp.vertex_set[v0];
+        const int ours = set == kInvalid ? 0 : cp.sets[set].index_doubled;
+        ++compared;
+        if (!ref.nice) ++not_nice;
+        if (ours != ref.index_doubled) ++(ref.nice ? nice_mismatches : other_mismatches);
+        if (ours != ref.index_doubled && ref.nice && getenv("DUMP")) {
+          printf("mismatch: ours %d ref %d boundary %d plateau:", ours, ref.index_doubled, int(m.is_boundary_vertex(v0)));
+          for (Index v : plateau) printf(" %u", v);
+          printf(" value %g\n  ring:", u[v0]);
+          for (Index v : plateau) { m.for_each_outgoing(v, [&](Index h) { printf(" %u(%g)", m.to(h), u[m.to(h)]); }); printf(" |"); }
+          printf("\n");
+        }
+      }
+    }
+  }
+  EXPECT_EQ(nice_mismatches, 0);
+  EXPECT_GT(compared, 500);
+  EXPECT_GT(not_nice, 0);  // the random fields do reach non-manifold links
+  RecordProperty("non_nice_mismatches", other_mismatches);
 }

@@ -148,3 +148,37 @@ TEST(Laplacian, BadOptionsThrow) {
   o.degenerate_weight = NAN;
   EXPECT_THROW(laplacian(m, o), OptionError);
 }
+
+TEST(Laplacian, BlocksMatchTheFullMatrix) {
+  const TriMesh m = shapes::perturbed(shapes::torus(12, 8), 0.2, 4).mesh();
+  const Index nv = m.num_vertices();
+  VertexData<Index> free_index(nv, kInvalid), fixed_index(nv, kInvalid);
+  std::vector<Index> free_v, fixed_v;
+  for (Index v = 0; v < nv; ++v) {
+    if (v % 7 == 3) {  // leave some vertices out of both sets
+      continue;
+    } else if (v % 5 == 0) {
+      fixed_index[v] = Index(fixed_v.size());
+      fixed_v.push_back(v);
+    } else {
+      free_index[v] = Index(free_v.size());
+      free_v.push_back(v);
+    }
+  }
+  for (LaplacianWeights w : {LaplacianWeights::Cotan, LaplacianWeights::MeanValue}) {
+    LaplacianOptions o;
+    o.weights = w;
+    const Eigen::MatrixXd L = Eigen::MatrixXd(laplacian(m, o));
+    const LaplacianBlocks b = laplacian_blocks(m, free_index, fixed_index, o);
+    ASSERT_EQ(b.free_free.rows(), Eigen::Index(free_v.size()));
+    ASSERT_EQ(b.free_fixed.cols(), Eigen::Index(fixed_v.size()));
+    const Eigen::MatrixXd ff = Eigen::MatrixXd(b.free_free), fc = Eigen::MatrixXd(b.free_fixed);
+    for (std::size_t i = 0; i < free_v.size(); ++i) {
+      for (std::size_t j = 0; j < free_v.size(); ++j) EXPECT_EQ(ff(i, j), L(free_v[i], free_v[j]));
+      for (std::size_t j = 0; j < fixed_v.size(); ++j) EXPECT_EQ(fc(i, j), L(free_v[i], fixed_v[j]));
+    }
+  }
+  VertexData<Index> both = free_index;
+  both[0] = 0;
+  EXPECT_THROW(laplacian_blocks(m, both, fixed_index), InternalError);
+}

@@ -130,7 +130,9 @@ class GraphBuilder {
     add_line_edges();
     add_boundary_edges();
     add_flat_edges();
+    check_twins("building");
     cleanup(r.stats);
+    check_twins("clean-up");
     if (std::getenv("HQUAD_DEBUG_EXTRACT")) debug_rotations();
     trace_faces(r);
     return r;
@@ -538,6 +540,15 @@ class GraphBuilder {
     return at;
   }
 
+  void check_twins(const char* where) const {
+    for (Index d = 0; d < darts_.size(); ++d) {
+      if (!darts_[d].alive) continue;
+      const Index t = darts_[d].twin;
+      HQUAD_ASSERT(t < darts_.size() && darts_[t].alive && darts_[t].twin == d && t != d,
+                   std::string("graph darts lost their twins after ") + where);
+    }
+  }
+
   void kill_edge(Index d) {
     darts_[d].alive = false;
     darts_[darts_[d].twin].alive = false;
@@ -550,6 +561,9 @@ class GraphBuilder {
       auto at = darts_at();
       for (Index n = 0; n < nodes_.size(); ++n) {
         if (!nodes_[n].alive) continue;
+        // Earlier steps of this sweep may have killed darts listed here.
+        at[n].erase(std::remove_if(at[n].begin(), at[n].end(), [&](Index d) { return !darts_[d].alive; }),
+                    at[n].end());
         const std::size_t deg = at[n].size();
         // Boundary, plateau and extremum nodes stay (an extremum with one line is
         // the centre of its fan); a saddle left with one line is a spike: remove it.
@@ -640,6 +654,8 @@ class GraphBuilder {
   void trace_faces(ExtractResult& r) {
     std::vector<std::vector<Index>> faces;
     for (int pass = 0; pass < 64; ++pass) {
+      // Collapsing small faces can leave dangling or pass-through nodes behind.
+      if (pass > 0) cleanup(r.stats);
       auto at = darts_at();
       std::vector<Index> pos(darts_.size(), kInvalid);
       for (auto& list : at) {
@@ -672,6 +688,7 @@ class GraphBuilder {
         if (face.size() <= 2) small.push_back(std::move(face));
         else faces.push_back(std::move(face));
       }
+      check_twins("face repair");
       if (small.empty()) break;
       // 1-gons and 2-gons are collapsed so their neighbours share one edge;
       // a repair touching a dart another repair changed waits for the next pass.
@@ -701,7 +718,60 @@ class GraphBuilder {
     emit(faces, r);
   }
 
-  void emit(const std::vector<std::vector<Index>>& faces, ExtractResult& r) {
+  // A face that runs along one edge in both directions is an annulus cut
+  // once (a ring of lines joined to the rest by a single line): as a polygon it
+  // repeats two vertices. Adding one chord across the ring, from the middle of
+  // its inner part to the middle of its outer part, makes two proper polygons
+  // and keeps V - E + F.
+  std::vector<std::vector<Index>> split_face(const std::vector<Index>& face, int depth = 0) {
+    const std::size_t n = face.size();
+    std::map<Index, std::size_t> where;
+    for (std::size_t i = 0; i < n; ++i) where[face[i]] = i;
+    if (depth < 8 && n >= 6) {
+      for (std::size_t i = 0; i < n; ++i) {
+        auto it = where.find(twin_of(face[i]));
+        if (it == where.end()) continue;
+        const std::size_t k = it->second;  // face[i]: A->B ... face[k]: B->A
+        // Inner part: darts strictly between i and k; outer part: between k and i.
+        const std::size_t inner = (k + n - i - 1) % n, outer = (i + n - k - 1) % n;
+        if (inner < 2 || outer < 2) continue;
+        const std::size_t x = (i + 1 + inner / 2) % n;  // the dart leaving X
+        const std::size_t y = (k + 1 + outer / 2) % n;  // the dart leaving Y
+        chords_.push_back({tail_of(face[x]), tail_of(face[y])});
+        const Index chord = Index(chords_.size() - 1);
+        std::vector<Index> f1, f2;
+        for (std::size_t j = i; j != x; j = (j + 1) % n) f1.push_back(face[j]);
+        f1.push_back(chord_dart(chord, true));  // X -> Y
+        for (std::size_t j = y; j != i; j = (j + 1) % n) f1.push_back(face[j]);
+        for (std::size_t j = x; j != y; j = (j + 1) % n) f2.push_back(face[j]);
+        f2.push_back(chord_dart(chord, false));  // Y -> X
+        std::vector<std::vector<Index>> out;
+        for (auto* f : {&f1, &f2})
+          for (auto& g : split_face(*f, depth + 1)) out.push_back(std::move(g));
+        return out;
+      }
+    }
+    return {face};
+  }
+
+  Index twin_of(Index d) const {
+    if (d < darts_.size()) return darts_[d].twin;
+    const Index rel = d - Index(darts_.size());
+    return Index(darts_.size()) + (rel ^ 1u);
+  }
+
+  // Chord darts live after the graph's darts: id = darts_.size() + 2 * chord (+1 for Y->X).
+  Index chord_dart(Index chord, bool forward) const { return Index(darts_.size()) + 2 * chord + (forward ? 0 : 1); }
+  Index tail_of(Index d) const {
+    if (d < darts_.size()) return darts_[d].tail;
+    const Index c = (d - Index(darts_.size())) / 2;
+    return (d - Index(darts_.size())) % 2 == 0 ? chords_[c].first : chords_[c].second;
+  }
+
+  void emit(const std::vector<std::vector<Index>>& faces_in, ExtractResult& r) {
+    std::vector<std::vector<Index>> faces;
+    for (const auto& f : faces_in)
+      for (auto& g : split_face(f)) faces.push_back(std::move(g));
     std::vector<Index> out_id(nodes_.size(), kInvalid);
     auto vid = [&](Index n) {
       if (out_id[n] == kInvalid) {
@@ -715,7 +785,7 @@ class GraphBuilder {
     std::vector<Index> poly;
     for (const auto& face : faces) {
       poly.clear();
-      for (Index d : face) poly.push_back(darts_[d].tail);
+      for (Index d : face) poly.push_back(tail_of(d));
       // Fan around a point extremum that the face touches once (paper section 6.2).
       std::size_t centre = poly.size();
       int centres = 0;
@@ -763,6 +833,7 @@ class GraphBuilder {
   std::vector<std::vector<std::pair<double, Index>>> grad_nodes_, iso_nodes_;
   std::map<Index, bool> iso_plus_;
   std::map<Index, std::array<Index, 4>> debug_cross_;
+  std::vector<std::pair<Index, Index>> chords_;
   std::size_t crossings_ = 0, ends_ = 0;
 };
 

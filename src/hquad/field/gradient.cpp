@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include "hquad/errors.h"
+#include "hquad/field/sparse_solver.h"
 
 namespace hquad {
 
@@ -28,6 +29,8 @@ GradientField compute_gradient(const TriMesh& mesh, const VertexData<double>& u)
   // the first to touch the memory and writes every slot exactly once.
   g.g1.resize(nf);
   g.g2.resize(nf);
+  detail::advise_huge_pages(g.g1.data(), nf * sizeof(Vec3));
+  detail::advise_huge_pages(g.g2.data(), nf * sizeof(Vec3));
   tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
     for (Index f = r.begin(); f != r.end(); ++f) {
       const Triangle& t = mesh.triangle(f);

@@ -136,7 +136,7 @@ HarmonicSolver::HarmonicSolver(const TriMesh& mesh, std::vector<Index> constrain
   LaplacianOptions lo;
   lo.weights = options.weights;
   LaplacianBlocks blocks = laplacian_blocks(mesh, m.free_index, cons_index, lo);
-  m.A_fc = std::move(blocks.free_fixed);
+  m.A_fc.swap(blocks.free_fixed);  // Eigen 3.4's SparseMatrix has no move operations
   m.times.assembly = seconds_since(t0);
 
   if (num_free > 0) {
@@ -144,7 +144,7 @@ HarmonicSolver::HarmonicSolver(const TriMesh& mesh, std::vector<Index> constrain
     m.solver.analyze(blocks.free_free);
     m.times.analysis = seconds_since(t0);
     t0 = Clock::now();
-    m.solver.factorize(std::move(blocks.free_free));  // the multigrid keeps it without a copy
+    m.solver.factorize(std::move(blocks.free_free));  // the multigrid takes it over without a copy
     m.times.factorization = seconds_since(t0);
   }
 }

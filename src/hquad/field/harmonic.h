@@ -37,17 +37,19 @@ struct HarmonicOptions {
   /// Solver selection. Default: Auto.
   HarmonicSolverKind solver = HarmonicSolverKind::Auto;
   /// Auto switches to the iterative solver at this many free (unconstrained)
-  /// vertices. Default 150000: below it the direct solver is about as fast,
-  /// and exact.
-  Index iterative_threshold = 150000;
+  /// vertices. Default 20000: the multigrid is 3-5x faster from 10k vertices
+  /// on, but below this size the direct solve takes under 0.1 s and needs no
+  /// convergence (docs/PERFORMANCE.md).
+  Index iterative_threshold = 20000;
   /// Iterative solver stops at ||b - A u|| <= tolerance * ||b|| on the
-  /// reduced system. Dimensionless, in (0, 1). Default 1e-12, which leaves
-  /// errors in u of about 1e-10 of the constraint range on 1M-vertex meshes.
+  /// reduced system. Dimensionless, in (0, 1). Default 1e-12, which leaves u
+  /// within about 1e-12 of the constraint range of the direct solution on
+  /// 100k-1M vertex meshes (about 20 multigrid-CG iterations).
   double tolerance = 1e-12;
   /// Iterative solver throws SolverError after this many iterations. Default 500.
   int max_iterations = 500;
-  /// CHOLMOD fill-reducing ordering for the direct cotan solve. Default: Metis.
-  CholeskyOrdering ordering = CholeskyOrdering::Metis;
+  /// CHOLMOD fill-reducing ordering for the direct cotan solve. Default: Amd.
+  CholeskyOrdering ordering = CholeskyOrdering::Amd;
 };
 
 /// The factorised reduced system A_FF u_F = f_F - A_FC c of one mesh and one

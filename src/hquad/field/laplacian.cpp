@@ -158,6 +158,8 @@ Eigen::SparseMatrix<double> assemble_columns(const TriMesh& mesh, const Halfedge
   std::copy(col_start.begin(), col_start.end(), L.outerIndexPtr());
   int* rows = L.innerIndexPtr();
   double* vals = L.valuePtr();
+  detail::advise_huge_pages(rows, nnz * sizeof(int));  // before the first write
+  detail::advise_huge_pages(vals, nnz * sizeof(double));
   tbb::parallel_for(tbb::blocked_range<Index>(0, nc, kVertexGrain), [&](const tbb::blocked_range<Index>& r) {
     for (Index c = r.begin(); c != r.end(); ++c) {
       const Index j = columns[c];
@@ -230,10 +232,10 @@ LaplacianBlocks laplacian_blocks(const TriMesh& mesh, const VertexData<Index>& f
   const std::vector<Index> fixed_vertices = invert(fixed_index, "fixed_index");
   const HalfedgeWeights w = face_weights(mesh, options);
   const Index nfree = Index(free_vertices.size());
-  LaplacianBlocks blocks;
-  blocks.free_free = assemble_columns(mesh, w, free_vertices, &free_index, nfree);
-  blocks.free_fixed = assemble_columns(mesh, w, fixed_vertices, &free_index, nfree);
-  return blocks;
+  // Built in place (guaranteed copy elision): Eigen 3.4's SparseMatrix has no
+  // move operations, so any named intermediate would be copied.
+  return LaplacianBlocks{assemble_columns(mesh, w, free_vertices, &free_index, nfree),
+                         assemble_columns(mesh, w, fixed_vertices, &free_index, nfree)};
 }
 
 }  // namespace hquad

@@ -262,14 +262,18 @@ class UmfpackBackend final : public DirectBackend {
 // largest). Iteration counts are flat for theta in [0.05, 0.4]; 0.1 keeps the
 // operator complexity lowest. (The SA measure |a_ij| >= theta sqrt(a_ii a_jj)
 // leaves most nodes of dense coarse stencils without a strong neighbour.)
-static double kStrengthTheta = getenv("T_THETA") ? atof(getenv("T_THETA")) : 0.1;
+constexpr double kStrengthTheta = 0.1;
 constexpr Index kCoarsestRows = 1000;    // factorise directly below this size
 constexpr int kMaxLevels = 25;
 constexpr double kMinCoarsening = 0.85;  // stop when a level shrinks by less than this factor
 constexpr int kChebyshevDegree = 2;      // smoothing steps per pre- and post-smoothing
 constexpr double kChebyshevRatio = 30.0; // smooth eigenvalues in [lambda_max / ratio, lambda_max]
 constexpr int kPowerIterations = 10;     // for lambda_max(D^{-1} A) and rho(D_F^{-1} A_F)
-constexpr double kLambdaSafety = 1.1;    // power iteration underestimates lambda_max
+// Ten power steps reach only ~0.89 lambda_max on a 1M-vertex Laplacian (the
+// top of the spectrum is dense), and Chebyshev amplifies every mode above its
+// interval: 1.1 cost 50% more CG iterations there, 1.3 none. The result is
+// capped by Gershgorin, exact for M-matrices.
+constexpr double kLambdaSafety = 1.3;
 constexpr Index kRowGrain = 2048;
 constexpr Index kChunk = 8192;           // fixed reduction chunk: determinism
 
@@ -489,16 +493,18 @@ struct Level {
 
 class Multigrid {
  public:
-  /// Builds the hierarchy of A (square, compressed). symmetric: A is kept and
-  /// its column storage used as row storage; otherwise a row-major copy is kept.
-  void setup(Eigen::SparseMatrix<double> A, bool symmetric) {
+  /// Builds the hierarchy of A (square, compressed), which it consumes (A is
+  /// left empty). symmetric: A's column storage is kept and read as row
+  /// storage; otherwise a row-major copy is kept. (Eigen 3.4's SparseMatrix
+  /// has no move operations, so ownership passes by swap().)
+  void setup(Eigen::SparseMatrix<double>& A, bool symmetric) {
     levels_.clear();
     col_major_ = Eigen::SparseMatrix<double>();
     row_major_ = Eigen::SparseMatrix<double, Eigen::RowMajor>();
     levels_.emplace_back();
     const Index n0 = Index(A.rows());
     if (symmetric) {
-      col_major_ = std::move(A);
+      col_major_.swap(A);
       levels_[0].A.view(n0, n0, col_major_.outerIndexPtr(), col_major_.innerIndexPtr(), col_major_.valuePtr());
     } else {
       row_major_ = A;
@@ -597,7 +603,7 @@ class Multigrid {
         if (A.col[k] != int(i)) biggest = std::max(biggest, -A.val[k]);
       if (!(biggest > 0.0)) return;
       for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
-        if (A.col[k] != int(i) && (getenv("T_OLD") ? std::abs(A.val[k]) >= kStrengthTheta * std::sqrt(std::abs(A.val[diagonal_position(A,i)] * A.val[diagonal_position(A,A.col[k])])) : -A.val[k] >= kStrengthTheta * biggest)) {
+        if (A.col[k] != int(i) && -A.val[k] >= kStrengthTheta * biggest) {
           strong[k] = 1;
           has_strong[i] = 1;
         }
@@ -671,8 +677,7 @@ class Multigrid {
                                     w[i] = s / dF[i];
                                   });
                                 }));
-    double omega = 4.0 / (3.0 * (rho > 0.0 ? rho : gershgorin));
-    if (getenv("T_GERSH")) omega = 4.0 / (3.0 * gershgorin);
+    const double omega = 4.0 / (3.0 * (rho > 0.0 ? rho : gershgorin));
 
     Csr P;
     P.start(n, nc);
@@ -921,6 +926,14 @@ void* allocate_large(std::size_t bytes) {
   return p;
 }
 
+void advise_huge_pages(void* p, std::size_t bytes) noexcept {
+  if (bytes < kHugePage) return;
+  constexpr std::uintptr_t page = 4096;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(page - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
 void deallocate_large(void* p, std::size_t bytes) noexcept {
   if (bytes < kHugePage)
     ::operator delete(p);
@@ -965,14 +978,7 @@ void SparseSolver::analyze(const Eigen::SparseMatrix<double>& A) {
   ++analyses_;
 }
 
-void SparseSolver::factorize(const Eigen::SparseMatrix<double>& A) {
-  if (impl_->direct || !impl_->analysed) {
-    factorize_impl(A, nullptr);
-  } else {
-    Eigen::SparseMatrix<double> copy = A;
-    factorize_impl(copy, &copy);
-  }
-}
+void SparseSolver::factorize(const Eigen::SparseMatrix<double>& A) { factorize_impl(A, nullptr); }
 
 void SparseSolver::factorize(Eigen::SparseMatrix<double>&& A) { factorize_impl(A, &A); }
 
@@ -986,8 +992,12 @@ void SparseSolver::factorize_impl(const Eigen::SparseMatrix<double>& A, Eigen::S
   if (impl_->direct) {
     impl_->direct->factorize(A);
   } else {
-    Eigen::SparseMatrix<double> M = owned ? std::move(*owned) : Eigen::SparseMatrix<double>(A);
-    impl_->multigrid.setup(std::move(M), options_.method == SparseSolverMethod::AmgCg);
+    Eigen::SparseMatrix<double> M;
+    if (owned)
+      M.swap(*owned);  // no copy: Eigen 3.4's SparseMatrix cannot be moved
+    else
+      M = A;
+    impl_->multigrid.setup(M, options_.method == SparseSolverMethod::AmgCg);
   }
   impl_->factorised = true;
   ++factorizations_;

@@ -42,9 +42,10 @@ enum class CholeskyOrdering {
 struct SparseSolverOptions {
   /// Algorithm. Default: Cholesky.
   SparseSolverMethod method = SparseSolverMethod::Cholesky;
-  /// Ordering for Cholesky (ignored otherwise). Default: Metis (least fill on
-  /// surface meshes; the analysis costs about as much as the factorisation).
-  CholeskyOrdering ordering = CholeskyOrdering::Metis;
+  /// Ordering for Cholesky (ignored otherwise). Default: Amd. On surface
+  /// meshes METIS has ~20% less fill but its analysis costs more than that
+  /// saves at every size measured (10k-1M vertices; docs/PERFORMANCE.md).
+  CholeskyOrdering ordering = CholeskyOrdering::Amd;
   /// Iterative methods stop when ||b - A x||_2 <= tolerance * ||b||_2.
   /// Dimensionless, in (0, 1). Default 1e-12 (a few orders above the rounding
   /// floor of double precision on these systems).
@@ -73,6 +74,10 @@ namespace detail {
 /// shortens TLB walks in the sparse kernels. Smaller blocks use operator new.
 void* allocate_large(std::size_t bytes);
 void deallocate_large(void* p, std::size_t bytes) noexcept;
+/// The same advice for a buffer someone else allocated (an Eigen matrix, a
+/// std::vector) before it is first written; only whole pages inside it are
+/// advised. Harmless where THP is off; never changes the contents.
+void advise_huge_pages(void* p, std::size_t bytes) noexcept;
 
 template <class T>
 struct LargeAllocator {
@@ -114,8 +119,8 @@ class SparseSolver {
   /// positive definite (Cholesky, naming the column), singular (LU), or has a
   /// non-positive diagonal (multigrid).
   void factorize(const Eigen::SparseMatrix<double>& A);
-  /// The same, but may keep A's storage instead of copying it (the
-  /// multigrid and UMFPACK keep the matrix; saves a copy of the largest array).
+  /// The same, but the multigrid methods take over A's storage instead of
+  /// copying it (A is left empty; the direct methods leave it untouched).
   void factorize(Eigen::SparseMatrix<double>&& A);
   /// analyze() then factorize().
   void compute(const Eigen::SparseMatrix<double>& A);
