@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <unistd.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -140,6 +142,19 @@ Loaded load(const CommonArgs& a, Progress& progress) {
   return l;
 }
 
+// Fails before any work when the output could not be written anyway.
+void check_output_path(const std::string& path) {
+  if (path.empty()) return;
+  const std::filesystem::path p(path);
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw OutputFailure("cannot write '" + path + "': the folder '" + dir.string() + "' does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw OutputFailure("cannot write '" + path + "': the folder '" + dir.string() + "' is not writable");
+  if (std::filesystem::is_directory(p, ec)) throw OutputFailure("cannot write '" + path + "': it is a folder");
+}
+
 void write_output(const std::string& path, const hquad::PolyMesh& mesh, const hquad::WriteOptions& o) {
   try {
     hquad::write_mesh(path, mesh, o);
@@ -218,6 +233,7 @@ int run_field(const FieldArgs& a) {
   ho.weights = parse_weights(a.weights);
   // Read the constraints before the mesh so a typo there fails fast.
   const hquad::ConstraintSpec spec = read_spec(a.constraints);
+  check_output_path(a.output);
   const Loaded l = load(a.common, progress);
   const hquad::TriMesh& mesh = l.prepared.mesh;
   const hquad::VertexConstraints vc = constraints_for(spec, l.prepared, progress);
@@ -292,7 +308,13 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
     (void)seconds;
     progress.stage(stage, detail);
   };
-  hquad::format_from_path(a.output);  // an unsupported output extension fails before any work
+  try {
+    hquad::format_from_path(a.output);  // an unsupported output extension fails before any work
+  } catch (const hquad::InputError& e) {
+    throw OutputFailure(e.what());
+  }
+  check_output_path(a.output);
+  check_output_path(a.report);
   const hquad::ConstraintSpec spec = read_spec(a.constraints);
   const Loaded l = load(a.common, progress);
   const hquad::VertexConstraints vc = constraints_for(spec, l.prepared, progress);

@@ -20,7 +20,7 @@ using namespace hquad;
 
 namespace {
 
-struct Run {
+struct CmdResult {
   int code = -1;
   std::string out, err;
 };
@@ -43,11 +43,11 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Run run(const std::string& args) const {
+  CmdResult run(const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
     const std::string cmd = std::string(HQUAD_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(cmd.c_str());
-    Run r;
+    CmdResult r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.out = slurp(out);
     r.err = slurp(err);
@@ -72,16 +72,21 @@ class Cli : public ::testing::Test {
   fs::path dir_;
 };
 
+// Error lines on stderr (progress lines start with "hquad: " too, but only
+// errors say "error:").
 std::size_t lines(const std::string& s) {
-  std::size_t n = 0;
-  for (char c : s) n += c == '\n';
+  std::size_t n = 0, pos = 0;
+  while ((pos = s.find("error:", pos)) != std::string::npos) {
+    ++n;
+    ++pos;
+  }
   return n;
 }
 
 }  // namespace
 
 TEST_F(Cli, HelpAndUsage) {
-  Run r = run("--help");
+  CmdResult r = run("--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("Exit codes"), std::string::npos);
   EXPECT_NE(r.out.find("field"), std::string::npos);
@@ -94,7 +99,7 @@ TEST_F(Cli, HelpAndUsage) {
 
 TEST_F(Cli, InfoJson) {
   const fs::path in = write_mesh_file("torus.obj", shapes::torus(24, 12).poly());
-  Run r = run("info " + in.string() + " --json");
+  CmdResult r = run("info " + in.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   for (const char* k : {"vertices", "faces", "components", "boundary_loops", "euler_characteristic", "genus", "repairs"})
@@ -120,7 +125,7 @@ TEST_F(Cli, InfoReportsRepairs) {
     p.add_face({b, b + 1, b + 2});
   }
   const fs::path in = write_mesh_file("soup.ply", p);
-  Run r = run("info " + in.string() + " --json");
+  CmdResult r = run("info " + in.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["repairs"]["welded"], 3 * s.triangles.size() - s.positions.size());
@@ -143,12 +148,12 @@ TEST_F(Cli, BadInputFilesExitTwoWithOneLine) {
   };
   for (const auto& [name, content] : cases) {
     const fs::path in = write(name, content);
-    const Run r = run("info " + in.string());
+    const CmdResult r = run("info " + in.string());
     EXPECT_EQ(r.code, 2) << name << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1u) << name << ": " << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << name;
   }
-  const Run missing = run("info " + (dir_ / "does_not_exist.obj").string());
+  const CmdResult missing = run("info " + (dir_ / "does_not_exist.obj").string());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("does_not_exist.obj"), std::string::npos);
 }
@@ -159,7 +164,7 @@ TEST_F(Cli, FieldWritesPlyAndJson) {
   const fs::path c = write("c.json", R"({"points": [{"vertex": 0, "value": "min"}, {"vertex": )" +
                                           std::to_string(s.positions.size() - 1) + R"(, "value": "max"}]})");
   const fs::path out = dir_ / "field.ply";
-  const Run r = run("field " + in.string() + " -c " + c.string() + " -o " + out.string() + " --json");
+  const CmdResult r = run("field " + in.string() + " -c " + c.string() + " -o " + out.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   for (const char* k : {"minima", "maxima", "saddles", "morse_ok", "solve_seconds", "vertices", "genus"})
@@ -175,14 +180,14 @@ TEST_F(Cli, FieldWritesPlyAndJson) {
   EXPECT_EQ(u.front(), 0.0);
   EXPECT_EQ(u.back(), 1.0);
   // Mean-value weights through the same command.
-  const Run mv = run("field " + in.string() + " -c " + c.string() + " --weights mean-value --json");
+  const CmdResult mv = run("field " + in.string() + " -c " + c.string() + " --weights mean-value --json");
   ASSERT_EQ(mv.code, 0) << mv.err;
   EXPECT_EQ(json::parse(mv.out)["morse_ok"], true);
 }
 
 TEST_F(Cli, FieldWithoutConstraintsUsesTheDiameter) {
   const fs::path in = write_mesh_file("cyl.off", shapes::cylinder(12, 30, 1.0, 8.0).poly());
-  const Run r = run("field " + in.string() + " --json");
+  const CmdResult r = run("field " + in.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["morse_ok"], true);
@@ -201,23 +206,23 @@ TEST_F(Cli, BadConstraintsExitThreeAndWriteNothing) {
   for (const std::string& text : bad) {
     const fs::path c = write("c.json", text);
     const std::size_t before = files_in_dir();
-    const Run r = run("field " + in.string() + " -c " + c.string() + " -o " + out.string());
+    const CmdResult r = run("field " + in.string() + " -c " + c.string() + " -o " + out.string());
     EXPECT_EQ(r.code, 3) << text << ": " << r.err;
     EXPECT_FALSE(fs::exists(out)) << text;
     EXPECT_EQ(files_in_dir(), before) << text;
     EXPECT_NE(r.err.find("error"), std::string::npos);
   }
-  const Run weights = run("field " + in.string() + " --weights tangent -o " + out.string());
+  const CmdResult weights = run("field " + in.string() + " --weights tangent -o " + out.string());
   EXPECT_EQ(weights.code, 3);
-  const Run missing_c = run("field " + in.string() + " -c " + (dir_ / "nope.json").string());
+  const CmdResult missing_c = run("field " + in.string() + " -c " + (dir_ / "nope.json").string());
   EXPECT_EQ(missing_c.code, 3);
-  const Run weld = run("info " + in.string() + " --weld -1");
+  const CmdResult weld = run("info " + in.string() + " --weld -1");
   EXPECT_EQ(weld.code, 3);
 }
 
 TEST_F(Cli, UnwritableOutputExitsThree) {
   const fs::path in = write_mesh_file("ico.obj", shapes::icosphere(1).poly());
-  const Run r = run("field " + in.string() + " -o " + (dir_ / "no" / "such" / "dir" / "f.ply").string());
+  const CmdResult r = run("field " + in.string() + " -o " + (dir_ / "no" / "such" / "dir" / "f.ply").string());
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_EQ(lines(r.err), 1u) << r.err;
 }

@@ -78,9 +78,13 @@ struct CriticalPoints {
 /// constraint curve is one extremum. The index of plateau P at value c is
 /// chi(P) - chi(L-(P)) with L-(P) its lower link; it is evaluated as the Euler
 /// characteristic of P's lower star (the simplices whose highest vertex lies
-/// in P, ties between non-adjacent vertices broken by vertex id), which equals
-/// that formula whenever P's link is a 1-manifold and makes the sum over all
-/// plateaus exactly chi of the mesh in every case. Minimum: index > 0 and no
+/// in P, ties between non-adjacent vertices broken by vertex id). That equals
+/// the link formula whenever P's link is a 1-manifold meeting the boundary
+/// only where P does, and makes the sum over all plateaus exactly chi of the
+/// mesh in every case. (Taken literally, with L- intersected with all boundary
+/// vertices and edges, the doubled link formula glues too much: a boundary
+/// vertex beside a corner, whose ring reaches the other side's boundary, came
+/// out as a spurious boundary extremum.) Minimum: index > 0 and no
 /// lower neighbour; Maximum: index > 0 and no higher one; Saddle: index < 0,
 /// multiplicity -index; otherwise Regular (index 0). Boundaries are handled by
 /// doubling the surface across them: index_d = 2 index(P) - chi(lower star of
