@@ -181,7 +181,12 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       why = " (retrying: nonmanifold edges " + std::to_string(chk.nonmanifold_edges) + ", inconsistent " +
             std::to_string(chk.inconsistent_edges) + ", repeated-vertex faces " +
             std::to_string(chk.repeated_vertex_faces) + ", pinched vertices " + std::to_string(chk.nonmanifold_vertices) +
-            ", chi " + std::to_string(gs) + " vs " + std::to_string(ws) + ", boundary loops " +
+            ", chi " + std::to_string(gs) + " vs " + std::to_string(ws) + [&] {
+              std::string c;
+              for (std::size_t k = 0; k < got.size(); ++k)
+                if (got[k] != want_chi[k]) c += " (component " + std::to_string(k) + ": " + std::to_string(got[k]) + ")";
+              return c;
+            }() + ", boundary loops " +
             std::to_string(chk.boundary_loops) + " vs " + std::to_string(m.boundary_loops().size()) + ")";
     }
     timer.done("extraction", std::to_string(ex.mesh.num_vertices()) + " vertices, " +

@@ -46,16 +46,32 @@ struct Tracer {
   Vec3 last_pos;
   std::size_t steps = 0;
   std::size_t max_steps;
+  double min_gradient = 0;
+  double max_length = 0;
 
   Tracer(const TriMesh& mesh, const VertexData<double>& uu, const FaceData<Vec3>& g, int s, const TraceOptions& o,
          const PointFilter& fl, GradientTraceStats* st)
       : m(mesh), u(uu), g1(g), sign(s), opt(o), filter(fl), stats(st),
         max_steps(8 * std::size_t(mesh.num_faces()) + 64) {
     line.family = Family::Gradient;
+    // Where |grad u| is this small compared with the field's average slope
+    // the field is flat to rounding (a dead-end protrusion far from every
+    // constraint): its direction is noise and a line there would wander.
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (double x : u) {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    const double diag = mesh.bbox_diagonal() > 0 ? mesh.bbox_diagonal() : 1.0;
+    min_gradient = hi > lo ? 1e-7 * (hi - lo) / diag : 0.0;
+    max_length = 50.0 * diag;
   }
 
   double su(double x) const { return sign * x; }
-  Vec3 dir(Index f) const { return sign * g1[f]; }
+  Vec3 dir(Index f) const {
+    const Vec3& g = g1[f];
+    return g.norm() > min_gradient ? Vec3(sign * g) : Vec3::Zero();
+  }
 
   void start(const SurfacePoint& p) {
     line.points.push_back(p);
@@ -66,6 +82,12 @@ struct Tracer {
   // Appends the point reached through `face`; false when the line had to stop
   // (proximity or length), with end_reason set.
   bool push(const SurfacePoint& p, Index face) {
+    // u must strictly grow along the line: snapping onto a vertex in a sliver
+    // could otherwise send the line back and forth forever.
+    if (!(su(p.interpolate(m, u)) > su(line.u.back()))) {
+      line.end_reason = StopReason::Stalled;
+      return false;
+    }
     Vec3 q = p.position(m);
     double seg = (q - last_pos).norm();
     if (length + seg > opt.max_length) {
@@ -102,6 +124,10 @@ struct Tracer {
     line.faces.push_back(face);
     length += seg;
     last_pos = q;
+    if (length > max_length) {
+      line.end_reason = StopReason::Stalled;
+      return false;
+    }
     return true;
   }
 
