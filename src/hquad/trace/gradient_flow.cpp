@@ -231,6 +231,21 @@ struct Tracer {
     return best;
   }
 
+  // Crosses face f from p (a point of f) along the gradient; p becomes the
+  // exit point. False when the line ended.
+  bool step_through(Index f, SurfacePoint& p) {
+    bool entered = false;
+    const SurfacePoint q = cross_face(f, p.bary_in(m, f), entered);
+    if (!entered) {
+      line.end_reason = StopReason::Stalled;
+      return false;
+    }
+    if (stats) ++stats->face_steps;
+    if (!push(q, f)) return false;
+    p = q;
+    return true;
+  }
+
   void run(const SurfacePoint& s, std::pair<Index, Index> allowed) {
     start(s);
     SurfacePoint p = s;
@@ -242,15 +257,7 @@ struct Tracer {
         return;
       }
       if (p.kind == SurfacePoint::Kind::Face) {
-        bool entered = false;
-        const SurfacePoint q = cross_face(face_hint, p.bary, entered);
-        if (!entered) {
-          line.end_reason = StopReason::Stalled;
-          return;
-        }
-        if (stats) ++stats->face_steps;
-        if (!push(q, face_hint)) return;
-        p = q;
+        if (!step_through(face_hint, p)) return;
         continue;
       }
       if (p.kind == SurfacePoint::Kind::Vertex) {
@@ -276,16 +283,7 @@ struct Tracer {
           p = SurfacePoint::at_vertex(w);
           continue;
         }
-        const Index f = TriMesh::face_of(st.halfedge);
-        bool entered = false;
-        const SurfacePoint q = cross_face(f, p.bary_in(m, f), entered);
-        if (!entered) {
-          line.end_reason = StopReason::Stalled;
-          return;
-        }
-        if (stats) ++stats->face_steps;
-        if (!push(q, f)) return;
-        p = q;
+        if (!step_through(TriMesh::face_of(st.halfedge), p)) return;
         continue;
       }
       // Edge point: enter the face the gradient points into; else slide.
@@ -295,16 +293,7 @@ struct Tracer {
       if (enters_from_edge(h)) enter = h;
       else if (th != kInvalid && enters_from_edge(th)) enter = th;
       if (enter != kInvalid) {
-        const Index f = TriMesh::face_of(enter);
-        bool entered = false;
-        const SurfacePoint q = cross_face(f, p.bary_in(m, f), entered);
-        if (!entered) {
-          line.end_reason = StopReason::Stalled;
-          return;
-        }
-        if (stats) ++stats->face_steps;
-        if (!push(q, f)) return;
-        p = q;
+        if (!step_through(TriMesh::face_of(enter), p)) return;
         continue;
       }
       // Neither face can be entered. If the gradient of the face we came from
