@@ -1,5 +1,6 @@
 #include "hquad/trace/gradient_flow.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hquad/errors.h"
@@ -54,16 +55,8 @@ struct Tracer {
       : m(mesh), u(uu), g1(g), sign(s), opt(o), filter(fl), stats(st),
         max_steps(8 * std::size_t(mesh.num_faces()) + 64) {
     line.family = Family::Gradient;
-    // Where |grad u| is this small compared with the field's average slope
-    // the field is flat to rounding (a dead-end protrusion far from every
-    // constraint): its direction is noise and a line there would wander.
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (double x : u) {
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
     const double diag = mesh.bbox_diagonal() > 0 ? mesh.bbox_diagonal() : 1.0;
-    min_gradient = hi > lo ? 1e-7 * (hi - lo) / diag : 0.0;
+    min_gradient = o.min_gradient;
     max_length = 50.0 * diag;
   }
 
@@ -322,6 +315,13 @@ struct Tracer {
 };
 
 }  // namespace
+
+double flat_gradient_threshold(const TriMesh& mesh, const VertexData<double>& u) {
+  if (u.empty()) return 0.0;
+  const auto [lo, hi] = std::minmax_element(u.begin(), u.end());
+  const double diag = mesh.bbox_diagonal() > 0 ? mesh.bbox_diagonal() : 1.0;
+  return 1e-7 * (*hi - *lo) / diag;
+}
 
 FlowLine trace_gradient(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g1,
                         const SurfacePoint& start, int sign, const TraceOptions& options, const PointFilter& filter,

@@ -18,7 +18,16 @@ struct TraceOptions {
   double max_length = std::numeric_limits<double>::infinity();
   /// Proximity filters sample long segments every `sample_step` (mesh units; 0 = endpoints only).
   double sample_step = 0.0;
+  /// Gradient lines: faces where |grad u| is below this count as flat and end
+  /// the line (0 = never). See flat_gradient_threshold().
+  double min_gradient = 0.0;
 };
+
+/// A gradient magnitude that is flat to rounding for field u on this mesh:
+/// 1e-7 of the field's range over the bounding-box diagonal. Where |grad u|
+/// is below it (a dead-end protrusion far from every constraint) the direction
+/// is noise and a line there would wander.
+double flat_gradient_threshold(const TriMesh& mesh, const VertexData<double>& u);
 
 /// Counts of the special cases met, so tests can check each one is exercised.
 struct GradientTraceStats {

@@ -54,7 +54,24 @@ double ProximityGrid::nearest(const Vec3& p, const Vec3& normal, double radius, 
 }
 
 bool ProximityGrid::any_within(const Vec3& p, const Vec3& normal, double radius, Index ignore_line) const {
-  return nearest(p, normal, radius, ignore_line) < radius;
+  // The same scan as nearest(), but it stops at the first segment close enough,
+  // nearest cells first.
+  const std::int64_t r = std::int64_t(std::ceil(radius / cell_));
+  const std::int64_t cx = coord(p.x()), cy = coord(p.y()), cz = coord(p.z());
+  for (std::int64_t ring = 0; ring <= r; ++ring)
+    for (std::int64_t x = cx - ring; x <= cx + ring; ++x)
+      for (std::int64_t y = cy - ring; y <= cy + ring; ++y)
+        for (std::int64_t z = cz - ring; z <= cz + ring; ++z) {
+          if (std::max({std::abs(x - cx), std::abs(y - cy), std::abs(z - cz)}) != ring) continue;
+          auto it = cells_.find(key(x, y, z));
+          if (it == cells_.end()) continue;
+          for (Index id : it->second) {
+            const Segment& s = segments_[id];
+            if (s.line == ignore_line || s.n.dot(normal) < -0.3) continue;
+            if (point_segment_distance(p, s.a, s.b) < radius) return true;
+          }
+        }
+  return false;
 }
 
 }  // namespace hquad

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <queue>
 #include <thread>
+#include <unordered_map>
 
 #include "hquad/errors.h"
 #include "hquad/trace/gradient_flow.h"
@@ -89,8 +90,10 @@ class FamilyPlacer {
     }
     hs.assign(h.begin(), h.end());
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
-    grid_ = ProximityGrid(std::max(1e-12, opt.tau * hs[hs.size() / 2]));
+    h_median_ = hs[hs.size() / 2];
+    grid_ = ProximityGrid(std::max(1e-12, opt.tau * h_median_));
     trace_opt_.sample_step = 0.25 * opt.tau * hs[hs.size() / 2];
+    trace_opt_.min_gradient = flat_gradient_threshold(m, u);
   }
 
   std::vector<FlowLine> run(const CriticalSeeds& crit, const std::vector<FlowLine>* other_family,
@@ -100,10 +103,17 @@ class FamilyPlacer {
     drain(stats);
     if (opt_.coverage_pass) {
       // Any face whose centroid is farther than h from every line gets a seed,
-      // so no region is left empty however the propagation went.
+      // so no region is left empty however the propagation went. One face per
+      // cell of a grid a third of the spacing wide is enough to find every gap.
+      std::unordered_map<std::uint64_t, char> seen;
+      const double cell = std::max(1e-12, h_median_ / 3.0);
       for (Index f = 0; f < m_.num_faces(); ++f) {
         const Triangle& t = m_.triangle(f);
         const Vec3 c = (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
+        const std::uint64_t key = (std::uint64_t(std::int64_t(std::floor(c.x() / cell)) & 0x1fffff)) |
+                                  (std::uint64_t(std::int64_t(std::floor(c.y() / cell)) & 0x1fffff) << 21) |
+                                  (std::uint64_t(std::int64_t(std::floor(c.z() / cell)) & 0x1fffff) << 42);
+        if (!seen.emplace(key, 1).second) continue;
         if (grid_.any_within(c, face_n_[f], face_h_[f])) continue;
         push(SurfacePoint::in_face(f, Vec3::Constant(1.0 / 3)), face_h_[f]);
         drain(stats);
@@ -176,6 +186,7 @@ class FamilyPlacer {
       next_at = since + opt_.seed_step * h;
       TraceOptions walk;
       walk.max_length = h;
+      walk.min_gradient = trace_opt_.min_gradient;
       if (family_ == Family::Gradient) {
         // Walk along the isoline through q, both ways.
         const double level = line.u[i];
@@ -302,6 +313,7 @@ class FamilyPlacer {
   FaceData<Vec3> face_n_;
   std::priority_queue<Seed> queue_;
   std::uint64_t order_ = 0;
+  double h_median_ = 0;
   std::vector<FlowLine> lines_;
 };
 
