@@ -205,7 +205,11 @@ class UmfpackBackend final : public DirectBackend {
   void factorize(const Eigen::SparseMatrix<double>& A) override {
     HQUAD_ASSERT(symbolic_ && A.rows() == A_.rows(), "UMFPACK factorize before analyze");
     if (numeric_) umfpack_di_free_numeric(&numeric_);
-    if (A.valuePtr() != A_.valuePtr()) A_ = A;
+    // Same pattern as analysed (UMFPACK reports a different one): refresh the values only.
+    if (A.nonZeros() == A_.nonZeros())
+      std::copy_n(A.valuePtr(), A.nonZeros(), A_.valuePtr());
+    else
+      A_ = A;
     const int status = umfpack_di_numeric(A_.outerIndexPtr(), A_.innerIndexPtr(), A_.valuePtr(), symbolic_,
                                           &numeric_, control_, info_);
     if (status != UMFPACK_OK) {
@@ -922,7 +926,9 @@ void* allocate_large(std::size_t bytes) {
   void* p = std::aligned_alloc(kHugePage, rounded);
   if (!p) throw std::bad_alloc();
   // Advice only: where THP is off or unsupported it fails harmlessly.
+#ifdef MADV_HUGEPAGE
   madvise(p, rounded, MADV_HUGEPAGE);
+#endif
   return p;
 }
 
@@ -931,7 +937,12 @@ void advise_huge_pages(void* p, std::size_t bytes) noexcept {
   constexpr std::uintptr_t page = 4096;
   const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
   const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(page - 1);
+#ifdef MADV_HUGEPAGE
   if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)begin;
+  (void)end;
+#endif
 }
 
 void deallocate_large(void* p, std::size_t bytes) noexcept {

@@ -23,7 +23,8 @@ enum class SparseSolverMethod {
   LU,
   /// Conjugate gradients preconditioned by one V-cycle of smoothed-aggregation
   /// algebraic multigrid (see sparse_solver.cpp). A symmetric positive definite
-  /// M-matrix-like (Laplacians); setup O(nnz), each iteration O(nnz).
+  /// and Laplacian-like (both triangles stored and read); setup O(nnz), each
+  /// iteration O(nnz), about 20 iterations to 1e-12 on mesh Laplacians.
   AmgCg,
   /// BiCGSTAB right-preconditioned by the same multigrid. A square, nonsymmetric
   /// but close to an M-matrix (mean-value Laplacians).

@@ -18,8 +18,8 @@ struct TraceOptions {
   double max_length = std::numeric_limits<double>::infinity();
   /// Proximity filters sample long segments every `sample_step` (mesh units; 0 = endpoints only).
   double sample_step = 0.0;
-  /// Gradient lines: faces where |grad u| is below this count as flat and end
-  /// the line (0 = never). See flat_gradient_threshold().
+  /// Faces where |grad u| is below this count as flat: gradient lines and
+  /// isolines end there (0 = never). See flat_gradient_threshold().
   double min_gradient = 0.0;
 };
 

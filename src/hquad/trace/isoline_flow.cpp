@@ -20,6 +20,17 @@ struct HalfTrace {
   bool closed = false;
 };
 
+// |grad u| on face f (u is linear on the face).
+double gradient_norm(const TriMesh& m, const VertexData<double>& u, Index f) {
+  const Triangle& t = m.triangle(f);
+  const Vec3 n2 = m.face_vector_area(f);
+  const double a2 = n2.squaredNorm();
+  if (!(a2 > 0)) return 0.0;
+  Vec3 g = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) g += u[t[i]] * n2.cross(m.position(t[(i + 2) % 3]) - m.position(t[(i + 1) % 3]));
+  return g.norm() / a2;
+}
+
 // The other halfedge of face(h) crossed by the level, given that h is crossed.
 Index exit_halfedge(const TriMesh& m, const VertexData<double>& u, Index h, double level) {
   const Index n = TriMesh::next(h), p = TriMesh::prev(h);
@@ -40,6 +51,11 @@ HalfTrace walk(const TriMesh& m, const VertexData<double>& u, SurfacePoint p, do
   const std::size_t max_steps = 2 * std::size_t(m.num_faces()) + 8;
   for (std::size_t step = 0; step < max_steps; ++step) {
     const Index f = TriMesh::face_of(h);
+    // Level sets of a field flat to rounding are noise: they would meander.
+    if (opt.min_gradient > 0 && gradient_norm(m, u, f) < opt.min_gradient) {
+      out.reason = StopReason::Stalled;
+      return out;
+    }
     Index e;
     if (p.kind == SurfacePoint::Kind::Face) {
       // From inside a face the walk leaves through one of its two crossed edges:

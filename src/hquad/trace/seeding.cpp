@@ -83,10 +83,19 @@ class FamilyPlacer {
     face_h_.resize(m.num_faces());
     face_n_.resize(m.num_faces());
     std::vector<double> hs;
+    // Proximity tests compare normals to tell the two sides of a thin part
+    // apart. Normals smoothed over each face's vertex rings keep slivers, whose
+    // own normals can point anywhere, from hiding lines from each other.
+    std::vector<Vec3> vn(m.num_vertices(), Vec3::Zero());
+    for (Index f = 0; f < m.num_faces(); ++f) {
+      const Vec3 a = m.face_vector_area(f);
+      for (Index v : m.triangle(f)) vn[v] += a;
+    }
     for (Index f = 0; f < m.num_faces(); ++f) {
       const Triangle& t = m.triangle(f);
       face_h_[f] = (h[t[0]] + h[t[1]] + h[t[2]]) / 3.0;
-      face_n_[f] = m.face_normal(f);
+      const Vec3 n = vn[t[0]].normalized() + vn[t[1]].normalized() + vn[t[2]].normalized();
+      face_n_[f] = n.norm() > 0 ? Vec3(n.normalized()) : m.face_normal(f);
     }
     hs.assign(h.begin(), h.end());
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
