@@ -104,8 +104,9 @@ void BM_Field(benchmark::State& state) {
   const Problem& p = problem(int(state.range(0)));
   const HarmonicOptions o = options_for(int(state.range(1)), int(state.range(2)));
   const VertexConstraints& c = constraints(p, int(state.range(3)));
-  state.SetLabel(std::string(solver_name(int(state.range(1)))) + (state.range(2) ? " mean-value" : " cotan") +
-                 (state.range(3) ? " points" : " loops"));
+  const bool direct = state.range(1) <= 2;
+  state.SetLabel(std::string(state.range(2) && direct ? "direct-umfpack" : solver_name(int(state.range(1)))) +
+                 (state.range(2) ? " mean-value" : " cotan") + (state.range(3) ? " points" : " loops"));
   double assembly = 0, analyse = 0, factor = 0, solve = 0, gradient = 0, peak = 0, mesh = 0;
   int iterations = 0, levels = 0;
   double complexity = 0;
