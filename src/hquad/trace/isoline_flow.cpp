@@ -42,7 +42,7 @@ Index exit_halfedge(const TriMesh& m, const VertexData<double>& u, Index h, doub
 // Walks from point `p` into face(into) and onwards. `start_edge` (canonical) is
 // the edge whose re-crossing closes the loop.
 HalfTrace walk(const TriMesh& m, const VertexData<double>& u, SurfacePoint p, double level, Index into,
-               Index start_edge, const TraceOptions& opt, const PointFilter& filter) {
+               Index start_edge, const TraceOptions& opt, const PointFilter& filter, Index end_edge = kInvalid) {
   HalfTrace out;
   out.points.push_back(p);
   double length = 0;
@@ -99,7 +99,7 @@ HalfTrace walk(const TriMesh& m, const VertexData<double>& u, SurfacePoint p, do
     out.faces.push_back(f);
     length += seg;
     last = qp;
-    if (m.canonical(e) == start_edge) {
+    if (m.canonical(e) == start_edge || m.canonical(e) == end_edge) {
       out.closed = true;
       out.reason = StopReason::Closed;
       return out;
@@ -183,7 +183,12 @@ FlowLine trace_isoline(const TriMesh& m, const VertexData<double>& u, const Surf
   } else {
     const Index t0 = m.twin(h0);
     HalfTrace b;
-    if (t0 != kInvalid) b = walk(m, u, p, level, t0, kInvalid, opt, filter);
+    // The other half may go all the way round and meet the first half's end
+    // (where a proximity stop cut it): the loop is then complete.
+    const SurfacePoint& a_end = a.points.back();
+    const Index a_end_edge =
+        a.points.size() > 1 && a_end.kind == SurfacePoint::Kind::Edge ? a_end.element : kInvalid;
+    if (t0 != kInvalid) b = walk(m, u, p, level, t0, kInvalid, opt, filter, a_end_edge);
     else {
       b.points.push_back(p);
       b.reason = StopReason::HitBoundary;
@@ -194,6 +199,11 @@ FlowLine trace_isoline(const TriMesh& m, const VertexData<double>& u, const Surf
     line.faces.insert(line.faces.end(), a.faces.begin(), a.faces.end());
     line.start_reason = b.reason;
     line.end_reason = a.reason;
+    if (b.closed) {
+      line.closed = true;
+      line.points.back() = line.points.front();
+      line.start_reason = line.end_reason = StopReason::Closed;
+    }
   }
   line.u.assign(line.points.size(), level);
   return line;
