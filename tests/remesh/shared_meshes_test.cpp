@@ -30,10 +30,6 @@ class SharedMesh : public ::testing::TestWithParam<std::string> {};
 TEST_P(SharedMesh, DefaultRemeshIsValidAndOnTheSurface) {
   const fs::path path = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes" / (GetParam() + ".obj");
   if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
-  if (GetParam() == "octopus")
-    GTEST_SKIP() << "known failure, issue 3 stays open: with diameter constraints the octopus's six unconstrained "
-                    "tentacles carry a field flat to rounding, and the net there does not always cut the body into "
-                    "disks (no valid output at 2000 vertices; at 5000 one is found but with 9922 vertices)";
   const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
   const TriMesh& m = pm.mesh;
   for (std::size_t target : {std::size_t(2000), std::size_t(5000)}) {

@@ -718,25 +718,27 @@ class GraphBuilder {
     emit(faces, r);
   }
 
-  // A face that runs along one edge in both directions is an annulus cut
-  // once (a ring of lines joined to the rest by a single line): as a polygon it
-  // repeats two vertices. Adding one chord across the ring, from the middle of
-  // its inner part to the middle of its outer part, makes two proper polygons
-  // and keeps V - E + F.
+  // A face that visits a node twice (a ring of lines joined to the rest at one
+  // node, or by one line traversed both ways) is, as a polygon, not simple.
+  // Adding one chord from the middle of the inner part to the middle of the
+  // outer part makes two simple polygons and keeps V - E + F.
   std::vector<std::vector<Index>> split_face(const std::vector<Index>& face, int depth = 0) {
     const std::size_t n = face.size();
-    std::map<Index, std::size_t> where;
-    for (std::size_t i = 0; i < n; ++i) where[face[i]] = i;
-    if (depth < 8 && n >= 6) {
-      for (std::size_t i = 0; i < n; ++i) {
-        auto it = where.find(twin_of(face[i]));
-        if (it == where.end()) continue;
-        const std::size_t k = it->second;  // face[i]: A->B ... face[k]: B->A
-        // Inner part: darts strictly between i and k; outer part: between k and i.
-        const std::size_t inner = (k + n - i - 1) % n, outer = (i + n - k - 1) % n;
+    if (depth < 16 && n >= 4) {
+      std::map<Index, std::size_t> first;
+      for (std::size_t k = 0; k < n; ++k) {
+        const Index node = tail_of(face[k]);
+        auto it = first.find(node);
+        if (it == first.end()) {
+          first.emplace(node, k);
+          continue;
+        }
+        const std::size_t i = it->second;  // darts i .. k-1: the inner part, back to the node
+        const std::size_t inner = k - i, outer = n - inner;
         if (inner < 2 || outer < 2) continue;
-        const std::size_t x = (i + 1 + inner / 2) % n;  // the dart leaving X
-        const std::size_t y = (k + 1 + outer / 2) % n;  // the dart leaving Y
+        const std::size_t x = i + inner / 2;         // dart leaving the middle of the inner part
+        const std::size_t y = (k + outer / 2) % n;   // dart leaving the middle of the outer part
+        if (tail_of(face[x]) == tail_of(face[y])) continue;
         chords_.push_back({tail_of(face[x]), tail_of(face[y])});
         const Index chord = Index(chords_.size() - 1);
         std::vector<Index> f1, f2;
@@ -745,6 +747,7 @@ class GraphBuilder {
         for (std::size_t j = y; j != i; j = (j + 1) % n) f1.push_back(face[j]);
         for (std::size_t j = x; j != y; j = (j + 1) % n) f2.push_back(face[j]);
         f2.push_back(chord_dart(chord, false));  // Y -> X
+        ++split_faces_;
         std::vector<std::vector<Index>> out;
         for (auto* f : {&f1, &f2})
           for (auto& g : split_face(*f, depth + 1)) out.push_back(std::move(g));
@@ -811,6 +814,7 @@ class GraphBuilder {
         ++r.stats.t_junctions;
       }
     r.stats.crossings = crossings_;
+    r.stats.split_faces = split_faces_;
     r.stats.line_ends = ends_;
   }
 
@@ -834,6 +838,7 @@ class GraphBuilder {
   std::map<Index, bool> iso_plus_;
   std::map<Index, std::array<Index, 4>> debug_cross_;
   std::vector<std::pair<Index, Index>> chords_;
+  std::size_t split_faces_ = 0;
   std::size_t crossings_ = 0, ends_ = 0;
 };
 

@@ -25,6 +25,7 @@ struct ExtractStats {
   std::size_t removed_dangling = 0, merged_degree2 = 0, removed_digons = 0;
   std::size_t fans = 0;          ///< faces around point extrema split into fans
   std::size_t t_junctions = 0;   ///< degree-3 crossing nodes (a line stopped there)
+  std::size_t split_faces = 0;   ///< faces touching themselves, split by a chord
 };
 
 struct ExtractResult {
