@@ -10,6 +10,9 @@
 #include "hquad/errors.h"
 #include "hquad/field/gradient.h"
 #include "hquad/mesh/edge_paths.h"
+#include "hquad/spacing/curvature.h"
+#include "hquad/spacing/spacing_field.h"
+#include <memory>
 
 namespace hquad {
 
@@ -101,30 +104,30 @@ CriticalSeeds seeds_from(const CriticalPoints& cp) {
   return s;
 }
 
-// Per-vertex spacing: h, capped on small components so each still gets a few
-// rings of lines, and reduced near critical points (paper section 5.3).
-VertexData<double> spacing_field(const TriMesh& m, double h, const CriticalSeeds& seeds, double factor) {
+// Per-vertex spacings h1, h2 (paper section 5.3: eq. 13 and a smaller h near
+// critical points), capped on small components so each still gets a few
+// rings of lines.
+SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad, double h,
+                         const CriticalSeeds& seeds, const RemeshOptions& o) {
+  std::vector<Index> critical = seeds.minima;
+  critical.insert(critical.end(), seeds.maxima.begin(), seeds.maxima.end());
+  critical.insert(critical.end(), seeds.saddles.begin(), seeds.saddles.end());
+  SpacingOptions so;
+  so.h = h;
+  so.alpha = o.alpha;
+  so.critical_factor = o.critical_factor;
+  SpacingField sf = curvature ? compute_spacing(m, *curvature, grad.g1, grad.g2, critical, so)
+                              : compute_spacing(m, grad.g1, grad.g2, critical, so);
   std::vector<double> area(m.num_components(), 0);
   for (Index f = 0; f < m.num_faces(); ++f) area[m.face_component(f)] += m.face_area(f);
-  VertexData<double> hv(m.num_vertices(), h);
   for (Index v = 0; v < m.num_vertices(); ++v) {
     const Index c = m.vertex_component(v);
-    if (c != kInvalid) hv[v] = std::min(h, std::sqrt(area[c] / 24.0));
+    if (c == kInvalid) continue;
+    const double cap = std::sqrt(area[c] / 24.0);
+    sf.h1[v] = std::min(sf.h1[v], cap);
+    sf.h2[v] = std::min(sf.h2[v], cap);
   }
-  if (factor < 1) {
-    std::vector<Index> sources;
-    for (Index v : seeds.minima) sources.push_back(v);
-    for (Index v : seeds.maxima) sources.push_back(v);
-    for (Index v : seeds.saddles) sources.push_back(v);
-    if (!sources.empty()) {
-      const std::vector<double> d = edge_distances(m, sources);
-      for (Index v = 0; v < m.num_vertices(); ++v) {
-        const double r = 2.0 * hv[v];
-        if (d[v] < r) hv[v] *= factor + (1 - factor) * d[v] / r;
-      }
-    }
-  }
-  return hv;
+  return sf;
 }
 
 }  // namespace
@@ -142,6 +145,9 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   timer.done("gradient", std::to_string(cp.total.minima) + " minima, " + std::to_string(cp.total.maxima) +
                              " maxima, " + std::to_string(cp.total.saddles) + " saddles");
 
+  // Curvature does not change between attempts: estimate it once.
+  std::unique_ptr<CurvatureField> curvature;
+  if (options.alpha > 0) curvature = std::make_unique<CurvatureField>(estimate_curvature(m));
   double area = 0;
   for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
   double h = options.spacing > 0 ? options.spacing : std::sqrt(area / double(options.target_vertices));
@@ -165,9 +171,10 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   int retries = 0;
   for (int attempt = 0; attempt < 12; ++attempt) {
     ++r.attempts;
-    const VertexData<double> hv = spacing_field(m, h, seeds, options.critical_factor);
+    const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options);
+    const VertexData<double>& hv = sf.h1;
     timer.done("spacing");
-    const FlowNet net = place_flow_lines(m, u, grad.g1, hv, hv, seeds, po);
+    const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeds, po);
     if (std::getenv("HQUAD_DEBUG_TRACE")) {
       for (int fam = 0; fam < 2; ++fam) {
         const auto& lines = fam == 0 ? net.gradient : net.isolines;

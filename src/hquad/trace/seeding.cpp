@@ -100,7 +100,10 @@ class FamilyPlacer {
     hs.assign(h.begin(), h.end());
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
     h_median_ = hs[hs.size() / 2];
-    grid_ = ProximityGrid(std::max(1e-12, opt.tau * h_median_));
+    // Cells as wide as the largest stop distance: every query then scans at
+    // most the 27 cells around its point, however much the spacing varies.
+    const double h_max = *std::max_element(h.begin(), h.end());
+    grid_ = ProximityGrid(std::max(1e-12, opt.tau * h_max));
     trace_opt_.sample_step = 0.25 * opt.tau * hs[hs.size() / 2];
     trace_opt_.min_gradient = flat_gradient_threshold(m, u);
   }
