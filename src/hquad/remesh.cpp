@@ -108,7 +108,7 @@ CriticalSeeds seeds_from(const CriticalPoints& cp) {
 // critical points), capped on small components so each still gets a few
 // rings of lines.
 SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad, double h,
-                         const CriticalSeeds& seeds, const RemeshOptions& o) {
+                         const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale) {
   std::vector<Index> critical = seeds.minima;
   critical.insert(critical.end(), seeds.maxima.begin(), seeds.maxima.end());
   critical.insert(critical.end(), seeds.saddles.begin(), seeds.saddles.end());
@@ -124,8 +124,8 @@ SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, cons
     const Index c = m.vertex_component(v);
     if (c == kInvalid) continue;
     const double cap = std::sqrt(area[c] / 24.0);
-    sf.h1[v] = std::min(sf.h1[v], cap);
-    sf.h2[v] = std::min(sf.h2[v], cap);
+    sf.h1[v] = std::min(sf.h1[v], cap) * scale[c];
+    sf.h2[v] = std::min(sf.h2[v], cap) * scale[c];
   }
   return sf;
 }
@@ -166,12 +166,15 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     return c;
   }();
 
+  // Per-component refinement: a retry makes only the components whose output
+  // was wrong finer, so one awkward part does not densify the whole model.
+  std::vector<double> component_scale(m.num_components(), 1.0);
   bool have = false;
   double best_err = std::numeric_limits<double>::infinity();
   int retries = 0;
-  for (int attempt = 0; attempt < 12; ++attempt) {
+  for (int attempt = 0; attempt < 14; ++attempt) {
     ++r.attempts;
-    const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options);
+    const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale);
     const VertexData<double>& hv = sf.h1;
     timer.done("spacing");
     const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeds, po);
@@ -203,11 +206,11 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                               std::to_string(net.isolines.size()) + " isolines");
     ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeds, hv, options.extraction);
     const MeshCheck chk = check_mesh(ex.mesh);
-    const bool topo_ok = chk.manifold() && euler_per_input_component(m, ex) == want_chi &&
-                         chk.boundary_loops == m.boundary_loops().size();
+    const std::vector<long> got_chi = euler_per_input_component(m, ex);
+    const bool topo_ok = chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();
     std::string why;
     if (!topo_ok) {
-      const std::vector<long> got = euler_per_input_component(m, ex);
+      const std::vector<long>& got = got_chi;
       long gs = 0, ws = 0;
       for (long x : got) gs += x;
       for (long x : want_chi) ws += x;
@@ -229,8 +232,14 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       // trace again with a finer spacing.
       // Failures are local (a thin handle or a tangle near a critical point), so
       // a slightly different net usually clears them.
-      if (++retries > 6) break;
-      h *= 0.93;
+      if (++retries > 8) break;
+      bool local = false;
+      for (std::size_t c = 0; c < got_chi.size(); ++c)
+        if (got_chi[c] != want_chi[c]) {
+          component_scale[c] *= 0.85;
+          local = true;
+        }
+      if (!local) h *= 0.93;
       continue;
     }
     const double count = double(ex.mesh.num_vertices());
