@@ -250,6 +250,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       best_err = err;
       r.mesh = std::move(ex.mesh);
       r.vertex_points = std::move(ex.vertex_points);
+      r.straight_vertices = std::move(ex.straight_vertices);
       r.extraction = ex.stats;
       r.check = chk;
       r.spacing = h;

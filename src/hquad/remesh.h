@@ -43,6 +43,7 @@ struct RemeshOptions {
 struct RemeshResult {
   PolyMesh mesh;                            ///< model coordinates
   std::vector<SurfacePoint> vertex_points;  ///< each output vertex as a point of the input surface
+  std::vector<char> straight_vertices;      ///< 1 at T-junctions (straight-angle ends of stopped lines)
   double spacing = 0;                       ///< the h used
   CriticalCounts critical;                  ///< of the field
   MeshCheck check;                          ///< topology of the output

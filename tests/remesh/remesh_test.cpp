@@ -45,6 +45,37 @@ TEST(Remesh, SphereWithPoleConstraints) {
   const RemeshResult r = remesh(pm, points({{0, 0.0}, {Index(s.positions.size() - 1), 1.0}}), o);
   expect_valid(pm, r);
   EXPECT_TRUE(r.check.closed());
+  // Apart from the two fans every face is a quad, or a larger polygon whose
+  // extra corners are straight-angle ends of stopped lines; every vertex other
+  // than the poles and those line ends has valence 4.
+  std::vector<int> valence(r.mesh.num_vertices(), 0);
+  std::vector<std::pair<Index, Index>> edges;
+  auto is_pole = [&](Index v) {
+    const SurfacePoint& p = r.vertex_points[v];
+    return p.kind == SurfacePoint::Kind::Vertex && (p.element == 0 || p.element == s.positions.size() - 1);
+  };
+  for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) {
+    const Index n = r.mesh.face_size(f);
+    const Index* fv = r.mesh.face(f);
+    int straight = 0, poles = 0;
+    for (Index i = 0; i < n; ++i) {
+      straight += r.straight_vertices[fv[i]];
+      poles += is_pole(fv[i]);
+      edges.emplace_back(std::min(fv[i], fv[(i + 1) % n]), std::max(fv[i], fv[(i + 1) % n]));
+    }
+    if (n == 3) EXPECT_EQ(poles, 1) << "a triangle away from the poles";
+    if (n > 4) EXPECT_GE(straight, int(n) - 4) << "a " << n << "-gon with only " << straight << " straight corners";
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (const auto& e : edges) {
+    ++valence[e.first];
+    ++valence[e.second];
+  }
+  int irregular = 0;
+  for (Index v = 0; v < r.mesh.num_vertices(); ++v)
+    if (!is_pole(v) && !r.straight_vertices[v] && valence[v] != 4) ++irregular;
+  EXPECT_EQ(irregular, 0);
   std::cerr << "sphere: V " << r.mesh.num_vertices() << " F " << r.mesh.num_faces() << " attempts " << r.attempts
             << " t-junctions " << r.extraction.t_junctions << "\n";
   for (std::size_t k = 0; k < r.check.faces_by_size.size(); ++k)
@@ -66,6 +97,9 @@ TEST(Remesh, TorusWithTwoLoops) {
   const RemeshResult r = remesh(pm, c, o);
   expect_valid(pm, r);
   EXPECT_EQ(r.critical.minima + r.critical.maxima + r.critical.saddles, 0u);
+  EXPECT_EQ(r.extraction.fans, 0u);
+  EXPECT_EQ(r.check.faces_by_size.size() > 3 ? r.check.faces_by_size[3] : 0u, 0u) << "no triangles";
+  EXPECT_EQ(r.check.euler_characteristic(), 0);
   std::cerr << "torus: V " << r.mesh.num_vertices() << " F " << r.mesh.num_faces() << " attempts " << r.attempts << "\n";
   for (std::size_t k = 0; k < r.check.faces_by_size.size(); ++k)
     if (r.check.faces_by_size[k]) std::cerr << "  " << k << "-gons: " << r.check.faces_by_size[k] << "\n";
