@@ -799,9 +799,22 @@ class GraphBuilder {
         }
       if (centres == 1 && poly.size() > 3) {
         std::rotate(poly.begin(), poly.begin() + long(centre), poly.end());
-        for (std::size_t i = 1; i + 1 < poly.size(); ++i) r.mesh.add_face({vid(poly[0]), vid(poly[i]), vid(poly[i + 1])});
-        ++r.stats.fans;
-        continue;
+        // A fan triangle must face the way the surface does at the extremum;
+        // where the ring is not star-shaped from it, keep the polygon whole.
+        const SurfacePoint& c = nodes_[poly[0]].sp;
+        Vec3 n = Vec3::Zero();
+        if (c.kind == SurfacePoint::Kind::Vertex)
+          m_.for_each_outgoing(c.element, [&](Index h) { n += m_.face_vector_area(TriMesh::face_of(h)); });
+        const Vec3 pc = c.position(m_);
+        bool star = n.squaredNorm() > 0;
+        for (std::size_t i = 1; i + 1 < poly.size() && star; ++i)
+          star = (nodes_[poly[i]].sp.position(m_) - pc).cross(nodes_[poly[i + 1]].sp.position(m_) - pc).dot(n) > 0;
+        if (star) {
+          for (std::size_t i = 1; i + 1 < poly.size(); ++i)
+            r.mesh.add_face({vid(poly[0]), vid(poly[i]), vid(poly[i + 1])});
+          ++r.stats.fans;
+          continue;
+        }
       }
       std::vector<Index> ids;
       for (Index n : poly) ids.push_back(vid(n));
