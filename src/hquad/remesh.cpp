@@ -150,7 +150,10 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   if (options.alpha > 0) curvature = std::make_unique<CurvatureField>(estimate_curvature(m));
   double area = 0;
   for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
-  double h = options.spacing > 0 ? options.spacing : std::sqrt(area / double(options.target_vertices));
+  // A net of spacing h has about area / h^2 crossings, plus the ends of
+  // stopped lines and fan centres: about 8% more on the shared test meshes,
+  // hence the first estimate's factor (later attempts correct from the count).
+  double h = options.spacing > 0 ? options.spacing : std::sqrt(1.08 * area / double(options.target_vertices));
   if (!(h > 0)) throw InputError("the mesh has zero area");
   // A spacing far below the input's resolution or above the model's size is not useful.
   if (h > m.bbox_diagonal()) throw OptionError("spacing " + std::to_string(h) + " is larger than the model (bounding-box diagonal " +
