@@ -7,9 +7,12 @@
 #include <unistd.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <sstream>
 #include <string>
 
 #include "hquad/errors.h"
+#include "hquad/field/auto_constraints.h"
 #include "hquad/field/critical_points.h"
 #include "hquad/field/gradient.h"
 #include "hquad/field/harmonic.h"
@@ -192,11 +195,20 @@ int run_info(const CommonArgs& a) {
   return kOk;
 }
 
+// How constraints are chosen when no constraint file is given.
+struct AutoArgs {
+  bool auto_mode = false;      // --auto
+  bool diameter = false;       // --diameter
+  std::string seed;            // --auto-seed VERTEX or x,y,z
+  double cluster_radius = 0;   // --cluster-radius R (model units; 0 = default)
+};
+
 struct FieldArgs {
   CommonArgs common;
   std::string constraints;
   std::string output;
   std::string weights = "cotan";
+  AutoArgs autoc;
 };
 
 hquad::LaplacianWeights parse_weights(const std::string& w) {
@@ -214,17 +226,107 @@ hquad::ConstraintSpec read_spec(const std::string& path) {
   }
 }
 
-hquad::VertexConstraints constraints_for(const hquad::ConstraintSpec& spec, const hquad::PreparedMesh& pm,
-                                         Progress& progress) {
-  hquad::VertexConstraints vc;
-  if (spec.empty()) {
-    vc = hquad::diameter_constraints(pm.mesh);
-    progress.note("no constraints given: a minimum and a maximum at the ends of each component's diameter");
-  } else {
-    vc = hquad::resolve_constraints(spec, pm);
+struct Vec3Parse {
+  bool ok = false;
+  hquad::Vec3 value = hquad::Vec3::Zero();
+};
+
+Vec3Parse parse_vec3(const std::string& text) {
+  Vec3Parse r;
+  std::stringstream ss(text);
+  std::string part;
+  int k = 0;
+  while (std::getline(ss, part, ',')) {
+    if (k >= 3) return r;
+    try {
+      std::size_t pos = 0;
+      r.value[k] = std::stod(part, &pos);
+      if (pos != part.size() || !std::isfinite(r.value[k])) return r;
+    } catch (const std::exception&) {
+      return r;
+    }
+    ++k;
   }
-  progress.stage("constraints", std::to_string(vc.vertices.size()) + " constrained vertices");
-  return vc;
+  r.ok = k == 3;
+  return r;
+}
+
+// The mesh vertex named by --auto-seed: an input vertex index or x,y,z.
+hquad::Index auto_seed_vertex(const std::string& text, const hquad::PreparedMesh& pm) {
+  if (text.find(',') != std::string::npos) {
+    hquad::ConstraintSpec spec;
+    hquad::PointConstraint p;
+    Vec3Parse v = parse_vec3(text);
+    if (!v.ok) throw hquad::OptionError("--auto-seed: '" + text + "' is not a vertex index or x,y,z");
+    p.position = v.value;
+    spec.points.push_back(p);
+    try {
+      return hquad::resolve_constraints(spec, pm).vertices.at(0);
+    } catch (const hquad::ConstraintError& e) {
+      throw hquad::ConstraintError(std::string("--auto-seed: ") + e.what());
+    }
+  }
+  std::size_t pos = 0;
+  unsigned long long idx = 0;
+  try {
+    idx = std::stoull(text, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos != text.size() || text.empty() || text[0] == '-')
+    throw hquad::OptionError("--auto-seed: '" + text + "' is not a vertex index or x,y,z");
+  if (idx >= pm.input_to_mesh.size())
+    throw hquad::ConstraintError("--auto-seed: vertex " + text + " does not exist (the input has " +
+                                 std::to_string(pm.input_to_mesh.size()) + " vertices, numbered from 0)");
+  const hquad::Index v = pm.input_to_mesh[idx];
+  if (v == hquad::kInvalid)
+    throw hquad::ConstraintError("--auto-seed: vertex " + text + " belongs to no face");
+  return v;
+}
+
+struct ChosenConstraints {
+  hquad::VertexConstraints vertex;
+  std::string method;  // "file", "auto" or "diameter"
+  json report = json::object();
+};
+
+ChosenConstraints constraints_for(const hquad::ConstraintSpec& spec, const hquad::PreparedMesh& pm,
+                                  const AutoArgs& a, double default_cluster_radius, Progress& progress) {
+  ChosenConstraints c;
+  if (!spec.empty()) {
+    if (a.auto_mode || a.diameter) throw hquad::OptionError("give a constraint file or --auto / --diameter, not both");
+    c.vertex = hquad::resolve_constraints(spec, pm);
+    c.method = "file";
+  } else if (a.diameter) {
+    if (a.auto_mode) throw hquad::OptionError("give --auto or --diameter, not both");
+    c.vertex = hquad::diameter_constraints(pm.mesh);
+    c.method = "diameter";
+    progress.note("diameter constraints: a minimum and a maximum at the ends of each component's diameter");
+  } else if (a.auto_mode || !a.seed.empty()) {
+    hquad::AutoConstraintOptions ao;
+    if (!a.seed.empty()) ao.seeds.push_back(auto_seed_vertex(a.seed, pm));
+    if (!(a.cluster_radius >= 0) || !std::isfinite(a.cluster_radius))
+      throw hquad::OptionError("--cluster-radius must be a finite number >= 0");
+    ao.cluster_radius = a.cluster_radius > 0 ? a.cluster_radius : default_cluster_radius;
+    const hquad::AutoConstraints ac = hquad::auto_constraints(pm.mesh, ao);
+    c.vertex = ac.constraints;
+    c.method = "auto";
+    json seeds = json::array(), maxima = json::array();
+    for (hquad::Index v : ac.seeds) seeds.push_back(pm.mesh_to_input[v]);
+    for (std::size_t k = ac.seeds.size(); k < ac.constraints.vertices.size(); ++k)
+      maxima.push_back({{"vertex", pm.mesh_to_input[ac.constraints.vertices[k]]}, {"value", ac.constraints.values[k]}});
+    c.report = {{"seeds", seeds}, {"maxima", maxima}, {"raw_maxima", ac.raw_maxima},
+                {"cluster_radius", ao.cluster_radius}};
+    progress.note("automatic constraints: " + std::to_string(ac.seeds.size()) + " seed(s) as minima, " +
+                  std::to_string(ac.maxima.size()) + " maxima kept of " + std::to_string(ac.raw_maxima) +
+                  " Poisson-field maxima");
+  } else {
+    c.vertex = hquad::diameter_constraints(pm.mesh);
+    c.method = "diameter";
+    progress.note("no constraints given: a minimum and a maximum at the ends of each component's diameter");
+  }
+  progress.stage("constraints", std::to_string(c.vertex.vertices.size()) + " constrained vertices (" + c.method + ")");
+  return c;
 }
 
 int run_field(const FieldArgs& a) {
@@ -236,7 +338,9 @@ int run_field(const FieldArgs& a) {
   check_output_path(a.output);
   const Loaded l = load(a.common, progress);
   const hquad::TriMesh& mesh = l.prepared.mesh;
-  const hquad::VertexConstraints vc = constraints_for(spec, l.prepared, progress);
+  const ChosenConstraints chosen =
+      constraints_for(spec, l.prepared, a.autoc, 0.05 * l.prepared.mesh.bbox_diagonal(), progress);
+  const hquad::VertexConstraints& vc = chosen.vertex;
   const auto t_solve = Clock::now();
   const hquad::VertexData<double> u = hquad::solve_harmonic(mesh, vc, ho);
   const double solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
@@ -256,6 +360,8 @@ int run_field(const FieldArgs& a) {
     json j = mesh_json(a.common.input, l.input, l.prepared);
     j["weights"] = a.weights;
     j["constrained_vertices"] = vc.vertices.size();
+    j["constraint_method"] = chosen.method;
+    if (chosen.method == "auto") j["auto_constraints"] = chosen.report;
     j["minima"] = cp.total.minima;
     j["maxima"] = cp.total.maxima;
     j["saddles"] = cp.total.saddles;
@@ -271,6 +377,7 @@ int run_field(const FieldArgs& a) {
 }
 
 struct RemeshArgs {
+  AutoArgs autoc;
   CommonArgs common;
   std::string output;
   std::string constraints;
@@ -317,7 +424,11 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   check_output_path(a.report);
   const hquad::ConstraintSpec spec = read_spec(a.constraints);
   const Loaded l = load(a.common, progress);
-  const hquad::VertexConstraints vc = constraints_for(spec, l.prepared, progress);
+  double area = 0;
+  for (hquad::Index f = 0; f < l.prepared.mesh.num_faces(); ++f) area += l.prepared.mesh.face_area(f);
+  const double h_estimate = ro.spacing > 0 ? ro.spacing : std::sqrt(1.08 * area / double(ro.target_vertices));
+  const ChosenConstraints chosen = constraints_for(spec, l.prepared, a.autoc, 5.0 * h_estimate, progress);
+  const hquad::VertexConstraints& vc = chosen.vertex;
   progress.start();
   const hquad::RemeshResult r = hquad::remesh(l.prepared, vc, ro);
   progress.start();
@@ -354,7 +465,9 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
               {"attempts", r.attempts},
               {"weights_used", r.weights_used == hquad::LaplacianWeights::Cotan ? "cotan" : "mean-value"},
               {"spurious_cotan_extrema", r.spurious_extrema},
+              {"constraint_method", chosen.method},
               {"repairs", repairs_json(l.prepared.repairs)}};
+  if (chosen.method == "auto") rep["auto_constraints"] = chosen.report;
   if (!a.report.empty()) {
     try {
       hquad::write_file_atomically(a.report, rep.dump(2) + "\n");
@@ -364,6 +477,15 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   }
   if (a.common.json) std::cout << rep.dump(2) << "\n";
   return kOk;
+}
+
+void add_auto(CLI::App* cmd, AutoArgs& a) {
+  cmd->add_flag("--auto", a.auto_mode,
+                "Automatic constraints (paper 7.1): maxima of a Poisson field, clustered, and a seed as minimum");
+  cmd->add_flag("--diameter", a.diameter, "A minimum and a maximum at the ends of each component's diameter");
+  cmd->add_option("--auto-seed", a.seed, "Seed of the Poisson field: an input vertex index (0-based) or x,y,z");
+  cmd->add_option("--cluster-radius", a.cluster_radius,
+                  "Maxima closer than this (model units) merge (default 5 h for remesh, 5% of the diagonal for field)");
 }
 
 void add_common(CLI::App* cmd, CommonArgs& a) {
@@ -396,6 +518,7 @@ int main(int argc, char** argv) {
   field->add_option("-o,--output", field_args.output, "Output mesh with the field as vertex property 'u' (.ply)");
   field->add_option("--weights", field_args.weights, "Laplacian weights: cotan or mean-value")
       ->capture_default_str();
+  add_auto(field, field_args.autoc);
 
   RemeshArgs remesh_args;
   CLI::App* rem = app.add_subcommand("remesh", "Remesh IN into a quad-dominant mesh OUT (.obj, .off, .ply)");
@@ -413,6 +536,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rem->add_option("--weights", remesh_args.weights, "Laplacian weights: cotan or mean-value")->capture_default_str();
   rem->add_option("--report", remesh_args.report, "Write a JSON report (options, stage times, counts)");
+  add_auto(rem, remesh_args.autoc);
 
   try {
     app.parse(argc, argv);

@@ -175,7 +175,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   bool have = false;
   double best_err = std::numeric_limits<double>::infinity();
   int retries = 0;
-  for (int attempt = 0; attempt < 14; ++attempt) {
+  for (int attempt = 0; attempt < 16; ++attempt) {
     ++r.attempts;
     const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale);
     const VertexData<double>& hv = sf.h1;
@@ -235,14 +235,21 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       // trace again with a finer spacing.
       // Failures are local (a thin handle or a tangle near a critical point), so
       // a slightly different net usually clears them.
-      if (++retries > 8) break;
+      if (++retries > 10) break;
+      // First a slightly different net at the same density (a perturbed stop
+      // distance); if that fails too, a finer spacing where the output was wrong.
+      if (retries % 2 == 1) {
+        po.tau = options.tau * (1.0 + 0.04 * ((retries / 2) % 2 == 0 ? 1 : -1) * (1 + retries / 4));
+        continue;
+      }
+      po.tau = options.tau;
       bool local = false;
       for (std::size_t c = 0; c < got_chi.size(); ++c)
         if (got_chi[c] != want_chi[c]) {
-          component_scale[c] *= 0.85;
+          component_scale[c] *= 0.9;
           local = true;
         }
-      if (!local) h *= 0.93;
+      if (!local) h *= 0.95;
       continue;
     }
     const double count = double(ex.mesh.num_vertices());

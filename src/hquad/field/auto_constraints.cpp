@@ -1,0 +1,125 @@
+#include "hquad/field/auto_constraints.h"
+
+#include <algorithm>
+#include <limits>
+#include <queue>
+#include <string>
+
+#include "hquad/errors.h"
+#include "hquad/mesh/edge_paths.h"
+
+namespace hquad {
+
+namespace {
+
+// Marks every vertex within `radius` (edge-graph distance) of `source`.
+void mark_within(const TriMesh& m, Index source, double radius, std::vector<double>& dist,
+                 std::vector<Index>& touched, std::vector<char>& mark) {
+  using Item = std::pair<double, Index>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
+  dist[source] = 0;
+  touched.push_back(source);
+  q.emplace(0.0, source);
+  while (!q.empty()) {
+    const auto [d, v] = q.top();
+    q.pop();
+    if (d > dist[v]) continue;
+    mark[v] = 1;
+    auto relax = [&](Index w) {
+      const double nd = d + (m.position(w) - m.position(v)).norm();
+      if (nd <= radius && nd < dist[w]) {
+        if (dist[w] == std::numeric_limits<double>::infinity()) touched.push_back(w);
+        dist[w] = nd;
+        q.emplace(nd, w);
+      }
+    };
+    m.for_each_outgoing(v, [&](Index h) {
+      relax(m.to(h));
+      if (m.ccw_rotate(h) == kInvalid) relax(m.from(TriMesh::prev(h)));
+    });
+  }
+}
+
+}  // namespace
+
+AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& options) {
+  AutoConstraints out;
+  const Index nv = m.num_vertices();
+  // Seeds: the user's, then one per remaining component.
+  std::vector<Index> seed_of(m.num_components(), kInvalid);
+  for (Index s : options.seeds) {
+    if (s >= nv || m.vertex_component(s) == kInvalid)
+      throw ConstraintError("auto seed: vertex " + std::to_string(s) + " is not a vertex of the mesh");
+    Index& slot = seed_of[m.vertex_component(s)];
+    if (slot != kInvalid && slot != s)
+      throw ConstraintError("auto seed: vertices " + std::to_string(slot) + " and " + std::to_string(s) +
+                            " lie on the same component; give one seed per component");
+    slot = s;
+  }
+  for (Index v = 0; v < nv; ++v) {
+    const Index c = m.vertex_component(v);
+    if (c == kInvalid || seed_of[c] != kInvalid) continue;
+    seed_of[c] = approximate_diameter(m, v).first;
+  }
+  out.seeds = seed_of;
+
+  // Right-hand side |L x|: the mean-curvature normal's length times the vertex area.
+  const Eigen::SparseMatrix<double> L = laplacian(m);
+  Eigen::MatrixXd X(nv, 3);
+  for (Index v = 0; v < nv; ++v) X.row(v) = m.position(v).transpose();
+  const Eigen::MatrixXd LX = L * X;
+  VertexData<double> rhs(nv);
+  for (Index v = 0; v < nv; ++v) rhs[v] = LX.row(v).norm();
+
+  HarmonicOptions ho;
+  ho.weights = LaplacianWeights::MeanValue;
+  HarmonicSolver solver(m, out.seeds, ho);
+  VertexData<double> f = solver.solve(std::vector<double>(out.seeds.size(), 0.0), rhs);
+
+  // Normalise per component so values are comparable with "max" = 1.
+  std::vector<double> top(m.num_components(), 0.0);
+  for (Index v = 0; v < nv; ++v)
+    if (m.vertex_component(v) != kInvalid) top[m.vertex_component(v)] = std::max(top[m.vertex_component(v)], f[v]);
+  for (Index v = 0; v < nv; ++v) {
+    const Index c = m.vertex_component(v);
+    if (c != kInvalid && top[c] > 0) f[v] /= top[c];
+  }
+
+  // Strict local maxima of f.
+  std::vector<Index> maxima;
+  for (Index v = 0; v < nv; ++v) {
+    if (m.vertex_halfedge(v) == kInvalid) continue;
+    bool is_max = f[v] > 0;
+    m.for_each_outgoing(v, [&](Index h) {
+      is_max = is_max && f[m.to(h)] < f[v];
+      if (m.ccw_rotate(h) == kInvalid) is_max = is_max && f[m.from(TriMesh::prev(h))] < f[v];
+    });
+    if (is_max) maxima.push_back(v);
+  }
+  out.raw_maxima = maxima.size();
+  // Cluster: the highest maximum of each neighbourhood represents it.
+  std::sort(maxima.begin(), maxima.end(), [&](Index a, Index b) { return f[a] > f[b] || (f[a] == f[b] && a < b); });
+  const double radius = options.cluster_radius > 0 ? options.cluster_radius : 0.05 * m.bbox_diagonal();
+  std::vector<double> dist(nv, std::numeric_limits<double>::infinity());
+  std::vector<char> covered(nv, 0);
+  std::vector<Index> touched;
+  for (Index v : maxima) {
+    if (covered[v]) continue;
+    out.maxima.push_back(v);
+    mark_within(m, v, radius, dist, touched, covered);
+    for (Index w : touched) dist[w] = std::numeric_limits<double>::infinity();
+    touched.clear();
+  }
+  for (Index s : out.seeds) {
+    out.constraints.vertices.push_back(s);
+    out.constraints.values.push_back(0.0);
+  }
+  for (Index v : out.maxima) {
+    out.constraints.vertices.push_back(v);
+    out.constraints.values.push_back(f[v]);
+  }
+  out.poisson = std::move(f);
+  return out;
+}
+
+}  // namespace hquad

@@ -1,0 +1,35 @@
+#pragma once
+// Semi-automatic constraints (paper section 7.1): a Poisson field
+// Delta f = -|Delta x| with one constrained vertex per component, whose local
+// maxima, clustered by surface distance, become the maxima of the harmonic
+// field (with their f values) and the seed its minimum.
+#include <vector>
+
+#include "hquad/field/harmonic.h"
+
+namespace hquad {
+
+struct AutoConstraintOptions {
+  /// One seed (mesh vertex) per component to constrain the Poisson field;
+  /// components without one get an automatic seed: the end of a diameter
+  /// sweep, which lies on the tip of a protrusion. Default: none given.
+  std::vector<Index> seeds;
+  /// Maxima closer than this (edge-graph distance, model units) to a higher
+  /// maximum are merged into it. 0 = 5% of the bounding-box diagonal.
+  double cluster_radius = 0;
+};
+
+struct AutoConstraints {
+  VertexConstraints constraints;  ///< seeds at 0, kept maxima at their Poisson values
+  std::vector<Index> seeds;       ///< one per component
+  std::vector<Index> maxima;      ///< the kept maxima
+  std::size_t raw_maxima = 0;     ///< local maxima of f before clustering
+  VertexData<double> poisson;     ///< f, normalised to [0, 1] per component
+};
+
+/// Computes the constraints. Mean-value weights are used for the Poisson
+/// solve: their positivity makes the seed the only minimum (section 7.1).
+/// Throws ConstraintError for a seed out of range or two seeds in one component.
+AutoConstraints auto_constraints(const TriMesh& mesh, const AutoConstraintOptions& options = {});
+
+}  // namespace hquad
