@@ -290,12 +290,17 @@ struct ChosenConstraints {
   json report = json::object();
 };
 
-ChosenConstraints constraints_for(const hquad::ConstraintSpec& spec, const hquad::PreparedMesh& pm,
-                                  const AutoArgs& a, double default_cluster_radius, Progress& progress) {
+ChosenConstraints constraints_for(const hquad::ConstraintSpec& spec, const std::string& file,
+                                  const hquad::PreparedMesh& pm, const AutoArgs& a, double default_cluster_radius,
+                                  Progress& progress) {
   ChosenConstraints c;
   if (!spec.empty()) {
     if (a.auto_mode || a.diameter) throw hquad::OptionError("give a constraint file or --auto / --diameter, not both");
-    c.vertex = hquad::resolve_constraints(spec, pm);
+    try {
+      c.vertex = hquad::resolve_constraints(spec, pm);
+    } catch (const hquad::ConstraintError& e) {
+      throw hquad::ConstraintError(file + ": " + e.what());  // say which file the item is in
+    }
     c.method = "file";
   } else if (a.diameter) {
     if (a.auto_mode) throw hquad::OptionError("give --auto or --diameter, not both");
@@ -339,7 +344,7 @@ int run_field(const FieldArgs& a) {
   const Loaded l = load(a.common, progress);
   const hquad::TriMesh& mesh = l.prepared.mesh;
   const ChosenConstraints chosen =
-      constraints_for(spec, l.prepared, a.autoc, 0.05 * l.prepared.mesh.bbox_diagonal(), progress);
+      constraints_for(spec, a.constraints, l.prepared, a.autoc, 0.05 * l.prepared.mesh.bbox_diagonal(), progress);
   const hquad::VertexConstraints& vc = chosen.vertex;
   const auto t_solve = Clock::now();
   const hquad::VertexData<double> u = hquad::solve_harmonic(mesh, vc, ho);
@@ -427,7 +432,7 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   double area = 0;
   for (hquad::Index f = 0; f < l.prepared.mesh.num_faces(); ++f) area += l.prepared.mesh.face_area(f);
   const double h_estimate = ro.spacing > 0 ? ro.spacing : std::sqrt(1.08 * area / double(ro.target_vertices));
-  const ChosenConstraints chosen = constraints_for(spec, l.prepared, a.autoc, 5.0 * h_estimate, progress);
+  const ChosenConstraints chosen = constraints_for(spec, a.constraints, l.prepared, a.autoc, 5.0 * h_estimate, progress);
   const hquad::VertexConstraints& vc = chosen.vertex;
   progress.start();
   const hquad::RemeshResult r = hquad::remesh(l.prepared, vc, ro);
