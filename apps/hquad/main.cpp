@@ -307,7 +307,7 @@ ChosenConstraints constraints_for(const hquad::ConstraintSpec& spec, const std::
     c.vertex = hquad::diameter_constraints(pm.mesh);
     c.method = "diameter";
     progress.note("diameter constraints: a minimum and a maximum at the ends of each component's diameter");
-  } else if (a.auto_mode || !a.seed.empty()) {
+  } else {  // --auto, also the default without a constraint file
     hquad::AutoConstraintOptions ao;
     if (!a.seed.empty()) ao.seeds.push_back(auto_seed_vertex(a.seed, pm));
     if (!(a.cluster_radius >= 0) || !std::isfinite(a.cluster_radius))
@@ -325,10 +325,6 @@ ChosenConstraints constraints_for(const hquad::ConstraintSpec& spec, const std::
     progress.note("automatic constraints: " + std::to_string(ac.seeds.size()) + " seed(s) as minima, " +
                   std::to_string(ac.maxima.size()) + " maxima kept of " + std::to_string(ac.raw_maxima) +
                   " Poisson-field maxima");
-  } else {
-    c.vertex = hquad::diameter_constraints(pm.mesh);
-    c.method = "diameter";
-    progress.note("no constraints given: a minimum and a maximum at the ends of each component's diameter");
   }
   progress.stage("constraints", std::to_string(c.vertex.vertices.size()) + " constrained vertices (" + c.method + ")");
   return c;
@@ -484,9 +480,45 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   return kOk;
 }
 
+struct ConstraintsArgs {
+  CommonArgs common;
+  AutoArgs autoc;
+  std::string output;
+};
+
+// Writes the automatic constraints as an editable constraint file (input vertex ids).
+int run_constraints(const ConstraintsArgs& a) {
+  Progress progress(a.common.quiet || a.common.json);
+  check_output_path(a.output);
+  const Loaded l = load(a.common, progress);
+  const ChosenConstraints chosen =
+      constraints_for({}, "", l.prepared, a.autoc, 0.05 * l.prepared.mesh.bbox_diagonal(), progress);
+  hquad::ConstraintSpec spec;
+  for (std::size_t k = 0; k < chosen.vertex.vertices.size(); ++k) {
+    hquad::PointConstraint p;
+    p.vertex = l.prepared.mesh_to_input[chosen.vertex.vertices[k]];
+    p.value.number = chosen.vertex.values[k];
+    if (chosen.vertex.values[k] == 0.0) p.value.kind = hquad::ConstraintValue::Kind::Min;
+    spec.points.push_back(p);
+  }
+  try {
+    hquad::write_file_atomically(a.output, hquad::constraints_to_json(spec));
+  } catch (const hquad::IoError& e) {
+    throw OutputFailure(e.what());
+  }
+  progress.stage("write", a.output);
+  if (a.common.json) {
+    json j = {{"output", a.output}, {"constraint_method", chosen.method}, {"points", spec.points.size()}};
+    if (chosen.method == "auto") j["auto_constraints"] = chosen.report;
+    std::cout << j.dump(2) << "\n";
+  }
+  return kOk;
+}
+
 void add_auto(CLI::App* cmd, AutoArgs& a) {
   cmd->add_flag("--auto", a.auto_mode,
-                "Automatic constraints (paper 7.1): maxima of a Poisson field, clustered, and a seed as minimum");
+                "Automatic constraints (paper 7.1; the default without -c): maxima of a Poisson field, "
+                "clustered, and a seed as minimum");
   cmd->add_flag("--diameter", a.diameter, "A minimum and a maximum at the ends of each component's diameter");
   cmd->add_option("--auto-seed", a.seed, "Seed of the Poisson field: an input vertex index (0-based) or x,y,z");
   cmd->add_option("--cluster-radius", a.cluster_radius,
@@ -519,18 +551,24 @@ int main(int argc, char** argv) {
   CLI::App* field = app.add_subcommand("field", "Solve the harmonic field under constraints and write it");
   add_common(field, field_args.common);
   field->add_option("-c,--constraints", field_args.constraints,
-                    "Constraint file (JSON; see README). Without it: min and max at the ends of a diameter");
+                    "Constraint file (JSON; see README). Without it: automatic constraints (--auto)");
   field->add_option("-o,--output", field_args.output, "Output mesh with the field as vertex property 'u' (.ply)");
   field->add_option("--weights", field_args.weights, "Laplacian weights: cotan or mean-value")
       ->capture_default_str();
   add_auto(field, field_args.autoc);
+
+  ConstraintsArgs constraints_args;
+  CLI::App* cons = app.add_subcommand("constraints", "Write the automatic constraints as an editable constraint file");
+  add_common(cons, constraints_args.common);
+  cons->add_option("-o,--output", constraints_args.output, "Constraint file to write (JSON)")->required();
+  add_auto(cons, constraints_args.autoc);
 
   RemeshArgs remesh_args;
   CLI::App* rem = app.add_subcommand("remesh", "Remesh IN into a quad-dominant mesh OUT (.obj, .off, .ply)");
   add_common(rem, remesh_args.common);
   rem->add_option("output", remesh_args.output, "Output mesh (.obj, .off or .ply)")->required();
   rem->add_option("-c,--constraints", remesh_args.constraints,
-                  "Constraint file (JSON; see README). Without it: min and max at the ends of a diameter");
+                  "Constraint file (JSON; see README). Without it: automatic constraints (--auto)");
   CLI::Option* spacing_opt =
       rem->add_option("--spacing", remesh_args.spacing, "Isotropic spacing h in model units");
   CLI::Option* target_opt = rem->add_option("--target-vertices", remesh_args.target_vertices,
@@ -554,6 +592,7 @@ int main(int argc, char** argv) {
   try {
     if (*info) return run_info(info_args);
     if (*field) return run_field(field_args);
+    if (*cons) return run_constraints(constraints_args);
     if (*rem) return run_remesh(remesh_args, spacing_opt->count() > 0, target_opt->count() > 0);
   } catch (const hquad::InputError& e) {
     std::cerr << "hquad: error: " << e.what() << "\n";

@@ -294,6 +294,8 @@ RemeshResult remesh(const PreparedMesh& input, const VertexConstraints& constrai
     }
     if (spurious > 0) {
       ho.weights = LaplacianWeights::MeanValue;
+      // UMFPACK is exact and robust here; BiCGSTAB can break down on such meshes.
+      if (input.mesh.num_vertices() < 300000) ho.solver = HarmonicSolverKind::Direct;
       u = solve_harmonic(input.mesh, constraints, ho);
     }
   }

@@ -185,12 +185,36 @@ TEST_F(Cli, FieldWritesPlyAndJson) {
   EXPECT_EQ(json::parse(mv.out)["morse_ok"], true);
 }
 
-TEST_F(Cli, FieldWithoutConstraintsUsesTheDiameter) {
+TEST_F(Cli, FieldWithoutConstraintsIsAutomaticOrDiameter) {
   const fs::path in = write_mesh_file("cyl.off", shapes::cylinder(12, 30, 1.0, 8.0).poly());
-  const CmdResult r = run("field " + in.string() + " --json");
+  CmdResult r = run("field " + in.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
-  const json j = json::parse(r.out);
+  json j = json::parse(r.out);
   EXPECT_EQ(j["morse_ok"], true);
+  EXPECT_EQ(j["constraint_method"], "auto");
+  EXPECT_TRUE(j["auto_constraints"].contains("maxima"));
+  r = run("field " + in.string() + " --diameter --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  EXPECT_EQ(j["constraint_method"], "diameter");
+  EXPECT_EQ(j["constrained_vertices"], 2);
+}
+
+TEST_F(Cli, ConstraintsCommandWritesAnEditableFile) {
+  const fs::path in = write_mesh_file("torus.obj", shapes::torus(40, 16).poly());
+  const fs::path c = dir_ / "auto.json";
+  CmdResult r = run("constraints " + in.string() + " -o " + c.string() + " --auto-seed 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(slurp(c));
+  ASSERT_GE(j["points"].size(), 2u);
+  EXPECT_EQ(j["points"][0]["vertex"], 5);
+  EXPECT_EQ(j["points"][0]["value"], "min");
+  // The file works as input to remesh.
+  r = run("remesh " + in.string() + " " + (dir_ / "out.obj").string() + " -c " + c.string() +
+          " --target-vertices 300 -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(run("constraints " + in.string() + " -o " + c.string() + " --auto-seed 100000").code, 3);
+  EXPECT_EQ(run("constraints " + in.string() + " -o " + c.string() + " --auto-seed abc").code, 3);
 }
 
 TEST_F(Cli, BadConstraintsExitThreeAndWriteNothing) {

@@ -72,7 +72,13 @@ AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& 
   for (Index v = 0; v < nv; ++v) rhs[v] = LX.row(v).norm();
 
   HarmonicOptions ho;
-  ho.weights = LaplacianWeights::MeanValue;
+  // Mean-value weights keep the seed the only minimum (positive weights).
+  // Their asymmetric system goes to UMFPACK: BiCGSTAB can break down on this
+  // right-hand side. Very large meshes use cotan weights and multigrid CG.
+  if (nv < 300000) {
+    ho.weights = LaplacianWeights::MeanValue;
+    ho.solver = HarmonicSolverKind::Direct;
+  }
   HarmonicSolver solver(m, out.seeds, ho);
   VertexData<double> f = solver.solve(std::vector<double>(out.seeds.size(), 0.0), rhs);
 

@@ -28,7 +28,8 @@ struct AutoConstraints {
 };
 
 /// Computes the constraints. Mean-value weights are used for the Poisson
-/// solve: their positivity makes the seed the only minimum (section 7.1).
+/// solve (below 300k vertices; cotan and multigrid above): their positivity
+/// makes the seed the only minimum (section 7.1).
 /// Throws ConstraintError for a seed out of range or two seeds in one component.
 AutoConstraints auto_constraints(const TriMesh& mesh, const AutoConstraintOptions& options = {});
 
