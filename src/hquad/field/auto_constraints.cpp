@@ -72,13 +72,14 @@ AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& 
   for (Index v = 0; v < nv; ++v) rhs[v] = LX.row(v).norm();
 
   HarmonicOptions ho;
-  // Mean-value weights keep the seed the only minimum (positive weights).
-  // Their asymmetric system goes to UMFPACK: BiCGSTAB can break down on this
-  // right-hand side. Very large meshes use cotan weights and multigrid CG.
-  if (nv < 300000) {
-    ho.weights = LaplacianWeights::MeanValue;
-    ho.solver = HarmonicSolverKind::Direct;
-  }
+  ho.weights = options.weights;
+  // Only the positions of f's maxima matter, not 12 digits: a looser
+  // tolerance also keeps the iteration clear of its rounding floor, which
+  // a right-hand side of this size can reach before 1e-12.
+  ho.tolerance = 1e-9;
+  // The asymmetric mean-value system goes to UMFPACK: BiCGSTAB can break
+  // down on this right-hand side.
+  if (ho.weights == LaplacianWeights::MeanValue && nv < 300000) ho.solver = HarmonicSolverKind::Direct;
   HarmonicSolver solver(m, out.seeds, ho);
   VertexData<double> f = solver.solve(std::vector<double>(out.seeds.size(), 0.0), rhs);
 

@@ -17,6 +17,10 @@ struct AutoConstraintOptions {
   /// Maxima closer than this (edge-graph distance, model units) to a higher
   /// maximum are merged into it. 0 = 5% of the bounding-box diagonal.
   double cluster_radius = 0;
+  /// Weights of the Poisson solve. Cotan (default) is symmetric and fast
+  /// (multigrid CG); mean-value weights are positive, so the seed is provably
+  /// the only minimum, but their system is solved directly and is slower.
+  LaplacianWeights weights = LaplacianWeights::Cotan;
 };
 
 struct AutoConstraints {
@@ -27,9 +31,7 @@ struct AutoConstraints {
   VertexData<double> poisson;     ///< f, normalised to [0, 1] per component
 };
 
-/// Computes the constraints. Mean-value weights are used for the Poisson
-/// solve (below 300k vertices; cotan and multigrid above): their positivity
-/// makes the seed the only minimum (section 7.1).
+/// Computes the constraints (see AutoConstraintOptions for the weights).
 /// Throws ConstraintError for a seed out of range or two seeds in one component.
 AutoConstraints auto_constraints(const TriMesh& mesh, const AutoConstraintOptions& options = {});
 

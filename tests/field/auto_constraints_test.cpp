@@ -1,0 +1,86 @@
+#include "hquad/field/auto_constraints.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hquad/errors.h"
+#include "hquad/field/critical_points.h"
+#include "shapes.h"
+
+using namespace hquad;
+
+namespace {
+
+// A sphere with three protrusions along +x, +y and +z.
+const std::vector<Vec3> kTips = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+
+TriMesh bumpy_sphere() {
+  auto s = shapes::icosphere(4);
+  for (Vec3& p : s.positions) {
+    double grow = 1.0;
+    for (const Vec3& d : kTips) grow += 0.8 * std::exp(-(p - d).squaredNorm() / 0.04);
+    p *= grow;
+  }
+  return s.mesh();
+}
+
+Index nearest_vertex(const TriMesh& m, const Vec3& p) {
+  Index best = 0;
+  for (Index v = 1; v < m.num_vertices(); ++v)
+    if ((m.position(v) - p).squaredNorm() < (m.position(best) - p).squaredNorm()) best = v;
+  return best;
+}
+
+}  // namespace
+
+TEST(AutoConstraints, FindsTheTipsOfProtrusions) {
+  const TriMesh m = bumpy_sphere();
+  AutoConstraintOptions o;
+  o.seeds = {nearest_vertex(m, 1.8 * kTips[0])};
+  o.cluster_radius = 0.5;
+  const AutoConstraints a = auto_constraints(m, o);
+  ASSERT_EQ(a.seeds.size(), 1u);
+  EXPECT_EQ(a.seeds[0], o.seeds[0]);
+  // The two other tips are maxima of the Poisson field, with values in (0, 1].
+  for (int k : {1, 2}) {
+    bool found = false;
+    for (Index v : a.maxima) found = found || (m.position(v) - 1.8 * kTips[k]).norm() < 0.25;
+    EXPECT_TRUE(found) << "no maximum near tip " << k;
+  }
+  ASSERT_EQ(a.constraints.vertices.size(), a.seeds.size() + a.maxima.size());
+  EXPECT_EQ(a.constraints.values[0], 0.0);
+  for (std::size_t k = 1; k < a.constraints.values.size(); ++k) {
+    EXPECT_GT(a.constraints.values[k], 0.0);
+    EXPECT_LE(a.constraints.values[k], 1.0);
+  }
+  // The harmonic field under these constraints has its extrema exactly there.
+  const VertexData<double> u = solve_harmonic(m, a.constraints);
+  const CriticalPoints cp = classify_critical_points(m, u);
+  EXPECT_TRUE(cp.morse_ok);
+  EXPECT_EQ(cp.total.minima, 1u);
+  EXPECT_EQ(cp.total.maxima, a.maxima.size());
+}
+
+TEST(AutoConstraints, ClusteringMergesNearbyMaxima) {
+  const TriMesh m = bumpy_sphere();
+  AutoConstraintOptions o;
+  o.seeds = {nearest_vertex(m, 1.8 * kTips[0])};
+  o.cluster_radius = 10.0;  // larger than the model: one maximum is left
+  const AutoConstraints a = auto_constraints(m, o);
+  EXPECT_EQ(a.maxima.size(), 1u);
+  EXPECT_GE(a.raw_maxima, a.maxima.size());
+}
+
+TEST(AutoConstraints, AutomaticSeedAndBadSeeds) {
+  const TriMesh m = bumpy_sphere();
+  const AutoConstraints a = auto_constraints(m);
+  ASSERT_EQ(a.seeds.size(), 1u);
+  EXPECT_GE(a.maxima.size(), 1u);
+  AutoConstraintOptions bad;
+  bad.seeds = {m.num_vertices() + 5};
+  EXPECT_THROW(auto_constraints(m, bad), ConstraintError);
+  AutoConstraintOptions two;
+  two.seeds = {0, 1};
+  EXPECT_THROW(auto_constraints(m, two), ConstraintError);
+}
