@@ -59,7 +59,12 @@ AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& 
   for (Index v = 0; v < nv; ++v) {
     const Index c = m.vertex_component(v);
     if (c == kInvalid || seed_of[c] != kInvalid) continue;
-    seed_of[c] = approximate_diameter(m, v).first;
+    // The farthest vertex from an arbitrary one lies on the tip of a protrusion.
+    const std::vector<double> d = edge_distances(m, {v});
+    Index far = v;
+    for (Index w = 0; w < nv; ++w)
+      if (m.vertex_component(w) == c && d[w] > d[far]) far = w;
+    seed_of[c] = far;
   }
   out.seeds = seed_of;
 
