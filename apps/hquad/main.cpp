@@ -384,8 +384,9 @@ struct RemeshArgs {
   std::string constraints;
   std::string weights = "cotan";
   std::string report;
-  double spacing = 0;
-  long long target_vertices = 5000;
+  std::string field;
+  std::string spacing;                  // one value or a comma-separated list
+  std::string target_vertices = "5000";  // likewise
   double alpha = 0;
   double tau = 0.5;
 };
@@ -397,86 +398,196 @@ json faces_by_size_json(const hquad::MeshCheck& c) {
   return j;
 }
 
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) out.push_back(part);
+  if (!text.empty() && text.back() == ',') out.push_back("");
+  return out;
+}
+
+double parse_positive(const std::string& text, const char* option) {
+  try {
+    std::size_t pos = 0;
+    const double x = std::stod(text, &pos);
+    if (pos == text.size() && x > 0 && std::isfinite(x)) return x;
+  } catch (const std::exception&) {
+  }
+  throw hquad::OptionError(std::string(option) + " takes positive numbers, not '" + text + "'");
+}
+
+std::string replace_placeholder(const std::string& path, const std::string& value) {
+  std::string out = path;
+  const auto pos = out.find("{}");
+  if (pos != std::string::npos) out.replace(pos, 2, value);
+  return out;
+}
+
+// A field file written by `hquad field` for this very mesh: same prepared
+// vertices (to 1e-9 of the diagonal) and faces, and a finite 'u' per vertex.
+hquad::VertexData<double> read_field_for(const std::string& path, const hquad::PreparedMesh& pm) {
+  std::vector<double> u;
+  hquad::PolyMesh fm;
+  try {
+    fm = hquad::read_mesh(path, &u, "u");
+  } catch (const hquad::Error& e) {
+    throw hquad::OptionError(std::string("--field: ") + e.what());
+  }
+  const hquad::TriMesh& m = pm.mesh;
+  auto mismatch = [&](const std::string& what) {
+    throw hquad::OptionError("--field: " + path + " does not belong to this mesh: " + what +
+                             " (write it with 'hquad field' from the same input and --weld)");
+  };
+  if (fm.num_vertices() != m.num_vertices())
+    mismatch(std::to_string(fm.num_vertices()) + " vertices, the prepared mesh has " +
+             std::to_string(m.num_vertices()));
+  if (fm.num_faces() != m.num_faces())
+    mismatch(std::to_string(fm.num_faces()) + " faces, the prepared mesh has " + std::to_string(m.num_faces()));
+  const double tol = 1e-9 * m.bbox_diagonal();
+  for (hquad::Index v = 0; v < m.num_vertices(); ++v)
+    if ((fm.positions[v] - (m.position(v) + m.origin())).norm() > tol)
+      mismatch("vertex " + std::to_string(v) + " is elsewhere");
+  for (std::size_t f = 0; f < fm.num_faces(); ++f) {
+    const hquad::Triangle& t = m.triangle(hquad::Index(f));
+    if (fm.face_size(f) != 3 || fm.face(f)[0] != t[0] || fm.face(f)[1] != t[1] || fm.face(f)[2] != t[2])
+      mismatch("face " + std::to_string(f) + " differs");
+  }
+  if (u.size() != m.num_vertices()) mismatch("it has no value 'u' per vertex");
+  for (hquad::Index v = 0; v < m.num_vertices(); ++v)
+    if (!std::isfinite(u[v])) throw hquad::OptionError("--field: " + path + ": u is not finite at vertex " + std::to_string(v));
+  return u;
+}
+
 int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   Progress progress(a.common.quiet);
   if (spacing_given && target_given) throw hquad::OptionError("give --spacing or --target-vertices, not both");
-  hquad::RemeshOptions ro;
-  ro.weights = parse_weights(a.weights);
-  if (spacing_given) {
-    if (!(a.spacing > 0) || !std::isfinite(a.spacing))
-      throw hquad::OptionError("--spacing must be a positive number in model units");
-    ro.spacing = a.spacing;
-  }
-  if (a.target_vertices < 4 || a.target_vertices > 100000000)
-    throw hquad::OptionError("--target-vertices must be between 4 and 100000000");
-  ro.target_vertices = std::size_t(a.target_vertices);
-  ro.alpha = a.alpha;
-  ro.tau = a.tau;
-  ro.progress = [&](const std::string& stage, double seconds, const std::string& detail) {
+  hquad::RemeshOptions base;
+  base.weights = parse_weights(a.weights);
+  base.alpha = a.alpha;
+  base.tau = a.tau;
+  base.progress = [&](const std::string& stage, double seconds, const std::string& detail) {
     (void)seconds;
     progress.stage(stage, detail);
   };
-  try {
-    hquad::format_from_path(a.output);  // an unsupported output extension fails before any work
-  } catch (const hquad::InputError& e) {
-    throw OutputFailure(e.what());
+  // One run per listed spacing or target: the field is solved once for all.
+  struct Run {
+    std::string label;
+    hquad::RemeshOptions options;
+  };
+  std::vector<Run> runs;
+  const std::vector<std::string> values = split_list(spacing_given ? a.spacing : a.target_vertices);
+  for (const std::string& v : values) {
+    Run r{v, base};
+    if (spacing_given) {
+      r.options.spacing = parse_positive(v, "--spacing");
+    } else {
+      const double n = parse_positive(v, "--target-vertices");
+      if (n != std::floor(n) || n < 4 || n > 100000000)
+        throw hquad::OptionError("--target-vertices must be whole numbers between 4 and 100000000, not '" + v + "'");
+      r.options.target_vertices = std::size_t(n);
+    }
+    runs.push_back(r);
   }
-  check_output_path(a.output);
-  check_output_path(a.report);
-  const hquad::ConstraintSpec spec = read_spec(a.constraints);
-  const Loaded l = load(a.common, progress);
-  double area = 0;
-  for (hquad::Index f = 0; f < l.prepared.mesh.num_faces(); ++f) area += l.prepared.mesh.face_area(f);
-  const double h_estimate = ro.spacing > 0 ? ro.spacing : std::sqrt(1.08 * area / double(ro.target_vertices));
-  const ChosenConstraints chosen = constraints_for(spec, a.constraints, l.prepared, a.autoc, 5.0 * h_estimate, progress);
-  const hquad::VertexConstraints& vc = chosen.vertex;
-  progress.start();
-  const hquad::RemeshResult r = hquad::remesh(l.prepared, vc, ro);
-  progress.start();
-  write_output(a.output, r.mesh, {});
-  const double write_s = progress.stage("write", a.output);
-  json stages = json::object();
-  for (const auto& [name, sec] : r.stage_seconds) stages[name] = sec;
-  stages["write"] = write_s;
-  json rep = {{"input", a.common.input},
-              {"output", a.output},
-              {"options",
-               {{"spacing", spacing_given ? json(a.spacing) : json(nullptr)},
-                {"target_vertices", spacing_given ? json(nullptr) : json(a.target_vertices)},
-                {"alpha", a.alpha},
-                {"tau", a.tau},
-                {"weights", a.weights},
-                {"weld", a.common.weld},
-                {"constraints", a.constraints.empty() ? json(nullptr) : json(a.constraints)}}},
-              {"stages", stages},
-              {"vertices", r.mesh.num_vertices()},
-              {"faces", r.mesh.num_faces()},
-              {"faces_by_size", faces_by_size_json(r.check)},
-              {"minima", r.critical.minima},
-              {"maxima", r.critical.maxima},
-              {"saddles", r.critical.saddles},
-              {"spacing", r.spacing},
-              {"euler_characteristic", r.check.euler_characteristic()},
-              {"closed", r.check.closed()},
-              {"manifold", r.check.manifold()},
-              {"boundary_loops", r.check.boundary_loops},
-              {"t_junctions", r.extraction.t_junctions},
-              {"gradient_lines", r.gradient_lines},
-              {"isolines", r.isolines},
-              {"attempts", r.attempts},
-              {"weights_used", r.weights_used == hquad::LaplacianWeights::Cotan ? "cotan" : "mean-value"},
-              {"spurious_cotan_extrema", r.spurious_extrema},
-              {"constraint_method", chosen.method},
-              {"repairs", repairs_json(l.prepared.repairs)}};
-  if (chosen.method == "auto") rep["auto_constraints"] = chosen.report;
-  if (!a.report.empty()) {
+  if (runs.size() > 1 && a.output.find("{}") == std::string::npos)
+    throw hquad::OptionError("several values of --spacing/--target-vertices need a {} in OUT for the value");
+  for (const Run& r : runs) {
+    const std::string out = replace_placeholder(a.output, r.label);
     try {
-      hquad::write_file_atomically(a.report, rep.dump(2) + "\n");
-    } catch (const hquad::IoError& e) {
+      hquad::format_from_path(out);  // an unsupported output extension fails before any work
+    } catch (const hquad::InputError& e) {
       throw OutputFailure(e.what());
     }
+    check_output_path(out);
+    check_output_path(replace_placeholder(a.report, r.label));
   }
-  if (a.common.json) std::cout << rep.dump(2) << "\n";
+  if (!a.field.empty() && (!a.constraints.empty() || a.autoc.auto_mode || a.autoc.diameter || !a.autoc.seed.empty()))
+    throw hquad::OptionError("--field gives the field; constraints options cannot change it");
+  const hquad::ConstraintSpec spec = read_spec(a.constraints);
+  const Loaded l = load(a.common, progress);
+
+  hquad::RemeshField field;
+  ChosenConstraints chosen;
+  if (!a.field.empty()) {
+    progress.start();
+    field.u = read_field_for(a.field, l.prepared);
+    field.seconds = progress.stage("field", "read from " + a.field);
+    chosen.method = "field file";
+  } else {
+    double area = 0;
+    for (hquad::Index f = 0; f < l.prepared.mesh.num_faces(); ++f) area += l.prepared.mesh.face_area(f);
+    const hquad::RemeshOptions& o0 = runs.front().options;
+    const double h_estimate = o0.spacing > 0 ? o0.spacing : std::sqrt(1.08 * area / double(o0.target_vertices));
+    chosen = constraints_for(spec, a.constraints, l.prepared, a.autoc, 5.0 * h_estimate, progress);
+    progress.start();
+    field = hquad::solve_remesh_field(l.prepared, chosen.vertex, base);
+  }
+
+  json all = json::array();
+  for (const Run& run : runs) {
+    const std::string out = replace_placeholder(a.output, run.label);
+    progress.start();
+    hquad::RemeshResult r = hquad::remesh_with_field(l.prepared, field.u, run.options);
+    progress.start();
+    write_output(out, r.mesh, {});
+    const double write_s = progress.stage("write", out);
+    json stages = json::object();
+    stages["field"] = field.seconds;
+    for (const auto& [name, sec] : r.stage_seconds) stages[name] = sec;
+    stages["write"] = write_s;
+    json rep = {{"input", a.common.input},
+                {"output", out},
+                {"options",
+                 {{"spacing", spacing_given ? json(run.options.spacing) : json(nullptr)},
+                  {"target_vertices", spacing_given ? json(nullptr) : json(run.options.target_vertices)},
+                  {"alpha", a.alpha},
+                  {"tau", a.tau},
+                  {"weights", a.weights},
+                  {"weld", a.common.weld},
+                  {"constraints", a.constraints.empty() ? json(nullptr) : json(a.constraints)},
+                  {"field", a.field.empty() ? json(nullptr) : json(a.field)}}},
+                {"stages", stages},
+                {"vertices", r.mesh.num_vertices()},
+                {"faces", r.mesh.num_faces()},
+                {"faces_by_size", faces_by_size_json(r.check)},
+                {"minima", r.critical.minima},
+                {"maxima", r.critical.maxima},
+                {"saddles", r.critical.saddles},
+                {"spacing", r.spacing},
+                {"euler_characteristic", r.check.euler_characteristic()},
+                {"closed", r.check.closed()},
+                {"manifold", r.check.manifold()},
+                {"boundary_loops", r.check.boundary_loops},
+                {"t_junctions", r.extraction.t_junctions},
+                {"gradient_lines", r.gradient_lines},
+                {"isolines", r.isolines},
+                {"attempts", r.attempts},
+                {"weights_used", field.weights_used == hquad::LaplacianWeights::Cotan ? "cotan" : "mean-value"},
+                {"spurious_cotan_extrema", field.spurious_extrema},
+                {"constraint_method", chosen.method},
+                {"repairs", repairs_json(l.prepared.repairs)}};
+    if (chosen.method == "auto") rep["auto_constraints"] = chosen.report;
+    if (!a.report.empty() && (runs.size() == 1 || a.report.find("{}") != std::string::npos)) {
+      try {
+        hquad::write_file_atomically(replace_placeholder(a.report, run.label), rep.dump(2) + "\n");
+      } catch (const hquad::IoError& e) {
+        throw OutputFailure(e.what());
+      }
+    }
+    if (a.common.json && runs.size() == 1) std::cout << rep.dump(2) << "\n";
+    all.push_back(std::move(rep));
+  }
+  if (runs.size() > 1) {
+    const json combined = {{"runs", all}};
+    if (!a.report.empty() && a.report.find("{}") == std::string::npos) {
+      try {
+        hquad::write_file_atomically(a.report, combined.dump(2) + "\n");
+      } catch (const hquad::IoError& e) {
+        throw OutputFailure(e.what());
+      }
+    }
+    if (a.common.json) std::cout << combined.dump(2) << "\n";
+  }
   return kOk;
 }
 
@@ -569,10 +680,14 @@ int main(int argc, char** argv) {
   rem->add_option("output", remesh_args.output, "Output mesh (.obj, .off or .ply)")->required();
   rem->add_option("-c,--constraints", remesh_args.constraints,
                   "Constraint file (JSON; see README). Without it: automatic constraints (--auto)");
-  CLI::Option* spacing_opt =
-      rem->add_option("--spacing", remesh_args.spacing, "Isotropic spacing h in model units");
-  CLI::Option* target_opt = rem->add_option("--target-vertices", remesh_args.target_vertices,
-                                            "Choose h so the output has about N vertices (default 5000)");
+  CLI::Option* spacing_opt = rem->add_option(
+      "--spacing", remesh_args.spacing,
+      "Isotropic spacing h in model units; a list H1,H2,... writes one output per value ({} in OUT)");
+  CLI::Option* target_opt =
+      rem->add_option("--target-vertices", remesh_args.target_vertices,
+                      "Choose h so the output has about N vertices (default 5000); a list N1,N2,... as for --spacing");
+  rem->add_option("--field", remesh_args.field,
+                  "Use the field written by 'hquad field' for this mesh instead of solving it again");
   rem->add_option("--alpha", remesh_args.alpha, "Curvature sensitivity (paper eq. 13); 0 = isotropic")
       ->capture_default_str();
   rem->add_option("--tau", remesh_args.tau, "Lines stop closer than tau*h to a line of their family")

@@ -277,38 +277,47 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   return r;
 }
 
-RemeshResult remesh(const PreparedMesh& input, const VertexConstraints& constraints, const RemeshOptions& options) {
+RemeshField solve_remesh_field(const PreparedMesh& input, const VertexConstraints& constraints,
+                               const RemeshOptions& options) {
   check_options(options);
   const auto t0 = Clock::now();
+  RemeshField rf;
   HarmonicOptions ho;
   ho.weights = options.weights;
-  VertexData<double> u = solve_harmonic(input.mesh, constraints, ho);
-  Index spurious = 0;
+  rf.u = solve_harmonic(input.mesh, constraints, ho);
   if (options.weights == LaplacianWeights::Cotan && options.mean_value_fallback) {
     std::vector<char> constrained(input.mesh.num_vertices(), 0);
     for (Index v : constraints.vertices) constrained[v] = 1;
-    const CriticalPoints cp = classify_critical_points(input.mesh, u);
+    const CriticalPoints cp = classify_critical_points(input.mesh, rf.u);
     for (const CriticalSet& set : cp.sets) {
       if (set.kind != CriticalKind::Minimum && set.kind != CriticalKind::Maximum) continue;
-      if (std::none_of(set.vertices.begin(), set.vertices.end(), [&](Index v) { return constrained[v]; })) ++spurious;
+      if (std::none_of(set.vertices.begin(), set.vertices.end(), [&](Index v) { return constrained[v]; }))
+        ++rf.spurious_extrema;
     }
-    if (spurious > 0) {
+    if (rf.spurious_extrema > 0) {
       ho.weights = LaplacianWeights::MeanValue;
       // UMFPACK is exact and robust here; BiCGSTAB can break down on such meshes.
       if (input.mesh.num_vertices() < 300000) ho.solver = HarmonicSolverKind::Direct;
-      u = solve_harmonic(input.mesh, constraints, ho);
+      rf.u = solve_harmonic(input.mesh, constraints, ho);
     }
   }
-  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  rf.weights_used = ho.weights;
+  rf.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   if (options.progress)
-    options.progress("field", s,
-                     spurious ? std::to_string(spurious) +
-                                    " extrema at unconstrained vertices with cotan weights: solved with mean-value weights"
-                              : std::string());
-  RemeshResult r = remesh_with_field(input, std::move(u), options);
-  r.stage_seconds.insert(r.stage_seconds.begin(), {"field", s});
-  r.weights_used = ho.weights;
-  r.spurious_extrema = spurious;
+    options.progress("field", rf.seconds,
+                     rf.spurious_extrema ? std::to_string(rf.spurious_extrema) +
+                                               " extrema at unconstrained vertices with cotan weights: solved with "
+                                               "mean-value weights"
+                                         : std::string());
+  return rf;
+}
+
+RemeshResult remesh(const PreparedMesh& input, const VertexConstraints& constraints, const RemeshOptions& options) {
+  RemeshField rf = solve_remesh_field(input, constraints, options);
+  RemeshResult r = remesh_with_field(input, std::move(rf.u), options);
+  r.stage_seconds.insert(r.stage_seconds.begin(), {"field", rf.seconds});
+  r.weights_used = rf.weights_used;
+  r.spurious_extrema = rf.spurious_extrema;
   return r;
 }
 

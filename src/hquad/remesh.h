@@ -43,7 +43,7 @@ struct RemeshOptions {
 struct RemeshResult {
   PolyMesh mesh;                            ///< model coordinates
   std::vector<SurfacePoint> vertex_points;  ///< each output vertex as a point of the input surface
-  std::vector<char> straight_vertices;      ///< 1 at T-junctions (straight-angle ends of stopped lines)
+  std::vector<char> straight_vertices;      ///< 1 at ends of stopped lines (T-junctions, L corners)
   double spacing = 0;                       ///< the h used
   CriticalCounts critical;                  ///< of the field
   MeshCheck check;                          ///< topology of the output
@@ -55,6 +55,18 @@ struct RemeshResult {
   LaplacianWeights weights_used = LaplacianWeights::Cotan;
   Index spurious_extrema = 0;               ///< unconstrained extrema of the first (cotan) field
 };
+
+/// The harmonic field as remesh() computes it: with options.weights, and
+/// again with mean-value weights when cotan weights give extrema at
+/// unconstrained vertices (and options.mean_value_fallback is set).
+struct RemeshField {
+  VertexData<double> u;
+  LaplacianWeights weights_used = LaplacianWeights::Cotan;
+  Index spurious_extrema = 0;  ///< unconstrained extrema of the cotan field
+  double seconds = 0;
+};
+RemeshField solve_remesh_field(const PreparedMesh& input, const VertexConstraints& constraints,
+                               const RemeshOptions& options = {});
 
 /// Remeshes the prepared input under the given constraints (already resolved
 /// to mesh vertices; see resolve_constraints / diameter_constraints).

@@ -289,3 +289,28 @@ TEST(CliShared, InfoOnEverySharedMesh) {
   fs::remove_all(tmp);
   EXPECT_GE(seen, 1);
 }
+
+TEST_F(Cli, RemeshReusesAFieldAndWritesSeveralOutputs) {
+  const fs::path in = write_mesh_file("torus.obj", shapes::torus(60, 24).poly());
+  const fs::path f = dir_ / "field.ply";
+  ASSERT_EQ(run("field " + in.string() + " -o " + f.string() + " -q").code, 0);
+  CmdResult r = run("remesh " + in.string() + " " + (dir_ / "a.obj").string() + " --field " + f.string() +
+                    " --target-vertices 400 --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["constraint_method"], "field file");
+  // A field of another mesh is refused.
+  const fs::path other = write_mesh_file("other.obj", shapes::torus(30, 12).poly());
+  r = run("remesh " + other.string() + " " + (dir_ / "b.obj").string() + " --field " + f.string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("does not belong to this mesh"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "b.obj"));
+  // Several spacings from one field solve, {} standing for each value.
+  r = run("remesh " + in.string() + " " + (dir_ / "m_{}.obj").string() + " --target-vertices 300,600 --report " +
+          (dir_ / "m.json").string() + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "m_300.obj"));
+  EXPECT_TRUE(fs::exists(dir_ / "m_600.obj"));
+  EXPECT_EQ(json::parse(slurp(dir_ / "m.json"))["runs"].size(), 2u);
+  EXPECT_EQ(run("remesh " + in.string() + " " + (dir_ / "n.obj").string() + " --spacing 0.1,0.2").code, 3);
+  EXPECT_EQ(run("remesh " + in.string() + " " + (dir_ / "n.obj").string() + " --spacing 0.1,-2").code, 3);
+}

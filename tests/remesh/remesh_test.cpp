@@ -137,3 +137,79 @@ TEST(Remesh, OpenCylinderKeepsItsBoundaryLoops) {
   const RemeshResult d = remesh(pm, diameter_constraints(pm.mesh), o);
   expect_valid(pm, d);
 }
+
+namespace {
+
+// Valence of each vertex of a polygon mesh.
+std::vector<int> valences(const PolyMesh& m) {
+  std::vector<std::pair<Index, Index>> edges;
+  for (std::size_t f = 0; f < m.num_faces(); ++f)
+    for (Index i = 0; i < m.face_size(f); ++i) {
+      const Index a = m.face(f)[i], b = m.face(f)[(i + 1) % m.face_size(f)];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<int> val(m.num_vertices(), 0);
+  for (const auto& e : edges) {
+    ++val[e.first];
+    ++val[e.second];
+  }
+  return val;
+}
+
+}  // namespace
+
+TEST(Remesh, TwoLoopsOnATorusGiveNoSingularVertex) {
+  const auto s = shapes::torus(80, 30);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  VertexConstraints c;
+  for (Index j = 0; j < 30; ++j) {
+    c.vertices.push_back(0 * 30 + j);
+    c.values.push_back(0.0);
+    c.vertices.push_back(40 * 30 + j);
+    c.values.push_back(1.0);
+  }
+  RemeshOptions o;
+  o.target_vertices = 800;
+  const RemeshResult r = remesh(pm, c, o);
+  const std::vector<int> val = valences(r.mesh);
+  int singular = 0;
+  for (Index v = 0; v < r.mesh.num_vertices(); ++v)
+    if (!r.straight_vertices[v] && val[v] != 4) ++singular;
+  EXPECT_EQ(singular, 0);
+  EXPECT_EQ(r.extraction.fans, 0u);
+  EXPECT_EQ(r.check.euler_characteristic(), 0);
+}
+
+TEST(Remesh, MeanValueWeightsAvoidTheExtremaCotanCreates) {
+  // A sphere with strongly perturbed vertices: many obtuse triangles, so
+  // cotan weights go negative and make extrema at unconstrained vertices.
+  // A sheared, squashed grid: every triangle has an angle far above 90 degrees.
+  auto s = shapes::grid(30, 30, 1.0, 1.0, false);
+  for (std::size_t v = 0; v < s.positions.size(); ++v) {
+    const std::size_t row = v / 31;
+    s.positions[v].x() += 0.45 / 30 * double(row % 2) + 0.3 * s.positions[v].y();
+    s.positions[v].y() *= 0.15;
+    s.positions[v].z() = 0.05 * std::sin(7 * s.positions[v].x());
+  }
+  const TriMesh m = s.mesh();
+  const VertexConstraints c = points({{0, 0.0}, {Index(s.positions.size() - 1), 1.0}});
+  HarmonicOptions cot;
+  const CriticalPoints a = classify_critical_points(m, solve_harmonic(m, c, cot));
+  HarmonicOptions mv;
+  mv.weights = LaplacianWeights::MeanValue;
+  const CriticalPoints b = classify_critical_points(m, solve_harmonic(m, c, mv));
+  EXPECT_GT(a.total.minima + a.total.maxima + a.total.boundary_minima + a.total.boundary_maxima, 2u)
+      << "the test mesh should make cotan create extrema";
+  EXPECT_EQ(b.total.minima + b.total.boundary_minima, 1u);
+  EXPECT_EQ(b.total.maxima + b.total.boundary_maxima, 1u);
+  // And the whole pipeline runs with mean-value weights.
+  RemeshOptions o;
+  o.weights = LaplacianWeights::MeanValue;
+  o.target_vertices = 400;
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  const RemeshResult r = remesh(pm, c, o);
+  expect_valid(pm, r);
+  EXPECT_TRUE(r.weights_used == LaplacianWeights::MeanValue);
+}

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "hquad/field/resolve_constraints.h"
+#include "hquad/field/harmonic.h"
 #include "hquad/io/read_mesh.h"
 #include "hquad/mesh/closest_point.h"
 #include "hquad/remesh.h"
@@ -62,3 +63,56 @@ INSTANTIATE_TEST_SUITE_P(Meshes, SharedMesh,
                            std::replace(s.begin(), s.end(), '-', '_');
                            return s;
                          });
+
+#include "hquad/trace/isoline_flow.h"
+
+TEST(SharedGenusOne, TwoLoopsOnTheKnotGiveNoSingularVertex) {
+  const fs::path path = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes" / "knot.obj";
+  if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
+  const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
+  const TriMesh& m = pm.mesh;
+  // Two loops around the tube: with a diameter field (a minimum and a maximum
+  // point, two saddles) the middle level set is two rings around the tube.
+  const VertexData<double> d = solve_harmonic(m, diameter_constraints(m));
+  ConstraintSpec spec;
+  std::vector<char> used(m.num_halfedges(), 0);
+  const double level = 0.5;
+  for (Index h = 0; h < m.num_halfedges() && spec.loops.size() < 2; ++h) {
+    if (used[m.canonical(h)] || !level_crosses(d[m.from(h)], d[m.to(h)], level)) continue;
+    const FlowLine ring = trace_isoline(m, d, SurfacePoint::on_edge(m, h, 0.5), level);
+    ASSERT_TRUE(ring.closed);
+    for (const SurfacePoint& p : ring.points) used[p.element] = 1;
+    CurveConstraint loop;
+    for (std::size_t k = 0; k + 1 < ring.points.size(); k += std::max<std::size_t>(1, ring.points.size() / 10))
+      loop.positions.push_back(ring.points[k].position(m) + m.origin());
+    loop.value.number = double(spec.loops.size());
+    spec.loops.push_back(loop);
+  }
+  ASSERT_EQ(spec.loops.size(), 2u) << "the middle level set should be two rings";
+  const VertexConstraints c = resolve_constraints(spec, pm);
+  RemeshOptions o;
+  o.target_vertices = 3000;
+  const RemeshResult r = remesh(pm, c, o);
+  EXPECT_EQ(r.critical.minima + r.critical.maxima + r.critical.saddles, 0u);
+  EXPECT_EQ(r.extraction.fans, 0u);
+  EXPECT_EQ(r.check.faces_by_size.size() > 3 ? r.check.faces_by_size[3] : 0u, 0u) << "no triangles";
+  EXPECT_EQ(r.check.euler_characteristic(), 0);
+  EXPECT_TRUE(r.check.manifold() && r.check.closed());
+  std::vector<std::pair<Index, Index>> edges;
+  for (std::size_t f = 0; f < r.mesh.num_faces(); ++f)
+    for (Index i = 0; i < r.mesh.face_size(f); ++i) {
+      const Index a = r.mesh.face(f)[i], b = r.mesh.face(f)[(i + 1) % r.mesh.face_size(f)];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<int> val(r.mesh.num_vertices(), 0);
+  for (const auto& e : edges) {
+    ++val[e.first];
+    ++val[e.second];
+  }
+  int singular = 0;
+  for (Index v = 0; v < r.mesh.num_vertices(); ++v)
+    if (!r.straight_vertices[v] && val[v] != 4) ++singular;
+  EXPECT_EQ(singular, 0);
+}

@@ -821,11 +821,19 @@ class GraphBuilder {
       r.mesh.add_face(ids);
     }
     r.straight_vertices.assign(r.mesh.positions.size(), 0);
-    for (Index n = 0; n < nodes_.size(); ++n)
-      if (out_id[n] != kInvalid && nodes_[n].kind == NodeKind::Crossing && at[n].size() == 3) {
+    for (Index n = 0; n < nodes_.size(); ++n) {
+      // A T-junction: a crossing one line passes and one ends at, or a point of a
+      // boundary or plateau that a single line reaches. An L corner: a crossing
+      // where both lines end.
+      const NodeKind k = nodes_[n].kind;
+      const bool l_corner = k == NodeKind::Crossing && at[n].size() == 2;
+      const bool t_junction =
+          at[n].size() == 3 && (k == NodeKind::Crossing || k == NodeKind::Boundary || k == NodeKind::Flat);
+      if (out_id[n] != kInvalid && (l_corner || t_junction)) {
         r.straight_vertices[out_id[n]] = 1;
         ++r.stats.t_junctions;
       }
+    }
     r.stats.crossings = crossings_;
     r.stats.split_faces = split_faces_;
     r.stats.line_ends = ends_;

@@ -24,14 +24,16 @@ struct ExtractStats {
   std::size_t line_ends = 0;     ///< nodes where lines end on boundaries, extrema, saddles, plateaus
   std::size_t removed_dangling = 0, merged_degree2 = 0, removed_digons = 0;
   std::size_t fans = 0;          ///< faces around point extrema split into fans
-  std::size_t t_junctions = 0;   ///< degree-3 crossing nodes (a line stopped there)
+  std::size_t t_junctions = 0;   ///< ends of stopped lines (T-junctions and L corners)
   std::size_t split_faces = 0;   ///< faces touching themselves, split by a chord
 };
 
 struct ExtractResult {
   PolyMesh mesh;                            ///< model coordinates, faces CCW about the surface normal
   std::vector<SurfacePoint> vertex_points;  ///< where each output vertex lies on the input surface
-  std::vector<char> straight_vertices;      ///< 1 where a vertex is a T-junction (straight angle)
+  /// 1 where a vertex is the end of a stopped line: a T-junction (a straight
+  /// angle of the neighbouring polygon) or an L corner (two lines end there).
+  std::vector<char> straight_vertices;
   ExtractStats stats;
 };
 
