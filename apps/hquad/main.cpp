@@ -387,7 +387,7 @@ struct RemeshArgs {
   std::string field;
   std::string spacing;                  // one value or a comma-separated list
   std::string target_vertices = "5000";  // likewise
-  double alpha = 0;
+  double alpha = 1;
   double tau = 0.5;
 };
 
@@ -688,7 +688,7 @@ int main(int argc, char** argv) {
                       "Choose h so the output has about N vertices (default 5000); a list N1,N2,... as for --spacing");
   rem->add_option("--field", remesh_args.field,
                   "Use the field written by 'hquad field' for this mesh instead of solving it again");
-  rem->add_option("--alpha", remesh_args.alpha, "Curvature sensitivity (paper eq. 13); 0 = isotropic")
+  rem->add_option("--alpha", remesh_args.alpha, "Curvature sensitivity of the spacing (paper eq. 13); 0 = isotropic")
       ->capture_default_str();
   rem->add_option("--tau", remesh_args.tau, "Lines stop closer than tau*h to a line of their family")
       ->capture_default_str();

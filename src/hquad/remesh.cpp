@@ -154,6 +154,21 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   // stopped lines and fan centres: about 8% more on the shared test meshes,
   // hence the first estimate's factor (later attempts correct from the count).
   double h = options.spacing > 0 ? options.spacing : std::sqrt(1.08 * area / double(options.target_vertices));
+  if (options.spacing == 0 && options.alpha > 0) {
+    // The curvature-adaptive spacing is h times a factor below 1: a net has
+    // about the integral of 1 / (h1 h2) vertices; scale h so that matches.
+    const std::vector<double> ones(m.num_components(), 1.0);
+    RemeshOptions unit = options;
+    unit.critical_factor = 1.0;
+    const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, unit, ones);
+    double density = 0;
+    for (Index f = 0; f < m.num_faces(); ++f) {
+      double inv = 0;
+      for (Index v : m.triangle(f)) inv += 1.0 / (sf.h1[v] * sf.h2[v]);
+      density += m.face_area(f) * inv / 3.0;
+    }
+    if (density > 0) h *= std::sqrt(1.08 * density / double(options.target_vertices));
+  }
   if (!(h > 0)) throw InputError("the mesh has zero area");
   // A spacing far below the input's resolution or above the model's size is not useful.
   if (h > m.bbox_diagonal()) throw OptionError("spacing " + std::to_string(h) + " is larger than the model (bounding-box diagonal " +

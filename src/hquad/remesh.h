@@ -22,8 +22,10 @@ struct RemeshOptions {
   /// Wanted output vertex count when `spacing` is 0 (hit within 10% by
   /// estimating h from the area and correcting). Default 5000.
   std::size_t target_vertices = 5000;
-  /// Curvature sensitivity alpha of paper eq. 13; 0 = isotropic. Default 0.
-  double alpha = 0;
+  /// Curvature sensitivity alpha of paper eq. 13; 0 = isotropic. Default 1:
+  /// at the same vertex count it brings the Hausdorff distance to the input
+  /// down by a third on the shared meshes (docs/PERFORMANCE.md).
+  double alpha = 1;
   /// Stop distance factor tau (paper: 0.5). Default 0.5.
   double tau = 0.5;
   /// Laplacian weights of the harmonic field. Default cotan.

@@ -342,6 +342,11 @@ class GraphBuilder {
   void add_line_ends() {
     for (Index gi = 0; gi < net_.gradient.size(); ++gi) {
       const FlowLine& g = net_.gradient[gi];
+      // A line that crosses nothing adds no edge: its ends would only be
+      // corners without a line on a boundary or plateau.
+      if (grad_nodes_[gi].empty() && !(g.start_reason == StopReason::ReachedExtremum &&
+                                       g.end_reason == StopReason::ReachedExtremum))
+        continue;
       const Index a = end_node(g.points.front(), g.start_reason);
       const Index b = end_node(g.points.back(), g.end_reason);
       if (a != kInvalid) grad_nodes_[gi].push_back({-1.0, a});
@@ -350,7 +355,7 @@ class GraphBuilder {
     }
     for (Index ii = 0; ii < net_.isolines.size(); ++ii) {
       const FlowLine& l = net_.isolines[ii];
-      if (l.closed) continue;
+      if (l.closed || iso_nodes_[ii].empty()) continue;
       const Index a = end_node(l.points.front(), l.start_reason);
       const Index b = end_node(l.points.back(), l.end_reason);
       if (a != kInvalid) iso_nodes_[ii].push_back({-1.0, a});
