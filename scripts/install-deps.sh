@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev libopenblas-dev libmetis-dev
   libtbb-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
+  clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

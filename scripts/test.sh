@@ -4,3 +4,49 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh -DHQUAD_BUILD_TESTS=ON
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+
+# Stage 2: the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
+# (build-asan). Every sanitizer report aborts the process that made it, and is also
+# written to build-asan/sanitizer-logs/, so a report in a child process (the CLI
+# run by the cli and robustness tests) fails this script even if a test missed it.
+stage_start=$SECONDS
+cmake -S . -B build-asan -DHQUAD_SANITIZE=ON -DHQUAD_BUILD_TESTS=ON -DHQUAD_BUILD_BENCH=OFF \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build build-asan -j"$(nproc)"
+san_logs="$PWD/build-asan/sanitizer-logs"
+rm -rf "$san_logs" && mkdir -p "$san_logs"
+san_status=0
+ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:log_path=$san_logs/asan" \
+UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$san_logs/ubsan" \
+  ctest --test-dir build-asan --output-on-failure -j"$(nproc)" || san_status=$?
+if compgen -G "$san_logs/*" >/dev/null; then
+  cat "$san_logs"/*
+  echo "test.sh: sanitizer reports above (logs in $san_logs)" >&2
+  san_status=1
+fi
+echo "test.sh: sanitized build and tests took $((SECONDS - stage_start)) s"
+[ "$san_status" -eq 0 ] || exit "$san_status"
+
+# Stage 3: libFuzzer harnesses (fuzz/, build-fuzz), each run for a bounded time from
+# its seed corpus fuzz/corpus/<name>/ (read only; new inputs go to build-fuzz/corpus/).
+# A crash, leak, sanitizer report or timeout stops the fuzzer with a non-zero exit and
+# leaves the input in build-fuzz/artifacts/.
+stage_start=$SECONDS
+fuzzers="fuzz_read_obj fuzz_read_off fuzz_read_ply fuzz_read_stl fuzz_constraints fuzz_pipeline"
+cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DHQUAD_BUILD_FUZZ=ON \
+  -DHQUAD_BUILD_TESTS=OFF -DHQUAD_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+# shellcheck disable=SC2086
+cmake --build build-fuzz -j"$(nproc)" --target $fuzzers
+mkdir -p build-fuzz/artifacts
+for f in $fuzzers; do
+  mkdir -p "build-fuzz/corpus/$f"
+  "build-fuzz/fuzz/$f" -max_total_time="${HQUAD_FUZZ_SECONDS:-10}" -timeout=25 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$f-" \
+    "build-fuzz/corpus/$f" "fuzz/corpus/$f" 2>"build-fuzz/$f.log" || {
+      tail -n 60 "build-fuzz/$f.log"
+      echo "test.sh: $f found a problem; the input is in build-fuzz/artifacts/" >&2
+      exit 1
+    }
+  echo "test.sh: $f: $(grep -o 'number_of_executed_units: *[0-9]*' "build-fuzz/$f.log" | grep -o '[0-9]*$') runs, no finding"
+done
+echo "test.sh: fuzzing took $((SECONDS - stage_start)) s"

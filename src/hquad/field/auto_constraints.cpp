@@ -21,7 +21,8 @@ void mark_within(const TriMesh& m, Index source, double radius, std::vector<doub
   touched.push_back(source);
   q.emplace(0.0, source);
   while (!q.empty()) {
-    const auto [d, v] = q.top();
+    const double d = q.top().first;
+    const Index v = q.top().second;
     q.pop();
     if (d > dist[v]) continue;
     mark[v] = 1;
@@ -81,7 +82,7 @@ AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& 
   // Only the positions of f's maxima matter, not 12 digits: a looser
   // tolerance also keeps the iteration clear of its rounding floor, which
   // a right-hand side of this size can reach before 1e-12.
-  ho.tolerance = 1e-9;
+  ho.tolerance = 1e-7;
   // The asymmetric mean-value system goes to UMFPACK: BiCGSTAB can break
   // down on this right-hand side.
   if (ho.weights == LaplacianWeights::MeanValue && nv < 300000) ho.solver = HarmonicSolverKind::Direct;

@@ -28,7 +28,8 @@ std::vector<double> edge_distances(const TriMesh& mesh, const std::vector<Index>
     }
   };
   while (!queue.empty()) {
-    const auto [d, v] = queue.top();
+    const double d = queue.top().first;
+    const Index v = queue.top().second;
     queue.pop();
     if (d > dist[v]) continue;
     if (v == stop_at) break;

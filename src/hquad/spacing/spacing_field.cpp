@@ -74,7 +74,8 @@ VertexData<double> bounded_distances(const TriMesh& mesh, const std::vector<Inde
     queue.emplace(0.0, s);
   }
   while (!queue.empty()) {
-    const auto [d, v] = queue.top();
+    const double d = queue.top().first;
+    const Index v = queue.top().second;
     queue.pop();
     if (d > dist[v]) continue;
     for_each_neighbour(mesh, v, [&](Index w) {
