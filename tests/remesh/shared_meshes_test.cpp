@@ -5,6 +5,9 @@
 
 #include "hquad/field/resolve_constraints.h"
 #include "hquad/field/harmonic.h"
+#include "hquad/field/auto_constraints.h"
+#include "hquad/errors.h"
+#include <functional>
 #include "hquad/io/read_mesh.h"
 #include "hquad/mesh/closest_point.h"
 #include "hquad/remesh.h"
@@ -115,4 +118,40 @@ TEST(SharedGenusOne, TwoLoopsOnTheKnotGiveNoSingularVertex) {
   for (Index v = 0; v < r.mesh.num_vertices(); ++v)
     if (!r.straight_vertices[v] && val[v] != 4) ++singular;
   EXPECT_EQ(singular, 0);
+}
+
+// The awkward real meshes: each is repaired and remeshed, or refused cleanly.
+TEST(SharedAwkward, RepairedAndRemeshedOrRefused) {
+  const fs::path dir = fs::path(HQUAD_SHARED_DIR) / "data" / "awkward";
+  if (!fs::exists(dir)) GTEST_SKIP() << "no " << dir;
+  // 47 non-manifold edges: a repair would be a guess.
+  EXPECT_THROW(prepare_mesh(read_mesh((dir / "beetle.obj").string())), TopologyError);
+  struct Case {
+    const char* name;
+    std::function<void(const PreparedMesh&)> check;
+  };
+  const std::vector<Case> cases = {
+      {"cow", [](const PreparedMesh& pm) { EXPECT_EQ(pm.repairs.split_vertices, 1u); }},
+      {"stanford-bunny",
+       [](const PreparedMesh& pm) {
+         EXPECT_EQ(pm.repairs.unreferenced, 1113u);
+         EXPECT_EQ(pm.mesh.boundary_loops().size(), 5u);
+       }},
+      {"ogre",
+       [](const PreparedMesh& pm) {
+         EXPECT_EQ(pm.mesh.num_components(), 44u);
+         EXPECT_GT(pm.repairs.welded + pm.repairs.degenerate_faces, 0u);
+       }},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const PreparedMesh pm = prepare_mesh(read_mesh((dir / (std::string(c.name) + ".obj")).string()));
+    c.check(pm);
+    const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints);
+    EXPECT_TRUE(r.check.manifold());
+    long chi = 0;
+    for (const auto& comp : pm.mesh.components()) chi += comp.euler_characteristic;
+    EXPECT_EQ(r.check.euler_characteristic(), chi);
+    EXPECT_EQ(r.check.boundary_loops, pm.mesh.boundary_loops().size());
+  }
 }
