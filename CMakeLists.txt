@@ -62,7 +62,7 @@ add_library(hquad::hquad ALIAS hquad_core)
 
 add_executable(hquad_cli apps/hquad/main.cpp)
 set_target_properties(hquad_cli PROPERTIES OUTPUT_NAME hquad RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(hquad_cli PRIVATE hquad::hquad nlohmann_json::nlohmann_json)
+target_link_libraries(hquad_cli PRIVATE hquad::hquad nlohmann_json::nlohmann_json TBB::tbb)
 if(TARGET CLI11::CLI11)
   target_link_libraries(hquad_cli PRIVATE CLI11::CLI11)
 endif()

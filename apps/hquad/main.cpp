@@ -1,6 +1,8 @@
 // The hquad command line: parses options, calls the library, prints
 // progress and reports, writes files, and maps errors to exit codes.
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <memory>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -645,6 +647,10 @@ void add_common(CLI::App* cmd, CommonArgs& a) {
   cmd->add_flag("-q,--quiet", a.quiet, "No progress output on stderr");
 }
 
+// The app-wide --threads option (results do not depend on it: parallel loops
+// write to fixed slots).
+
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -652,6 +658,9 @@ int main(int argc, char** argv) {
                " - quad-dominant remeshing of triangle meshes with harmonic fields"};
   app.footer(kExitCodes);
   app.set_version_flag("--version", std::string("hquad ") + hquad::version());
+  int threads = 0;
+  app.add_option("--threads", threads, "Worker threads (default: all cores); the output does not depend on it")
+      ->check(CLI::Range(0, 1024));
   app.require_subcommand(1);
 
   CommonArgs info_args;
@@ -704,6 +713,10 @@ int main(int argc, char** argv) {
     return kUsage;
   }
 
+  // Limits TBB's parallelism for the whole run when --threads is given.
+  std::unique_ptr<tbb::global_control> thread_limit;
+  if (threads > 0)
+    thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   try {
     if (*info) return run_info(info_args);
     if (*field) return run_field(field_args);

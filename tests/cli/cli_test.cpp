@@ -314,3 +314,19 @@ TEST_F(Cli, RemeshReusesAFieldAndWritesSeveralOutputs) {
   EXPECT_EQ(run("remesh " + in.string() + " " + (dir_ / "n.obj").string() + " --spacing 0.1,0.2").code, 3);
   EXPECT_EQ(run("remesh " + in.string() + " " + (dir_ / "n.obj").string() + " --spacing 0.1,-2").code, 3);
 }
+
+TEST_F(Cli, OutputIsByteIdenticalRunAfterRunAndForAnyThreadCount) {
+  const fs::path in = write_mesh_file("slab.obj", shapes::perturbed(shapes::slab_with_holes(2, 4), 0.05, 3).poly());
+  std::string first;
+  for (const char* threads : {"1", "2", "1", "4"}) {
+    const fs::path out = dir_ / (std::string("out_") + threads + ".obj");
+    const CmdResult r =
+        run(std::string("--threads ") + threads + " remesh " + in.string() + " " + out.string() + " --target-vertices 600 -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string bytes = slurp(out);
+    ASSERT_FALSE(bytes.empty());
+    if (first.empty()) first = bytes;
+    EXPECT_EQ(bytes, first) << "output differs with --threads " << threads;
+    fs::remove(out);
+  }
+}
