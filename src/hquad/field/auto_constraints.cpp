@@ -12,35 +12,6 @@ namespace hquad {
 
 namespace {
 
-// Marks every vertex within `radius` (edge-graph distance) of `source`.
-void mark_within(const TriMesh& m, Index source, double radius, std::vector<double>& dist,
-                 std::vector<Index>& touched, std::vector<char>& mark) {
-  using Item = std::pair<double, Index>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-  dist[source] = 0;
-  touched.push_back(source);
-  q.emplace(0.0, source);
-  while (!q.empty()) {
-    const double d = q.top().first;
-    const Index v = q.top().second;
-    q.pop();
-    if (d > dist[v]) continue;
-    mark[v] = 1;
-    auto relax = [&](Index w) {
-      const double nd = d + (m.position(w) - m.position(v)).norm();
-      if (nd <= radius && nd < dist[w]) {
-        if (dist[w] == std::numeric_limits<double>::infinity()) touched.push_back(w);
-        dist[w] = nd;
-        q.emplace(nd, w);
-      }
-    };
-    m.for_each_outgoing(v, [&](Index h) {
-      relax(m.to(h));
-      if (m.ccw_rotate(h) == kInvalid) relax(m.from(TriMesh::prev(h)));
-    });
-  }
-}
-
 }  // namespace
 
 AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& options) {
@@ -103,25 +74,20 @@ AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& 
   for (Index v = 0; v < nv; ++v) {
     if (m.vertex_halfedge(v) == kInvalid) continue;
     bool is_max = f[v] > 0;
-    m.for_each_outgoing(v, [&](Index h) {
-      is_max = is_max && f[m.to(h)] < f[v];
-      if (m.ccw_rotate(h) == kInvalid) is_max = is_max && f[m.from(TriMesh::prev(h))] < f[v];
-    });
+    m.for_each_neighbour(v, [&](Index w) { is_max = is_max && f[w] < f[v]; });
     if (is_max) maxima.push_back(v);
   }
   out.raw_maxima = maxima.size();
   // Cluster: the highest maximum of each neighbourhood represents it.
   std::sort(maxima.begin(), maxima.end(), [&](Index a, Index b) { return f[a] > f[b] || (f[a] == f[b] && a < b); });
   const double radius = options.cluster_radius > 0 ? options.cluster_radius : 0.05 * m.bbox_diagonal();
-  std::vector<double> dist(nv, std::numeric_limits<double>::infinity());
   std::vector<char> covered(nv, 0);
-  std::vector<Index> touched;
   for (Index v : maxima) {
     if (covered[v]) continue;
     out.maxima.push_back(v);
-    mark_within(m, v, radius, dist, touched, covered);
-    for (Index w : touched) dist[w] = std::numeric_limits<double>::infinity();
-    touched.clear();
+    const std::vector<double> d = edge_distances(m, {v}, kInvalid, nullptr, radius);
+    for (Index w = 0; w < nv; ++w)
+      if (d[w] <= radius) covered[w] = 1;
   }
   for (Index s : out.seeds) {
     out.constraints.vertices.push_back(s);

@@ -7,7 +7,7 @@
 namespace hquad {
 
 std::vector<double> edge_distances(const TriMesh& mesh, const std::vector<Index>& sources, Index stop_at,
-                                   std::vector<Index>* predecessor) {
+                                   std::vector<Index>* predecessor, double max_distance) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> dist(mesh.num_vertices(), inf);
   if (predecessor) predecessor->assign(mesh.num_vertices(), kInvalid);
@@ -19,6 +19,7 @@ std::vector<double> edge_distances(const TriMesh& mesh, const std::vector<Index>
   }
   auto relax = [&](Index v, Index w) {
     const double d = dist[v] + (mesh.position(w) - mesh.position(v)).norm();
+    if (!(d <= max_distance)) return;
     // Ties go to the smaller predecessor so paths do not depend on heap order.
     if (d < dist[w] || (predecessor && d == dist[w] && v < (*predecessor)[w])) {
       const bool improved = d < dist[w];
@@ -33,11 +34,7 @@ std::vector<double> edge_distances(const TriMesh& mesh, const std::vector<Index>
     queue.pop();
     if (d > dist[v]) continue;
     if (v == stop_at) break;
-    mesh.for_each_outgoing(v, [&](Index h) {
-      relax(v, mesh.to(h));
-      // A boundary vertex's last neighbour is reached only by the incoming boundary halfedge.
-      if (mesh.ccw_rotate(h) == kInvalid) relax(v, mesh.from(TriMesh::prev(h)));
-    });
+    mesh.for_each_neighbour(v, [&](Index w) { relax(v, w); });
   }
   return dist;
 }

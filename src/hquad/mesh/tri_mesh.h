@@ -83,6 +83,15 @@ class TriMesh {
       h = ccw_rotate(h);
     } while (h != kInvalid && h != start);
   }
+  /// Calls f(w) for each neighbour w of v, counter-clockwise (a boundary
+  /// vertex's last neighbour is reached through its incoming boundary edge).
+  template <class F>
+  void for_each_neighbour(Index v, F&& f) const {
+    for_each_outgoing(v, [&](Index h) {
+      f(to(h));
+      if (ccw_rotate(h) == kInvalid) f(from(prev(h)));
+    });
+  }
   /// Number of edges at v.
   Index valence(Index v) const;
 

@@ -1,5 +1,7 @@
 #include "hquad/spacing/spacing_field.h"
 
+#include "hquad/mesh/edge_paths.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -52,41 +54,11 @@ void check_options(const SpacingOptions& o) {
 
 // Calls f(w) for every neighbour w of v (a boundary vertex's last neighbour is
 // reached only through the incoming boundary halfedge).
-template <class F>
-void for_each_neighbour(const TriMesh& mesh, Index v, F&& f) {
-  mesh.for_each_outgoing(v, [&](Index h) {
-    f(mesh.to(h));
-    if (mesh.ccw_rotate(h) == kInvalid) f(mesh.from(TriMesh::prev(h)));
-  });
-}
-
 // Edge-graph distance from the nearest source, computed only up to `radius`
 // (infinity beyond it): the blend needs nothing farther, and a bounded search
 // costs O(vertices within the radius) instead of O(V log V).
 VertexData<double> bounded_distances(const TriMesh& mesh, const std::vector<Index>& sources, double radius) {
-  const double inf = std::numeric_limits<double>::infinity();
-  VertexData<double> dist(mesh.num_vertices(), inf);
-  using Item = std::pair<double, Index>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (Index s : sources) {
-    if (dist[s] == 0.0) continue;
-    dist[s] = 0.0;
-    queue.emplace(0.0, s);
-  }
-  while (!queue.empty()) {
-    const double d = queue.top().first;
-    const Index v = queue.top().second;
-    queue.pop();
-    if (d > dist[v]) continue;
-    for_each_neighbour(mesh, v, [&](Index w) {
-      const double dw = d + (mesh.position(w) - mesh.position(v)).norm();
-      if (dw < dist[w] && dw < radius) {
-        dist[w] = dw;
-        queue.emplace(dw, w);
-      }
-    });
-  }
-  return dist;
+  return edge_distances(mesh, sources, kInvalid, nullptr, radius);
 }
 
 // Unit tangent direction of a per-face field at vertex v (area-weighted mean
@@ -170,7 +142,7 @@ SpacingField compute_spacing(const TriMesh& mesh, const CurvatureField& curvatur
         for (Index v = r.begin(); v != r.end(); ++v) {
           double s1 = 0.0, s2 = 0.0;
           Index count = 0;
-          for_each_neighbour(mesh, v, [&](Index w) {
+          mesh.for_each_neighbour(v, [&](Index w) {
             s1 += k1[w];
             s2 += k2[w];
             ++count;
