@@ -283,8 +283,12 @@ TEST(CliShared, InfoOnEverySharedMesh) {
       EXPECT_EQ(j["genus"], it->second.first) << name;
       EXPECT_EQ(j["boundary_loops"], it->second.second) << name;
     }
-    if (name == "octopus") EXPECT_EQ(j["components"], 4);
-    if (name == "plane_holes") EXPECT_EQ(j["boundary_loops"], 27);
+    if (name == "octopus") {
+      EXPECT_EQ(j["components"], 4);
+    }
+    if (name == "plane_holes") {
+      EXPECT_EQ(j["boundary_loops"], 27);
+    }
   }
   fs::remove_all(tmp);
   EXPECT_GE(seen, 1);
