@@ -602,3 +602,19 @@ TEST_F(ReadMeshFile, ReadsByExtensionAndReportsIoErrors) {
 
 }  // namespace
 }  // namespace hquad
+
+// Found by fuzzing: a whole-numbered but huge face index or corner count must
+// be reported, not cast to an integer (undefined behaviour).
+TEST(ReadPly, HugeWholeNumbersAreReportedSafely) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "property float z\nelement face 1\nproperty list uchar double vertex_indices\nend_header\n"
+                           "0 0 0\n1 0 0\n0 1 0\n";
+  for (const std::string& face : {std::string("3 0 1 3.3e54\n"), std::string("3 0 1 -1e300\n")}) {
+    try {
+      hquad::read_mesh_from_buffer(head + face, hquad::MeshFormat::Ply, "huge.ply");
+      FAIL() << face;
+    } catch (const hquad::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("huge.ply"), std::string::npos) << e.what();
+    }
+  }
+}

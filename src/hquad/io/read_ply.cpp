@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <string>
 
 #include "hquad/errors.h"
@@ -12,6 +13,16 @@
 
 namespace hquad::io_internal {
 namespace {
+
+// A number for a message: whole values as integers where they fit (casting a
+// larger double to an integer is undefined behaviour), others as doubles.
+std::string number_text(double x) {
+  if (x == std::floor(x) && std::abs(x) < 9e15) return std::to_string(static_cast<long long>(x));
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
 
 enum class PlyType { Int8, Uint8, Int16, Uint16, Int32, Uint32, Float32, Float64 };
 
@@ -358,7 +369,7 @@ void read_body(Source& src, const PlyHeader& h, const Layout& lay, PolyMesh& mes
           const std::size_t where = src.location();
           if (n < 3)
             src.fail(where, "face " + std::to_string(f) + " has " +
-                                std::to_string(static_cast<long long>(n)) +
+                                number_text(n) +
                                 " vertices; a face needs at least 3");
           if (n > static_cast<double>(kMaxElements - mesh.face_vertices.size()))
             src.fail(where, "too many face corners (more than " + std::to_string(kMaxElements) + ")");
@@ -368,7 +379,7 @@ void read_body(Source& src, const PlyHeader& h, const Layout& lay, PolyMesh& mes
             if (!(is_whole(v) && v >= 0 && v < static_cast<double>(nv))) {
               src.fail(src.location(),
                        "face " + std::to_string(f) + " refers to vertex " +
-                           (is_whole(v) ? std::to_string(static_cast<long long>(v)) : std::to_string(v)) +
+                           number_text(v) +
                            " but the file has " + std::to_string(nv) + " vertices (0 to " +
                            std::to_string(nv - 1) + ")");
             }
