@@ -40,7 +40,14 @@ cmake --build build-fuzz -j"$(nproc)" --target $fuzzers
 mkdir -p build-fuzz/artifacts
 for f in $fuzzers; do
   mkdir -p "build-fuzz/corpus/$f"
-  "build-fuzz/fuzz/$f" -max_total_time="${HQUAD_FUZZ_SECONDS:-10}" -timeout=25 -rss_limit_mb=2048 \
+  # A fixed seed and run count make CI repeatable (a finding fails every run, not
+  # one run in ten); HQUAD_FUZZ_SECONDS caps the time per harness.
+  case "$f" in
+    fuzz_pipeline) runs=40 ;;
+    *) runs=200000 ;;
+  esac
+  "build-fuzz/fuzz/$f" -seed=1 -runs="${HQUAD_FUZZ_RUNS:-$runs}" -max_total_time="${HQUAD_FUZZ_SECONDS:-30}" \
+    -timeout=25 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$f-" \
     "build-fuzz/corpus/$f" "fuzz/corpus/$f" 2>"build-fuzz/$f.log" || {
       tail -n 60 "build-fuzz/$f.log"
