@@ -63,3 +63,10 @@ TEST(ConstraintFile, ErrorsNameTheItem) {
             std::string::npos);
   EXPECT_NE(error_of(R"({"pionts": []})").find("unknown key \"pionts\""), std::string::npos);
 }
+
+// Found by fuzzing: a number too large for a double made the JSON library
+// throw an exception of another kind, which escaped as a crash.
+TEST(ConstraintFile, NumbersOutOfRangeAreErrors) {
+  EXPECT_NE(error_of("32e333").find("c.json"), std::string::npos);
+  EXPECT_NE(error_of(R"({"points": [{"vertex": 1, "value": 1e999}]})").find("c.json"), std::string::npos);
+}

@@ -115,6 +115,11 @@ ConstraintSpec parse_constraints(std::string_view text, const std::string& name)
     const auto pos = what.find("parse error");
     throw ConstraintError(name + ": not valid JSON (byte " + std::to_string(e.byte) + "): " +
                           (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const json::exception& e) {
+    // For instance a number too large for a double (out_of_range), found by fuzzing.
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    throw ConstraintError(name + ": not usable JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
   if (!root.is_object()) ctx.fail("top level", "must be an object with \"points\", \"curves\" and/or \"loops\"");
   check_keys(root, {"points", "curves", "loops"}, "top level", ctx);
