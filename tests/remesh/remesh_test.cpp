@@ -48,8 +48,7 @@ TEST(Remesh, SphereWithPoleConstraints) {
   // Apart from the two fans every face is a quad, or a larger polygon whose
   // extra corners are straight-angle ends of stopped lines; every vertex other
   // than the poles and those line ends has valence 4.
-  std::vector<int> valence(r.mesh.num_vertices(), 0);
-  std::vector<std::pair<Index, Index>> edges;
+  const std::vector<int> valence = vertex_valences(r.mesh);
   auto is_pole = [&](Index v) {
     const SurfacePoint& p = r.vertex_points[v];
     return p.kind == SurfacePoint::Kind::Vertex && (p.element == 0 || p.element == s.positions.size() - 1);
@@ -61,16 +60,9 @@ TEST(Remesh, SphereWithPoleConstraints) {
     for (Index i = 0; i < n; ++i) {
       straight += r.straight_vertices[fv[i]];
       poles += is_pole(fv[i]);
-      edges.emplace_back(std::min(fv[i], fv[(i + 1) % n]), std::max(fv[i], fv[(i + 1) % n]));
     }
     if (n == 3) EXPECT_EQ(poles, 1) << "a triangle away from the poles";
     if (n > 4) EXPECT_GE(straight, int(n) - 4) << "a " << n << "-gon with only " << straight << " straight corners";
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  for (const auto& e : edges) {
-    ++valence[e.first];
-    ++valence[e.second];
   }
   int irregular = 0;
   for (Index v = 0; v < r.mesh.num_vertices(); ++v)
@@ -138,27 +130,6 @@ TEST(Remesh, OpenCylinderKeepsItsBoundaryLoops) {
   expect_valid(pm, d);
 }
 
-namespace {
-
-// Valence of each vertex of a polygon mesh.
-std::vector<int> valences(const PolyMesh& m) {
-  std::vector<std::pair<Index, Index>> edges;
-  for (std::size_t f = 0; f < m.num_faces(); ++f)
-    for (Index i = 0; i < m.face_size(f); ++i) {
-      const Index a = m.face(f)[i], b = m.face(f)[(i + 1) % m.face_size(f)];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::vector<int> val(m.num_vertices(), 0);
-  for (const auto& e : edges) {
-    ++val[e.first];
-    ++val[e.second];
-  }
-  return val;
-}
-
-}  // namespace
 
 TEST(Remesh, TwoLoopsOnATorusGiveNoSingularVertex) {
   const auto s = shapes::torus(80, 30);
@@ -173,7 +144,7 @@ TEST(Remesh, TwoLoopsOnATorusGiveNoSingularVertex) {
   RemeshOptions o;
   o.target_vertices = 800;
   const RemeshResult r = remesh(pm, c, o);
-  const std::vector<int> val = valences(r.mesh);
+  const std::vector<int> val = vertex_valences(r.mesh);
   int singular = 0;
   for (Index v = 0; v < r.mesh.num_vertices(); ++v)
     if (!r.straight_vertices[v] && val[v] != 4) ++singular;

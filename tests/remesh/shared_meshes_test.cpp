@@ -101,19 +101,7 @@ TEST(SharedGenusOne, TwoLoopsOnTheKnotGiveNoSingularVertex) {
   EXPECT_EQ(r.check.faces_by_size.size() > 3 ? r.check.faces_by_size[3] : 0u, 0u) << "no triangles";
   EXPECT_EQ(r.check.euler_characteristic(), 0);
   EXPECT_TRUE(r.check.manifold() && r.check.closed());
-  std::vector<std::pair<Index, Index>> edges;
-  for (std::size_t f = 0; f < r.mesh.num_faces(); ++f)
-    for (Index i = 0; i < r.mesh.face_size(f); ++i) {
-      const Index a = r.mesh.face(f)[i], b = r.mesh.face(f)[(i + 1) % r.mesh.face_size(f)];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::vector<int> val(r.mesh.num_vertices(), 0);
-  for (const auto& e : edges) {
-    ++val[e.first];
-    ++val[e.second];
-  }
+  const std::vector<int> val = vertex_valences(r.mesh);
   int singular = 0;
   for (Index v = 0; v < r.mesh.num_vertices(); ++v)
     if (!r.straight_vertices[v] && val[v] != 4) ++singular;

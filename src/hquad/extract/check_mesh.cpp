@@ -150,4 +150,22 @@ MeshCheck check_mesh(const PolyMesh& m) {
   return c;
 }
 
+std::vector<int> vertex_valences(const PolyMesh& m) {
+  std::vector<std::pair<Index, Index>> edges;
+  edges.reserve(m.face_vertices.size());
+  for (std::size_t f = 0; f < m.num_faces(); ++f)
+    for (Index i = 0; i < m.face_size(f); ++i) {
+      const Index a = m.face(f)[i], b = m.face(f)[(i + 1) % m.face_size(f)];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<int> val(m.num_vertices(), 0);
+  for (const auto& e : edges) {
+    ++val[e.first];
+    ++val[e.second];
+  }
+  return val;
+}
+
 }  // namespace hquad

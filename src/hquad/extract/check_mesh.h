@@ -31,4 +31,7 @@ struct MeshCheck {
 /// Counts everything above.
 MeshCheck check_mesh(const PolyMesh& mesh);
 
+/// Number of distinct edges at each vertex.
+std::vector<int> vertex_valences(const PolyMesh& mesh);
+
 }  // namespace hquad
