@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 
@@ -196,30 +194,6 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     const VertexData<double>& hv = sf.h1;
     timer.done("spacing");
     const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeds, po);
-    if (std::getenv("HQUAD_DEBUG_TRACE")) {
-      for (int fam = 0; fam < 2; ++fam) {
-        const auto& lines = fam == 0 ? net.gradient : net.isolines;
-        double total = 0, longest = 0;
-        std::size_t pts = 0;
-        for (const FlowLine& l : lines) {
-          const double len = l.length(m);
-          total += len;
-          longest = std::max(longest, len);
-          pts += l.points.size();
-        }
-        std::fprintf(stderr, "  family %d: %zu lines, total length %.1f h, longest %.1f h, %zu points\n", fam,
-                     lines.size(), total / h, longest / h, pts);
-        for (const FlowLine& l : lines) {
-          if (l.length(m) < 0.99 * longest) continue;
-          std::vector<std::pair<int, Index>> keys;
-          for (const SurfacePoint& p : l.points) keys.emplace_back(int(p.kind), p.element);
-          std::sort(keys.begin(), keys.end());
-          const std::size_t distinct = std::unique(keys.begin(), keys.end()) - keys.begin();
-          std::fprintf(stderr, "    longest: %zu points, %zu distinct elements, reasons %d %d closed %d level %.17g\n",
-                       l.points.size(), distinct, int(l.start_reason), int(l.end_reason), int(l.closed), l.level);
-        }
-      }
-    }
     timer.done("tracing", std::to_string(net.gradient.size()) + " gradient lines, " +
                               std::to_string(net.isolines.size()) + " isolines");
     ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeds, hv, options.extraction);

@@ -35,6 +35,18 @@ void expect_valid(const PreparedMesh& pm, const RemeshResult& r) {
   }
 }
 
+// Two meridian rings of shapes::torus(80, 30): u = 0 on ring 0, u = 1 on ring 40.
+VertexConstraints torus_loops() {
+  VertexConstraints c;
+  for (Index j = 0; j < 30; ++j) {
+    c.vertices.push_back(0 * 30 + j);
+    c.values.push_back(0.0);
+    c.vertices.push_back(40 * 30 + j);
+    c.values.push_back(1.0);
+  }
+  return c;
+}
+
 }  // namespace
 
 TEST(Remesh, SphereWithPoleConstraints) {
@@ -61,29 +73,23 @@ TEST(Remesh, SphereWithPoleConstraints) {
       straight += r.straight_vertices[fv[i]];
       poles += is_pole(fv[i]);
     }
-    if (n == 3) EXPECT_EQ(poles, 1) << "a triangle away from the poles";
-    if (n > 4) EXPECT_GE(straight, int(n) - 4) << "a " << n << "-gon with only " << straight << " straight corners";
+    if (n == 3) {
+      EXPECT_EQ(poles, 1) << "a triangle away from the poles";
+    }
+    if (n > 4) {
+      EXPECT_GE(straight, int(n) - 4) << "a " << n << "-gon with only " << straight << " straight corners";
+    }
   }
   int irregular = 0;
   for (Index v = 0; v < r.mesh.num_vertices(); ++v)
     if (!is_pole(v) && !r.straight_vertices[v] && valence[v] != 4) ++irregular;
   EXPECT_EQ(irregular, 0);
-  std::cerr << "sphere: V " << r.mesh.num_vertices() << " F " << r.mesh.num_faces() << " attempts " << r.attempts
-            << " t-junctions " << r.extraction.t_junctions << "\n";
-  for (std::size_t k = 0; k < r.check.faces_by_size.size(); ++k)
-    if (r.check.faces_by_size[k]) std::cerr << "  " << k << "-gons: " << r.check.faces_by_size[k] << "\n";
 }
 
 TEST(Remesh, TorusWithTwoLoops) {
   const auto s = shapes::torus(80, 30);
   const PreparedMesh pm = prepare_mesh(s.poly());
-  VertexConstraints c;
-  for (Index j = 0; j < 30; ++j) {
-    c.vertices.push_back(0 * 30 + j);
-    c.values.push_back(0.0);
-    c.vertices.push_back(40 * 30 + j);
-    c.values.push_back(1.0);
-  }
+  const VertexConstraints c = torus_loops();
   RemeshOptions o;
   o.target_vertices = 800;
   const RemeshResult r = remesh(pm, c, o);
@@ -92,9 +98,6 @@ TEST(Remesh, TorusWithTwoLoops) {
   EXPECT_EQ(r.extraction.fans, 0u);
   EXPECT_EQ(r.check.faces_by_size.size() > 3 ? r.check.faces_by_size[3] : 0u, 0u) << "no triangles";
   EXPECT_EQ(r.check.euler_characteristic(), 0);
-  std::cerr << "torus: V " << r.mesh.num_vertices() << " F " << r.mesh.num_faces() << " attempts " << r.attempts << "\n";
-  for (std::size_t k = 0; k < r.check.faces_by_size.size(); ++k)
-    if (r.check.faces_by_size[k]) std::cerr << "  " << k << "-gons: " << r.check.faces_by_size[k] << "\n";
 }
 
 TEST(Remesh, GenusTwoIsClosedAndManifold) {
@@ -134,13 +137,7 @@ TEST(Remesh, OpenCylinderKeepsItsBoundaryLoops) {
 TEST(Remesh, TwoLoopsOnATorusGiveNoSingularVertex) {
   const auto s = shapes::torus(80, 30);
   const PreparedMesh pm = prepare_mesh(s.poly());
-  VertexConstraints c;
-  for (Index j = 0; j < 30; ++j) {
-    c.vertices.push_back(0 * 30 + j);
-    c.values.push_back(0.0);
-    c.vertices.push_back(40 * 30 + j);
-    c.values.push_back(1.0);
-  }
+  const VertexConstraints c = torus_loops();
   RemeshOptions o;
   o.target_vertices = 800;
   const RemeshResult r = remesh(pm, c, o);

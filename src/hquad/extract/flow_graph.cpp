@@ -1,10 +1,7 @@
 #include "hquad/extract/flow_graph.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <tuple>
@@ -133,7 +130,6 @@ class GraphBuilder {
     check_twins("building");
     cleanup(r.stats);
     check_twins("clean-up");
-    if (std::getenv("HQUAD_DEBUG_EXTRACT")) debug_rotations();
     trace_faces(r);
     return r;
   }
@@ -331,7 +327,6 @@ class GraphBuilder {
           grad_nodes_[gi].push_back({double(k) + s, n});
           iso_nodes_[ii].push_back({double(j) + r, n});
           iso_plus_.emplace(n, (B - A).dot(g2_[f]) > 0);
-          if (std::getenv("HQUAD_DEBUG_EXTRACT")) debug_cross_[n] = {gi, k, ii, j};
           ++crossings_;
         }
       }
@@ -603,58 +598,6 @@ class GraphBuilder {
     }
   }
 
-  // Debug aid: compares the combinatorial order at each node with the order of
-  // the directions towards its neighbours, projected on the node's face.
-  void debug_rotations() {
-    auto at = darts_at();
-    std::size_t bad = 0;
-    for (Index n = 0; n < nodes_.size(); ++n) {
-      if (!nodes_[n].alive || at[n].size() < 3) continue;
-      auto& list = at[n];
-      std::sort(list.begin(), list.end(), [&](Index a, Index b) { return darts_[a].angle < darts_[b].angle; });
-      const Vec3 p = nodes_[n].sp.position(m_);
-      Vec3 nrm = Vec3::Zero();
-      if (nodes_[n].sp.kind == SurfacePoint::Kind::Face) nrm = m_.face_normal(nodes_[n].sp.element);
-      else continue;
-      std::vector<double> geo;
-      for (Index d : list) {
-        const Vec3 q = nodes_[darts_[darts_[d].twin].tail].sp.position(m_) - p;
-        geo.push_back(std::atan2(nrm.cross(Vec3::UnitX()).dot(q) * 0 + q.dot(nrm.cross(q.cross(nrm)).normalized()) * 0 +
-                                     (nrm.cross(Vec3(1, 0.3, 0.1)).normalized()).dot(q),
-                                 (Vec3(1, 0.3, 0.1) - nrm * nrm.dot(Vec3(1, 0.3, 0.1))).normalized().dot(q)));
-      }
-      // The geometric angles must be cyclically increasing.
-      int descents = 0;
-      for (std::size_t i = 0; i < geo.size(); ++i)
-        if (geo[(i + 1) % geo.size()] < geo[i]) ++descents;
-      if (descents != 1) {
-        ++bad;
-        if (bad < 10) {
-          std::fprintf(stderr, "node %u deg %zu at (%g %g %g):", n, list.size(), p.x(), p.y(), p.z());
-          for (std::size_t i = 0; i < list.size(); ++i)
-            std::fprintf(stderr, " [slot %g geo %.2f -> %u kind %d]", darts_[list[i]].angle, geo[i],
-                         darts_[darts_[list[i]].twin].tail, int(nodes_[darts_[darts_[list[i]].twin].tail].kind));
-          std::fprintf(stderr, "\n");
-          auto it = debug_cross_.find(n);
-          if (it != debug_cross_.end()) {
-            const auto [gi, k, ii, j] = it->second;
-            const FlowLine& g = net_.gradient[gi];
-            const FlowLine& iso = net_.isolines[ii];
-            std::fprintf(stderr, "  grad %u seg %u face %u: kinds %d->%d u %g->%g | iso %u seg %u face %u level %g plus %d\n", gi, k,
-                         g.faces[k], int(g.points[k].kind), int(g.points[k + 1].kind), g.u[k], g.u[k + 1], ii, j,
-                         iso.faces[j], iso.level, int(iso_plus_.at(n)));
-            const Vec3 gd = g.points[k + 1].position(m_) - g.points[k].position(m_);
-            const Vec3 idir = iso.points[j + 1].position(m_) - iso.points[j].position(m_);
-            const Index f = g.faces[k];
-            std::fprintf(stderr, "  n.(gd x idir) = %g, g2.idir = %g, g1.gd=%g\n", m_.face_normal(f).dot(gd.cross(idir)),
-                         g2_[f].dot(idir), g2_[f].cross(m_.face_normal(f)).dot(gd));
-          }
-        }
-      }
-    }
-    std::fprintf(stderr, "debug_rotations: %zu nodes out of order\n", bad);
-  }
-
   // ---- faces -------------------------------------------------------------------
   void trace_faces(ExtractResult& r) {
     std::vector<std::vector<Index>> faces;
@@ -862,7 +805,6 @@ class GraphBuilder {
   std::vector<std::vector<std::pair<double, Index>>> loop_nodes_, flat_nodes_;
   std::vector<std::vector<std::pair<double, Index>>> grad_nodes_, iso_nodes_;
   std::map<Index, bool> iso_plus_;
-  std::map<Index, std::array<Index, 4>> debug_cross_;
   std::vector<std::pair<Index, Index>> chords_;
   std::size_t split_faces_ = 0;
   std::size_t crossings_ = 0, ends_ = 0;
