@@ -1,6 +1,9 @@
 #include "shapes.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <tuple>
@@ -170,6 +173,112 @@ Shape slab_with_holes(int genus, int sub) {
           }
       }
     }
+  return s;
+}
+
+Shape box(int n, double size, double noise, unsigned seed) {
+  Shape s;
+  std::map<std::tuple<int, int, int>, Index> ids;
+  std::vector<std::array<int, 3>> lattice;
+  auto vid = [&](const int p[3]) {
+    auto key = std::make_tuple(p[0], p[1], p[2]);
+    auto it = ids.find(key);
+    if (it != ids.end()) return it->second;
+    s.positions.emplace_back(size * p[0] / n, size * p[1] / n, size * p[2] / n);
+    lattice.push_back({p[0], p[1], p[2]});
+    return ids[key] = Index(s.positions.size() - 1);
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign : {-1, 1}) {
+      const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          Index q[4];
+          const int du[4] = {i, i + 1, i + 1, i}, dv[4] = {j, j, j + 1, j + 1};
+          for (int c = 0; c < 4; ++c) {
+            int p[3] = {0, 0, 0};
+            p[axis] = sign > 0 ? n : 0;
+            p[ua] = du[c];
+            p[va] = dv[c];
+            q[c] = vid(p);
+          }
+          // (ua, va, axis) is right-handed, so q is CCW seen from +axis.
+          if (sign > 0) {
+            s.triangles.push_back({q[0], q[1], q[2]});
+            s.triangles.push_back({q[0], q[2], q[3]});
+          } else {
+            s.triangles.push_back({q[0], q[2], q[1]});
+            s.triangles.push_back({q[0], q[3], q[2]});
+          }
+        }
+    }
+  if (noise > 0.0) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> d(-1.0, 1.0);
+    for (std::size_t v = 0; v < s.positions.size(); ++v) {
+      int extremal = 0, axis = 0;
+      for (int c = 0; c < 3; ++c)
+        if (lattice[v][c] == 0 || lattice[v][c] == n) ++extremal, axis = c;
+      const double offset = noise * size / n * d(rng);  // drawn for every vertex: stable sequence
+      if (extremal == 1) s.positions[v][axis] += offset;
+    }
+  }
+  return s;
+}
+
+Shape capped_cylinder(int n_around, int n_along, int n_cap, double radius, double height) {
+  Shape s = cylinder(n_around, n_along, radius, height);
+  auto add_quad = [&](Index a, Index b, Index c, Index d, bool up) {  // a b c d CCW seen from +z
+    if (up) {
+      s.triangles.push_back({a, b, c});
+      s.triangles.push_back({a, c, d});
+    } else {
+      s.triangles.push_back({a, c, b});
+      s.triangles.push_back({a, d, c});
+    }
+  };
+  for (bool up : {false, true}) {
+    const double z = up ? height : 0.0;
+    std::vector<Index> outer(n_around);
+    for (int i = 0; i < n_around; ++i) outer[i] = Index((up ? n_along : 0) * n_around + i);
+    for (int m = n_cap - 1; m >= 1; --m) {
+      std::vector<Index> inner(n_around);
+      for (int i = 0; i < n_around; ++i) {
+        const double ph = 2 * M_PI * i / n_around, r = radius * m / n_cap;
+        s.positions.emplace_back(r * std::cos(ph), r * std::sin(ph), z);
+        inner[i] = Index(s.positions.size() - 1);
+      }
+      for (int i = 0; i < n_around; ++i) {
+        const int k = (i + 1) % n_around;
+        add_quad(outer[i], outer[k], inner[k], inner[i], up);
+      }
+      outer = inner;
+    }
+    s.positions.emplace_back(0.0, 0.0, z);
+    const Index centre = Index(s.positions.size() - 1);
+    for (int i = 0; i < n_around; ++i) {
+      const Index a = outer[i], b = outer[(i + 1) % n_around];
+      if (up)
+        s.triangles.push_back({centre, a, b});
+      else
+        s.triangles.push_back({centre, b, a});
+    }
+  }
+  return s;
+}
+
+Shape ridge_sheet(int nx, int ny, const std::vector<Segment2>& segments, double slope, double width) {
+  Shape s = grid(nx, ny, nx, ny, true);
+  for (Vec3& p : s.positions) {
+    const Vec2 q(p.x(), p.y());
+    double d = std::numeric_limits<double>::infinity();
+    for (const Segment2& g : segments) {
+      const Vec2 e = g.b - g.a;
+      const double t = std::clamp((q - g.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (q - g.a - t * e).norm());
+    }
+    p.z() = slope * std::max(0.0, width - d);
+  }
   return s;
 }
 

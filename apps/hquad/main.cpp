@@ -391,6 +391,8 @@ struct RemeshArgs {
   std::string target_vertices = "5000";  // likewise
   double alpha = 1;
   double tau = 0.5;
+  double feature_angle = 40;
+  bool no_features = false;
 };
 
 json faces_by_size_json(const hquad::MeshCheck& c) {
@@ -468,6 +470,8 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   base.weights = parse_weights(a.weights);
   base.alpha = a.alpha;
   base.tau = a.tau;
+  base.features = !a.no_features;
+  base.feature_angle_deg = a.feature_angle;
   base.progress = [&](const std::string& stage, double seconds, const std::string& detail) {
     (void)seconds;
     progress.stage(stage, detail);
@@ -544,6 +548,8 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                   {"target_vertices", spacing_given ? json(nullptr) : json(run.options.target_vertices)},
                   {"alpha", a.alpha},
                   {"tau", a.tau},
+                  {"features", !a.no_features},
+                  {"feature_angle", a.feature_angle},
                   {"weights", a.weights},
                   {"weld", a.common.weld},
                   {"constraints", a.constraints.empty() ? json(nullptr) : json(a.constraints)},
@@ -561,6 +567,11 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                 {"manifold", r.check.manifold()},
                 {"boundary_loops", r.check.boundary_loops},
                 {"t_junctions", r.extraction.t_junctions},
+                {"features",
+                 {{"chains", r.feature_chains},
+                  {"corners", r.feature_corners},
+                  {"edges", r.feature_edges},
+                  {"output_feature_vertices", r.extraction.feature_nodes}}},
                 {"gradient_lines", r.gradient_lines},
                 {"isolines", r.isolines},
                 {"attempts", r.attempts},
@@ -702,6 +713,10 @@ int main(int argc, char** argv) {
   rem->add_option("--tau", remesh_args.tau, "Lines stop closer than tau*h to a line of their family")
       ->capture_default_str();
   rem->add_option("--weights", remesh_args.weights, "Laplacian weights: cotan or mean-value")->capture_default_str();
+  rem->add_option("--feature-angle", remesh_args.feature_angle,
+                  "Input edges with a dihedral angle above DEG degrees are sharp features, kept as output edges")
+      ->capture_default_str();
+  rem->add_flag("--no-features", remesh_args.no_features, "Do not keep sharp features");
   rem->add_option("--report", remesh_args.report, "Write a JSON report (options, stage times, counts)");
   add_auto(rem, remesh_args.autoc);
 

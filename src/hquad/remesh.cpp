@@ -8,6 +8,7 @@
 #include "hquad/errors.h"
 #include "hquad/field/gradient.h"
 #include "hquad/mesh/edge_paths.h"
+#include "hquad/mesh/features.h"
 #include "hquad/spacing/curvature.h"
 #include "hquad/spacing/spacing_field.h"
 #include <memory>
@@ -49,6 +50,10 @@ void check_options(const RemeshOptions& o) {
   if (!(o.alpha >= 0) || !std::isfinite(o.alpha)) throw OptionError("alpha must be a finite number >= 0");
   if (!(o.tau > 0 && o.tau <= 1.5)) throw OptionError("tau must be in (0, 1.5]");
   if (!(o.critical_factor > 0 && o.critical_factor <= 1)) throw OptionError("critical factor must be in (0, 1]");
+  if (!(o.feature_angle_deg >= 0 && o.feature_angle_deg < 180))
+    throw OptionError("feature angle must be in [0, 180) degrees (got " + std::to_string(o.feature_angle_deg) + ")");
+  if (!(o.feature_min_chain >= 0) || !std::isfinite(o.feature_min_chain))
+    throw OptionError("feature minimum chain length must be a finite number >= 0");
 }
 
 Index component_of(const TriMesh& m, const SurfacePoint& p) {
@@ -174,6 +179,23 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   if (h < 1e-6 * m.bbox_diagonal())
     throw OptionError("spacing " + std::to_string(h) + " is below 1e-6 of the model size: the output would be enormous");
 
+  // Features: one skeleton for all attempts, with noise measured against the first h.
+  FeatureSkeleton features;
+  CriticalSeeds seeded = seeds;
+  if (options.features) {
+    FeatureOptions fo;
+    fo.angle_deg = options.feature_angle_deg;
+    fo.min_chain_length = options.feature_min_chain * h;
+    features = detect_features(m, fo);
+    seeded.corners = features.corners;
+    for (const FeatureChain& c : features.chains) r.feature_edges += c.closed ? c.vertices.size() : c.vertices.size() - 1;
+    r.feature_chains = features.chains.size();
+    r.feature_corners = features.corners.size();
+    timer.done("features", std::to_string(r.feature_chains) + " chains, " + std::to_string(r.feature_corners) +
+                               " corners, " + std::to_string(r.feature_edges) + " edges");
+  }
+  const FeatureSkeleton* feature_ptr = options.features && !features.chains.empty() ? &features : nullptr;
+
   PlacementOptions po = options.placement;
   po.tau = options.tau;
   const std::vector<long> want_chi = [&] {
@@ -193,10 +215,10 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale);
     const VertexData<double>& hv = sf.h1;
     timer.done("spacing");
-    const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeds, po);
+    const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeded, po);
     timer.done("tracing", std::to_string(net.gradient.size()) + " gradient lines, " +
                               std::to_string(net.isolines.size()) + " isolines");
-    ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeds, hv, options.extraction);
+    ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeded, hv, options.extraction, feature_ptr);
     const MeshCheck chk = check_mesh(ex.mesh);
     const std::vector<long> got_chi = euler_per_input_component(m, ex);
     const bool topo_ok = chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();

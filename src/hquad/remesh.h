@@ -36,6 +36,15 @@ struct RemeshOptions {
   bool mean_value_fallback = true;
   /// Near critical points h is multiplied by this (paper section 5.3). Default 0.8.
   double critical_factor = 0.8;
+  /// Keep sharp features (paper section 5.4): input edges whose dihedral
+  /// angle exceeds feature_angle_deg are followed by output edges and their
+  /// corners are output vertices. Default true.
+  bool features = true;
+  /// Dihedral angle threshold in degrees for feature edges. Default 40.
+  double feature_angle_deg = 40.0;
+  /// Feature chains shorter than this many times h that end at a dart (or are
+  /// closed) are noise and ignored. Default 2.
+  double feature_min_chain = 2.0;
   PlacementOptions placement;
   ExtractOptions extraction;
   /// Called after each stage with its name and seconds (the CLI prints these).
@@ -50,6 +59,8 @@ struct RemeshResult {
   CriticalCounts critical;                  ///< of the field
   MeshCheck check;                          ///< topology of the output
   ExtractStats extraction;
+  /// Feature skeleton used (empty when features are off).
+  std::size_t feature_chains = 0, feature_corners = 0, feature_edges = 0;
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
   std::vector<std::pair<std::string, double>> stage_seconds;

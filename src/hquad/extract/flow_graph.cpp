@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <limits>
 #include <map>
+#include <set>
 #include <tuple>
+#include <unordered_map>
 
 #include "hquad/errors.h"
 
@@ -14,13 +18,14 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-enum class NodeKind : std::uint8_t { Crossing, Critical, Boundary, Flat };
+enum class NodeKind : std::uint8_t { Crossing, Critical, Boundary, Flat, Feature };
 
 struct Node {
   SurfacePoint sp;
   NodeKind kind = NodeKind::Crossing;
   bool fan_center = false;  // a point extremum: faces around it become fans
   bool alive = true;
+  bool corner = false;      // a feature corner: always an output vertex
 };
 
 struct Dart {
@@ -29,6 +34,7 @@ struct Dart {
   double angle = 0;   // position in the CCW order around the tail node
   bool hole = false;  // runs along a boundary with the outside of the surface on its left
   bool alive = true;
+  bool chain = false;  // runs along a feature chain
 };
 
 // Angles of directions in the tangent plane of a vertex or edge point, in a
@@ -43,7 +49,10 @@ class Angles {
       if (TriMesh::face_of(fan.he[k]) != face) continue;
       const Vec3 e = m_.position(m_.to(fan.he[k])) - m_.position(v);
       const double a = std::atan2(e.cross(d).dot(m_.face_normal(face)), e.dot(d));
-      return fan.theta[k] + std::clamp(a, 0.0, fan.theta[k + 1] - fan.theta[k]);
+      // Strictly inside the face's sector: a line never ties with a dart
+      // running along a mesh edge (a boundary or feature chain).
+      const double sector = fan.theta[k + 1] - fan.theta[k];
+      return fan.theta[k] + std::clamp(a, 1e-6 * sector, (1 - 1e-6) * sector);
     }
     return 0.0;  // the face does not touch v: cannot happen for segments leaving v
   }
@@ -62,10 +71,18 @@ class Angles {
   // face (pi, 2 pi); the edge direction from(h)->to(h) is 0.
   double at_edge(Index h, Index face, const Vec3& d) const {
     const Vec3 x = (m_.position(m_.to(h)) - m_.position(m_.from(h))).normalized();
+    // Strictly inside (0, pi) or (pi, 2 pi): lines cross the edge, they never
+    // run along it like a boundary or feature chain dart (angles 0 and pi).
+    constexpr double eps = 1e-6;
     double a = std::atan2(x.cross(d).dot(m_.face_normal(face)), x.dot(d));
-    if (face == TriMesh::face_of(h)) return std::clamp(a, 0.0, kPi);
-    if (a > 0) a = a < kPi / 2 ? 0.0 : kPi;
-    return a < 0 ? a + 2 * kPi : a;
+    if (face == TriMesh::face_of(h)) {
+      // Rounding can put a direction along the edge just outside the face's
+      // half plane: fold it back to the nearer end (along or against h).
+      if (a < 0) a = a > -kPi / 2 ? eps : kPi - eps;
+      return std::clamp(a, eps, kPi - eps);
+    }
+    if (a > 0) a = a < kPi / 2 ? -eps : -kPi + eps;
+    return std::clamp(a + 2 * kPi, kPi + eps, 2 * kPi - eps);
   }
 
  private:
@@ -98,8 +115,9 @@ class Angles {
 class GraphBuilder {
  public:
   GraphBuilder(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g2, const FlowNet& net,
-               const CriticalSeeds& crit, const VertexData<double>& h, const ExtractOptions& opt)
-      : m_(m), u_(u), g2_(g2), net_(net), h_(h), opt_(opt), angles_(m) {
+               const CriticalSeeds& crit, const VertexData<double>& h, const ExtractOptions& opt,
+               const FeatureSkeleton* features)
+      : m_(m), u_(u), g2_(g2), net_(net), h_(h), opt_(opt), feat_(features), angles_(m) {
     critical_.assign(m.num_vertices(), 0);
     for (Index v : crit.minima) critical_[v] = 1;
     for (Index v : crit.maxima) critical_[v] = 1;
@@ -118,17 +136,25 @@ class GraphBuilder {
     loop_nodes_.resize(m.boundary_loops().size());
     flat_nodes_.resize(flat_sets_.size());
     order_flat_sets();
+    if (feat_) index_features();
   }
 
   ExtractResult build() {
     ExtractResult r;
     add_crossings();
+    if (feat_) add_feature_nodes();
     add_line_ends();
     add_line_edges();
     add_boundary_edges();
     add_flat_edges();
+    if (feat_) add_feature_edges();
     check_twins("building");
+    if (feat_) {
+      contract_near_features(r.stats);
+      check_twins("feature contraction");
+    }
     cleanup(r.stats);
+    if (feat_) drop_detached_parts(r.stats);
     check_twins("clean-up");
     trace_faces(r);
     return r;
@@ -137,8 +163,14 @@ class GraphBuilder {
  private:
   // ---- nodes -----------------------------------------------------------------
   Index new_node(const SurfacePoint& sp, NodeKind kind) {
-    nodes_.push_back({sp, kind, false, true});
+    nodes_.push_back({sp, kind, false, true, false});
     return Index(nodes_.size() - 1);
+  }
+
+  bool on_boundary(const SurfacePoint& sp) const {
+    if (sp.kind == SurfacePoint::Kind::Vertex) return m_.is_boundary_vertex(sp.element);
+    if (sp.kind == SurfacePoint::Kind::Edge) return m_.twin(sp.element) == kInvalid;
+    return false;
   }
 
   // Nodes at vertices and edge points are shared by every line ending there.
@@ -148,10 +180,14 @@ class GraphBuilder {
     const auto key = std::make_tuple(int(sp.kind), sp.element, sp.kind == SurfacePoint::Kind::Edge ? tb : 0);
     auto it = shared_.find(key);
     if (it != shared_.end()) return it->second;
-    const Index n = new_node(sp, kind);
+    // A point of the boundary is a boundary node whatever put it there (a line
+    // end, a feature corner), so the boundary polyline passes through it.
+    const bool boundary = on_boundary(sp);
+    const Index n = new_node(sp, boundary ? NodeKind::Boundary : kind);
     shared_.emplace(key, n);
-    if (kind == NodeKind::Boundary) register_boundary(n);
+    if (boundary) register_boundary(n);
     if (kind == NodeKind::Flat) register_flat(n);
+    if (feat_ && on_feature(sp)) register_feature(n);
     return n;
   }
 
@@ -200,6 +236,7 @@ class GraphBuilder {
       if (m_.is_boundary_vertex(v)) return shared_node(sp, NodeKind::Boundary);
       if (critical_[v]) {
         const Index n = shared_node(sp, NodeKind::Critical);
+        nodes_[n].kind = NodeKind::Critical;  // it may have been made as a feature node first
         nodes_[n].fan_center = critical_[v] == 1;
         return n;
       }
@@ -316,13 +353,32 @@ class GraphBuilder {
           const FlowLine& iso = net_.isolines[ii];
           const double c = iso.level;
           if ((ua >= c) == (ub >= c)) continue;
-          const double s = std::clamp((c - ua) / (ub - ua), 0.0, 1.0);
+          // Strictly inside both segments: a crossing never ties in order with
+          // a node at a segment end (a feature node the line passes through).
+          constexpr double inside = 1e-7;
+          const double s = std::clamp((c - ua) / (ub - ua), inside, 1.0 - inside);
           const Vec3 b = (1 - s) * g.points[k].bary_in(m_, f) + s * g.points[k + 1].bary_in(m_, f);
           const SurfacePoint sp = SurfacePoint::in_face(f, b);
           const Vec3 p = sp.position(m_);
           const Vec3 A = iso.points[j].position(m_), B = iso.points[j + 1].position(m_);
           const double len2 = (B - A).squaredNorm();
-          const double r = len2 > 0 ? std::clamp((p - A).dot(B - A) / len2, 0.0, 1.0) : 0.0;
+          const double r = len2 > 0 ? std::clamp((p - A).dot(B - A) / len2, inside, 1.0 - inside) : 0.5;
+          // A gradient segment running along a feature chain meets the
+          // isoline where the isoline crosses the chain: at the isoline's own
+          // feature node, so the chain, the gradient line and the isoline
+          // share that node instead of overlapping.
+          if (feat_ && along_chain(g.points[k], g.points[k + 1])) {
+            const std::size_t end = on_segment(g.points[k], g.points[k + 1], iso.points[j]) ? j
+                                    : on_segment(g.points[k], g.points[k + 1], iso.points[j + 1]) ? j + 1
+                                                                                                 : std::size_t(-1);
+            if (end != std::size_t(-1)) {
+              const Index n = shared_node(iso.points[end], NodeKind::Feature);
+              grad_nodes_[gi].push_back({double(k) + s, n});
+              iso_nodes_[ii].push_back({double(end), n});
+              ++crossings_;
+              continue;
+            }
+          }
           const Index n = new_node(sp, NodeKind::Crossing);
           grad_nodes_[gi].push_back({double(k) + s, n});
           iso_nodes_[ii].push_back({double(j) + r, n});
@@ -378,6 +434,26 @@ class GraphBuilder {
     return {l.faces.empty() ? kInvalid : l.faces.back(), Vec3::Zero()};
   }
 
+  // The direction a line leaves its point i, forwards or backwards (a closed
+  // line wraps around).
+  std::pair<Index, Vec3> line_direction_at(const FlowLine& l, std::size_t i, bool forward) const {
+    const std::size_t n = l.points.size();
+    const Vec3 p = l.points[i].position(m_);
+    if (forward) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const Vec3 d = l.points[j].position(m_) - p;
+        if (d.squaredNorm() > 0) return {l.faces[j - 1], d};
+      }
+      return {i < l.faces.size() ? l.faces[i] : kInvalid, Vec3::Zero()};
+    }
+    if (i == 0 && l.closed) i = n - 1;
+    for (std::size_t j = i; j-- > 0;) {
+      const Vec3 d = l.points[j].position(m_) - p;
+      if (d.squaredNorm() > 0) return {l.faces[j], d};
+    }
+    return {i > 0 ? l.faces[i - 1] : kInvalid, Vec3::Zero()};
+  }
+
   double angle_of(Index node, Index face, const Vec3& d) {
     const SurfacePoint& sp = nodes_[node].sp;
     if (sp.kind == SurfacePoint::Kind::Vertex) return angles_.at_vertex(sp.element, face, d);
@@ -406,8 +482,18 @@ class GraphBuilder {
             const bool plus = iso_plus_.at(n);
             return (forward == plus) ? 1.0 : 3.0;
           }
-          const bool at_start = param < 0;
-          const auto [face, d] = line_end_direction(l, at_start);
+          if (param < 0 || param >= double(l.points.size())) {
+            const auto [face, d] = line_end_direction(l, param < 0);
+            return face == kInvalid ? 0.0 : angle_of(n, face, d);
+          }
+          // A node the line passes through: a feature node at one of its
+          // points, or inside segment k where the segment runs along a chain.
+          const std::size_t k = std::size_t(param);
+          if (double(k) != param && k + 1 < l.points.size()) {
+            const Vec3 d = l.points[k + 1].position(m_) - l.points[k].position(m_);
+            return angle_of(n, l.faces[k], forward ? d : Vec3(-d));
+          }
+          const auto [face, d] = line_direction_at(l, k, forward);
           return face == kInvalid ? 0.0 : angle_of(n, face, d);
         };
         const std::size_t k = list.size();
@@ -415,10 +501,12 @@ class GraphBuilder {
         // loop close to an extremum) cannot bound proper polygons: leave it out,
         // so the fan is built on the next isoline out.
         if (fam == 1 && l.closed && k < 3) continue;
-        for (std::size_t i = 0; i + 1 < k; ++i)
+        for (std::size_t i = 0; i + 1 < k; ++i) {
+          if (list[i].second == list[i + 1].second) continue;  // a line end that is also a feature node
           add_edge(list[i].second, dart_angle(list[i].second, list[i].first, true), list[i + 1].second,
                    dart_angle(list[i + 1].second, list[i + 1].first, false));
-        if (l.closed && k >= 1)
+        }
+        if (l.closed && k >= 2 && list[k - 1].second != list[0].second)
           add_edge(list[k - 1].second, dart_angle(list[k - 1].second, list[k - 1].first, true), list[0].second,
                    dart_angle(list[0].second, list[0].first, false));
       }
@@ -532,7 +620,387 @@ class GraphBuilder {
     }
   }
 
+  // ---- feature chains (paper sections 5.4 and 6.1) ---------------------------
+  void index_features() {
+    he_chain_.assign(m_.num_halfedges(), kInvalid);
+    he_index_.assign(m_.num_halfedges(), kInvalid);
+    he_forward_.assign(m_.num_halfedges(), 0);
+    is_corner_.assign(m_.num_vertices(), 0);
+    for (Index v : feat_->corners) is_corner_[v] = 1;
+    chain_nodes_.resize(feat_->chains.size());
+    for (Index c = 0; c < feat_->chains.size(); ++c) {
+      const auto& cv = feat_->chains[c].vertices;
+      const Index n = Index(cv.size());
+      for (Index i = 0; i < n; ++i) vertex_feats_[cv[i]].push_back({c, double(i)});
+      const Index edges = feat_->chains[c].closed ? n : n - 1;
+      for (Index i = 0; i < edges; ++i) {
+        const Index a = cv[i], b = cv[(i + 1) % n];
+        Index h = kInvalid;
+        m_.for_each_outgoing(a, [&](Index x) {
+          if (m_.to(x) == b) h = x;
+        });
+        if (h == kInvalid) continue;  // not an edge: the skeleton is inconsistent; leave the chain gap
+        for (Index x : {h, m_.twin(h)}) {
+          if (x == kInvalid) continue;
+          he_chain_[x] = c;
+          he_index_[x] = i;
+          he_forward_[x] = x == h;
+        }
+      }
+    }
+  }
+
+  bool on_feature(const SurfacePoint& sp) const {
+    if (sp.kind == SurfacePoint::Kind::Vertex) return vertex_feats_.count(sp.element) > 0;
+    if (sp.kind == SurfacePoint::Kind::Edge) return he_chain_[sp.element] != kInvalid;
+    return false;
+  }
+
+  void register_feature(Index n) {
+    const SurfacePoint& sp = nodes_[n].sp;
+    if (sp.kind == SurfacePoint::Kind::Vertex) {
+      for (const auto& [c, param] : vertex_feats_.at(sp.element)) chain_nodes_[c].push_back({param, n});
+      if (is_corner_[sp.element]) nodes_[n].corner = true;
+      return;
+    }
+    const Index h = sp.element;
+    const double t = he_forward_[h] ? sp.t : 1.0 - sp.t;
+    chain_nodes_[he_chain_[h]].push_back({double(he_index_[h]) + t, n});
+  }
+
+  // True when edge point x lies on the mesh edge of the segment a -> b (which runs along an edge).
+  bool on_segment(const SurfacePoint& a, const SurfacePoint& b, const SurfacePoint& x) const {
+    if (x.kind != SurfacePoint::Kind::Edge) return false;
+    for (const SurfacePoint* p : {&a, &b})
+      if (p->kind == SurfacePoint::Kind::Edge && p->element == x.element) return true;
+    if (a.kind == SurfacePoint::Kind::Vertex && b.kind == SurfacePoint::Kind::Vertex) {
+      const Index u = m_.from(x.element), w = m_.to(x.element);
+      return (a.element == u && b.element == w) || (a.element == w && b.element == u);
+    }
+    const SurfacePoint* v = a.kind == SurfacePoint::Kind::Vertex ? &a : &b;
+    const SurfacePoint* e = a.kind == SurfacePoint::Kind::Edge ? &a : &b;
+    return v->kind == SurfacePoint::Kind::Vertex && e->kind == SurfacePoint::Kind::Edge && e->element == x.element &&
+           (m_.from(x.element) == v->element || m_.to(x.element) == v->element);
+  }
+
+  // True when the segment p -> q runs along a feature edge.
+  bool along_chain(const SurfacePoint& p, const SurfacePoint& q) const {
+    using K = SurfacePoint::Kind;
+    if (p.kind == K::Vertex && q.kind == K::Vertex) {
+      bool along = false;
+      m_.for_each_outgoing(p.element, [&](Index h) { along = along || (m_.to(h) == q.element && he_chain_[h] != kInvalid); });
+      if (!along)
+        m_.for_each_outgoing(q.element, [&](Index h) { along = along || (m_.to(h) == p.element && he_chain_[h] != kInvalid); });
+      return along;
+    }
+    if (p.kind == K::Edge && q.kind == K::Edge) return p.element == q.element && he_chain_[p.element] != kInvalid;
+    if (p.kind == K::Vertex && q.kind == K::Edge) return along_chain(q, p);
+    if (p.kind == K::Edge && q.kind == K::Vertex)
+      return he_chain_[p.element] != kInvalid && (m_.from(p.element) == q.element || m_.to(p.element) == q.element);
+    return false;
+  }
+
+  // Every point where a line meets a chain becomes a node of the line, also
+  // where it runs along the chain (those chain edges are drawn by the line
+  // itself): a chain node a line passed without stopping would break the
+  // embedding.
+  void add_feature_nodes() {
+    for (int fam = 0; fam < 2; ++fam) {
+      const auto& lines = fam == 0 ? net_.gradient : net_.isolines;
+      auto& lists = fam == 0 ? grad_nodes_ : iso_nodes_;
+      for (Index li = 0; li < lines.size(); ++li) {
+        const FlowLine& l = lines[li];
+        const std::size_t n = l.closed ? l.points.size() - 1 : l.points.size();
+        for (std::size_t i = 0; i < n; ++i) {
+          const SurfacePoint& p = l.points[i];
+          if (!on_feature(p)) continue;
+          lists[li].push_back({double(i), shared_node(p, NodeKind::Feature)});
+        }
+      }
+    }
+  }
+
+  // Direction along a chain from a node at chain parameter `param`, as an angle at the node.
+  double chain_angle(Index c, Index node, double param, bool forward) {
+    const auto& cv = feat_->chains[c].vertices;
+    const Index n = Index(cv.size());
+    const SurfacePoint& sp = nodes_[node].sp;
+    if (sp.kind == SurfacePoint::Kind::Vertex) {
+      const Index i = Index(std::lround(param)) % n;
+      const Index w = forward ? cv[(i + 1) % n] : cv[(i + n - 1) % n];
+      return angles_.edge_at_vertex(sp.element, w);
+    }
+    const Index h = sp.element;  // canonical halfedge of a chain edge cv[i] -> cv[i+1] (or reversed)
+    const bool along = he_forward_[h] != 0;
+    return (forward == along) ? 0.0 : kPi;
+  }
+
+  void add_feature_edges() {
+    std::set<std::pair<Index, Index>> joined;
+    for (Index d = 0; d < darts_.size(); ++d) {
+      const Index a = darts_[d].tail, b = darts_[darts_[d].twin].tail;
+      joined.insert({std::min(a, b), std::max(a, b)});
+    }
+    const double tol = opt_.feature_deviation * m_.bbox_diagonal();
+    for (Index c = 0; c < feat_->chains.size(); ++c) {
+      const FeatureChain& chain = feat_->chains[c];
+      const auto& cv = chain.vertices;
+      const Index n = Index(cv.size());
+      if (n < 2) continue;
+      const bool closed = chain.closed;
+      if (!closed) {
+        shared_node(SurfacePoint::at_vertex(cv.front()), NodeKind::Feature);
+        shared_node(SurfacePoint::at_vertex(cv.back()), NodeKind::Feature);
+      } else if (chain_nodes_[c].size() < 3) {
+        for (int j = 0; j < 3; ++j) shared_node(SurfacePoint::at_vertex(cv[(std::size_t(j) * n) / 3]), NodeKind::Feature);
+      }
+      auto sort_list = [&] {
+        auto& list = chain_nodes_[c];
+        std::sort(list.begin(), list.end());
+        list.erase(std::unique(list.begin(), list.end(), [](auto& x, auto& y) { return x.second == y.second; }),
+                   list.end());
+      };
+      sort_list();
+      // Arc length at each chain vertex (one more entry closing a loop).
+      std::vector<double> arc(n + 1, 0);
+      for (Index i = 0; i + 1 <= n; ++i) {
+        const Index a = cv[i], b = cv[(i + 1) % n];
+        arc[i + 1] = arc[i] + (i + 1 < n || closed ? (m_.position(b) - m_.position(a)).norm() : 0.0);
+      }
+      // Extra nodes at chain vertices where the straight output edge between
+      // two nodes would leave the chain, or where nodes are far apart.
+      std::vector<Index> extra;
+      const auto list = chain_nodes_[c];
+      const std::size_t k = list.size();
+      const std::size_t spans = closed ? k : (k == 0 ? 0 : k - 1);
+      for (std::size_t s = 0; s < spans; ++s) {
+        const double p0 = list[s].first;
+        double p1 = list[(s + 1) % k].first;
+        if (closed && (s + 1 == k || p1 <= p0)) p1 += n;
+        refine_span(c, p0, nodes_[list[s].second].sp.position(m_), p1,
+                    nodes_[list[(s + 1) % k].second].sp.position(m_), arc, tol, extra, 0);
+      }
+      for (Index j : extra) shared_node(SurfacePoint::at_vertex(cv[j % n]), NodeKind::Feature);
+      sort_list();
+      const auto& all = chain_nodes_[c];
+      const std::size_t ka = all.size();
+      if (ka < 2) continue;
+      const std::size_t edges = closed ? ka : ka - 1;
+      for (std::size_t s = 0; s < edges; ++s) {
+        const auto& [pa, a] = all[s];
+        const auto& [pb, b] = all[(s + 1) % ka];
+        if (a == b || !joined.insert({std::min(a, b), std::max(a, b)}).second) continue;
+        add_edge(a, chain_angle(c, a, pa, true), b, chain_angle(c, b, pb, false));
+        darts_[darts_.size() - 1].chain = darts_[darts_.size() - 2].chain = true;
+      }
+    }
+  }
+
+  // Splits the chain span (p0, p1) at its vertex farthest from the segment
+  // x0 -> x1 while that is farther than tol, and where the span is longer than
+  // the boundary gap. Parameters may exceed the chain length on a loop.
+  void refine_span(Index c, double p0, const Vec3& x0, double p1, const Vec3& x1, const std::vector<double>& arc,
+                   double tol, std::vector<Index>& out, int depth) {
+    const auto& cv = feat_->chains[c].vertices;
+    const Index n = Index(cv.size());
+    const Index j0 = Index(std::floor(p0)) + 1, j1 = Index(std::ceil(p1)) - 1;
+    if (j1 < j0 || depth > 40) return;
+    const Vec3 d = x1 - x0;
+    const double len2 = d.squaredNorm();
+    Index best = kInvalid;
+    double best_dist = tol;
+    for (Index j = j0; j <= j1; ++j) {
+      const Vec3 p = m_.position(cv[j % n]);
+      const double s = len2 > 0 ? std::clamp((p - x0).dot(d) / len2, 0.0, 1.0) : 0.0;
+      const double dist = (x0 + s * d - p).norm();
+      if (dist > best_dist) {
+        best_dist = dist;
+        best = j;
+      }
+    }
+    if (best == kInvalid) {
+      auto arc_at = [&](double p) {
+        const double total = arc[n];
+        double base = 0;
+        if (p >= n) {
+          p -= n;
+          base = total;
+        }
+        const Index i = std::min<Index>(n - 1, Index(p));
+        return base + arc[i] + (p - i) * (arc[i + 1] - arc[i]);
+      };
+      const double a0 = arc_at(p0), a1 = arc_at(p1);
+      const double gap = opt_.boundary_gap * h_[cv[j0 % n]];
+      if (a1 - a0 <= gap) return;
+      // The chain vertex nearest the middle of the span.
+      const double mid = 0.5 * (a0 + a1);
+      double best_off = std::numeric_limits<double>::infinity();
+      for (Index j = j0; j <= j1; ++j) {
+        const double off = std::abs(arc_at(double(j)) - mid);
+        if (off < best_off) {
+          best_off = off;
+          best = j;
+        }
+      }
+    }
+    out.push_back(best);
+    const Vec3 xb = m_.position(cv[best % n]);
+    refine_span(c, p0, x0, double(best), xb, arc, tol, out, depth + 1);
+    refine_span(c, double(best), xb, p1, x1, arc, tol, out, depth + 1);
+  }
+
+  double h_at(Index node) const { return nodes_[node].sp.interpolate(m_, h_); }
+
+  // How much a node must stay where it is when two are merged.
+  int keep_priority(Index node) const {
+    const Node& nd = nodes_[node];
+    if (nd.corner) return 4;
+    if (nd.kind == NodeKind::Boundary) return 3;
+    if (nd.kind == NodeKind::Critical || nd.kind == NodeKind::Flat) return 2;
+    if (nd.kind == NodeKind::Feature) return 1;
+    return 0;
+  }
+
+  // Contracts the edge of dart `dab` into its tail a: b's other darts join a's
+  // rotation where the edge was, in b's order, so the embedding is kept.
+  void contract(Index dab, std::vector<std::vector<Index>>& at) {
+    const Index dba = darts_[dab].twin;
+    const Index a = darts_[dab].tail, b = darts_[dba].tail;
+    auto rotation = [&](Index node) {
+      auto& list = at[node];
+      list.erase(std::remove_if(list.begin(), list.end(), [&](Index d) { return !darts_[d].alive || darts_[d].tail != node; }),
+                 list.end());
+      std::sort(list.begin(), list.end(),
+                [&](Index x, Index y) { return rotation_less(x, y); });
+      return list;
+    };
+    const std::vector<Index> ra = rotation(a), rb = rotation(b);
+    const std::size_t pa = std::find(ra.begin(), ra.end(), dab) - ra.begin();
+    const std::size_t pb = std::find(rb.begin(), rb.end(), dba) - rb.begin();
+    HQUAD_ASSERT(pa < ra.size() && pb < rb.size(), "feature contraction lost a dart");
+    std::vector<Index> order(ra.begin(), ra.begin() + long(pa));
+    for (std::size_t k = 1; k < rb.size(); ++k) order.push_back(rb[(pb + k) % rb.size()]);
+    order.insert(order.end(), ra.begin() + long(pa) + 1, ra.end());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      darts_[order[k]].tail = a;
+      darts_[order[k]].angle = double(k);
+    }
+    darts_[dab].alive = darts_[dba].alive = false;
+    nodes_[b].alive = false;
+    at[a] = order;
+    at[b].clear();
+    merged_into_[b] = a;
+  }
+
+  Index representative(Index n) const {
+    while (merged_into_[n] != kInvalid) n = merged_into_[n];
+    return n;
+  }
+
+  Index dart_between(const std::vector<std::vector<Index>>& at, Index a, Index b) const {
+    for (Index d : at[a])
+      if (darts_[d].alive && darts_[d].tail == a && darts_[darts_[d].twin].tail == b) return d;
+    return kInvalid;
+  }
+
+  void contract_near_features(ExtractStats& st) {
+    merged_into_.assign(nodes_.size(), kInvalid);
+    auto at = darts_at();
+    // Chain nodes closer than a fraction of h become one (a line crossing a
+    // chain at a corner, or an isoline zig-zagging across a chain it follows).
+    for (Index c = 0; c < feat_->chains.size(); ++c) {
+      const auto& list = chain_nodes_[c];
+      for (std::size_t s = 0; s + 1 < list.size() + (feat_->chains[c].closed ? 1 : 0); ++s) {
+        const Index a = representative(list[s].second), b = representative(list[(s + 1) % list.size()].second);
+        if (a == b || !nodes_[a].alive || !nodes_[b].alive) continue;
+        const double limit = opt_.feature_merge * std::min(h_at(a), h_at(b));
+        if ((nodes_[a].sp.position(m_) - nodes_[b].sp.position(m_)).norm() >= limit) continue;
+        const int qa = keep_priority(a), qb = keep_priority(b);
+        if (qa == 4 && qb == 4) continue;  // two corners both stay
+        const Index keep = qb > qa ? b : a, drop = keep == a ? b : a;
+        const Index d = dart_between(at, keep, drop);
+        if (d == kInvalid) continue;
+        contract(d, at);
+        ++st.feature_contractions;
+      }
+    }
+    // A crossing next to a feature node, closer than a fraction of h: its
+    // lines are bent into the feature node instead of leaving a sliver.
+    for (Index n = 0; n < nodes_.size(); ++n) {
+      if (!nodes_[n].alive || nodes_[n].kind != NodeKind::Crossing) continue;
+      const Vec3 p = nodes_[n].sp.position(m_);
+      Index best = kInvalid;
+      double best_dist = std::numeric_limits<double>::infinity();
+      for (Index d : at[n]) {
+        if (!darts_[d].alive || darts_[d].tail != n) continue;
+        const Index x = darts_[darts_[d].twin].tail;
+        if (x == n || !nodes_[x].alive || !on_feature(nodes_[x].sp)) continue;
+        const double dist = (nodes_[x].sp.position(m_) - p).norm();
+        if (dist < opt_.feature_contract * h_at(x) && dist < best_dist) {
+          best_dist = dist;
+          best = darts_[d].twin;
+        }
+      }
+      if (best == kInvalid) continue;
+      contract(best, at);
+      ++st.feature_contractions;
+    }
+  }
+
   // ---- clean-up ----------------------------------------------------------------
+  // Pieces of the graph joined to nothing else (a feature loop or a chain no
+  // line crosses, an isoline ring that only crosses chains) would make faces
+  // with holes. Per input component only the largest piece stays, with every
+  // piece that holds a boundary loop (a hole no line reaches is a real hole).
+  void drop_detached_parts(ExtractStats& st) {
+    std::vector<Index> parent(nodes_.size());
+    for (Index n = 0; n < nodes_.size(); ++n) parent[n] = n;
+    std::function<Index(Index)> find = [&](Index x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (const Dart& d : darts_)
+      if (d.alive) parent[find(d.tail)] = find(darts_[d.twin].tail);
+    std::vector<std::size_t> size(nodes_.size(), 0);
+    std::vector<char> boundary(nodes_.size(), 0);
+    std::vector<Index> comp(nodes_.size(), kInvalid);
+    for (const Dart& d : darts_) {
+      if (!d.alive) continue;
+      const Index r = find(d.tail);
+      ++size[r];
+      if (nodes_[d.tail].kind == NodeKind::Boundary) boundary[r] = 1;
+    }
+    std::map<Index, Index> largest;  // input component -> root of its largest piece
+    for (const Dart& d : darts_) {
+      if (!d.alive) continue;
+      const Index r = find(d.tail);
+      const Index c = component_of(nodes_[d.tail].sp);
+      comp[r] = c;
+      auto it = largest.find(c);
+      if (it == largest.end() || size[r] > size[it->second] || (size[r] == size[it->second] && r < it->second))
+        largest[c] = r;
+    }
+    for (Index d = 0; d < darts_.size(); ++d) {
+      if (!darts_[d].alive) continue;
+      const Index r = find(darts_[d].tail);
+      if (boundary[r] || largest[comp[r]] == r) continue;
+      darts_[d].alive = false;
+      ++st.removed_dangling;
+    }
+  }
+
+  Index component_of(const SurfacePoint& p) const {
+    switch (p.kind) {
+      case SurfacePoint::Kind::Vertex:
+        return m_.vertex_component(p.element);
+      case SurfacePoint::Kind::Edge:
+        return m_.face_component(TriMesh::face_of(p.element));
+      case SurfacePoint::Kind::Face:
+        return m_.face_component(p.element);
+    }
+    return kInvalid;
+  }
+
   std::vector<std::vector<Index>> darts_at() const {
     std::vector<std::vector<Index>> at(nodes_.size());
     for (Index d = 0; d < darts_.size(); ++d)
@@ -547,6 +1015,19 @@ class GraphBuilder {
       HQUAD_ASSERT(t < darts_.size() && darts_[t].alive && darts_[t].twin == d && t != d,
                    std::string("graph darts lost their twins after ") + where);
     }
+  }
+
+  // CCW order of darts at a node. Darts leaving in the same direction (two
+  // edges along one mesh edge, before their digon is collapsed) are ordered by
+  // edge id at the node with the smaller id and the other way at the other
+  // end, so the digon between them is a face and not a twist.
+  long tie_key(Index d) const {
+    const long edge = long(d / 2);
+    return darts_[d].tail < darts_[darts_[d].twin].tail ? edge : -edge;
+  }
+  bool rotation_less(Index a, Index b) const {
+    if (darts_[a].angle != darts_[b].angle) return darts_[a].angle < darts_[b].angle;
+    return tie_key(a) < tie_key(b);
   }
 
   void kill_edge(Index d) {
@@ -569,11 +1050,14 @@ class GraphBuilder {
         // the centre of its fan); a saddle left with one line is a spike: remove it.
         const bool pinned = nodes_[n].kind != NodeKind::Crossing &&
                             !(nodes_[n].kind == NodeKind::Critical && !nodes_[n].fan_center);
+        // A feature node left at the loose end of a chain (towards a dart) is
+        // a spike like any other; corners stay.
+        const bool loose_feature = nodes_[n].kind == NodeKind::Feature && !nodes_[n].corner;
         if (deg == 0) {
           nodes_[n].alive = false;
           continue;
         }
-        if (deg == 1 && !pinned) {
+        if (deg == 1 && (!pinned || loose_feature)) {
           kill_edge(at[n][0]);
           nodes_[n].alive = false;
           ++st.removed_dangling;
@@ -607,9 +1091,7 @@ class GraphBuilder {
       auto at = darts_at();
       std::vector<Index> pos(darts_.size(), kInvalid);
       for (auto& list : at) {
-        std::sort(list.begin(), list.end(), [&](Index a, Index b) {
-          return std::tie(darts_[a].angle, a) < std::tie(darts_[b].angle, b);
-        });
+        std::sort(list.begin(), list.end(), [&](Index a, Index b) { return rotation_less(a, b); });
         for (Index i = 0; i < list.size(); ++i) pos[list[i]] = i;
       }
       auto next = [&](Index d) {
@@ -619,6 +1101,7 @@ class GraphBuilder {
       };
       faces.clear();
       std::vector<std::vector<Index>> small;
+      std::vector<Index> slivers;
       std::vector<char> used(darts_.size(), 0);
       for (Index d0 = 0; d0 < darts_.size(); ++d0) {
         if (!darts_[d0].alive || used[d0]) continue;
@@ -634,10 +1117,19 @@ class GraphBuilder {
         HQUAD_ASSERT(d == d0, "face walk entered another face");
         if (hole) continue;
         if (face.size() <= 2) small.push_back(std::move(face));
+        else if (feat_ && sliver_edge(face) != kInvalid) slivers.push_back(sliver_edge(face));
         else faces.push_back(std::move(face));
       }
       check_twins("face repair");
-      if (small.empty()) break;
+      if (small.empty() && slivers.empty()) break;
+      // A face that is a chain and one other edge lying along it (a line bent
+      // onto the chain by a contraction) has no area: drop that edge, so the
+      // face beyond it takes the chain as its side.
+      for (Index d : slivers) {
+        if (!darts_[d].alive) continue;
+        kill_edge(d);
+        ++r.stats.removed_digons;
+      }
       // 1-gons and 2-gons are collapsed so their neighbours share one edge;
       // a repair touching a dart another repair changed waits for the next pass.
       std::vector<char> touched(darts_.size(), 0);
@@ -656,6 +1148,7 @@ class GraphBuilder {
             darts_[o1].twin = o2;
             darts_[o2].twin = o1;
             darts_[o1].hole = darts_[o1].hole || darts_[face[1]].hole;
+            darts_[o1].chain = darts_[o2].chain = darts_[o1].chain || darts_[o2].chain;
             darts_[o2].hole = darts_[o2].hole || darts_[face[0]].hole;
             darts_[face[0]].alive = darts_[face[1]].alive = false;
           }
@@ -664,6 +1157,31 @@ class GraphBuilder {
       }
     }
     emit(faces, r);
+  }
+
+  // The one edge of a face that is not along a feature chain, when every node
+  // of the face lies within a tenth of the spacing of it; else kInvalid.
+  Index sliver_edge(const std::vector<Index>& face) const {
+    Index odd = kInvalid;
+    for (Index d : face) {
+      if (darts_[d].chain) continue;
+      if (odd != kInvalid) return kInvalid;
+      odd = d;
+    }
+    if (odd == kInvalid || darts_[odd].hole) return kInvalid;
+    const Index tw = darts_[odd].twin;
+    if (std::find(face.begin(), face.end(), tw) != face.end()) return kInvalid;  // a bridge
+    const Index na = darts_[odd].tail, nb = darts_[tw].tail;
+    const Vec3 a = nodes_[na].sp.position(m_), b = nodes_[nb].sp.position(m_);
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double limit = 0.1 * std::min(h_at(na), h_at(nb));
+    for (Index d : face) {
+      const Vec3 p = nodes_[darts_[d].tail].sp.position(m_);
+      const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      if ((a + t * ab - p).norm() > limit) return kInvalid;
+    }
+    return odd;
   }
 
   // A face that visits a node twice (a ring of lines joined to the rest at one
@@ -773,15 +1291,19 @@ class GraphBuilder {
       // A T-junction: a crossing one line passes and one ends at, or a point of a
       // boundary or plateau that a single line reaches. An L corner: a crossing
       // where both lines end.
+      // A feature node where no line crosses is a straight point of the chain.
       const NodeKind k = nodes_[n].kind;
       const bool l_corner = k == NodeKind::Crossing && at[n].size() == 2;
-      const bool t_junction =
-          at[n].size() == 3 && (k == NodeKind::Crossing || k == NodeKind::Boundary || k == NodeKind::Flat);
+      const bool t_junction = (at[n].size() == 3 && (k == NodeKind::Crossing || k == NodeKind::Boundary ||
+                                                      k == NodeKind::Flat || k == NodeKind::Feature)) ||
+                              (at[n].size() == 2 && k == NodeKind::Feature && !nodes_[n].corner);
       if (out_id[n] != kInvalid && (l_corner || t_junction)) {
         r.straight_vertices[out_id[n]] = 1;
         ++r.stats.t_junctions;
       }
     }
+    for (Index n = 0; n < nodes_.size(); ++n)
+      if (out_id[n] != kInvalid && feat_ && on_feature(nodes_[n].sp)) ++r.stats.feature_nodes;
     r.stats.crossings = crossings_;
     r.stats.split_faces = split_faces_;
     r.stats.line_ends = ends_;
@@ -793,6 +1315,7 @@ class GraphBuilder {
   const FlowNet& net_;
   const VertexData<double>& h_;
   const ExtractOptions& opt_;
+  const FeatureSkeleton* feat_;
   Angles angles_;
   std::vector<Node> nodes_;
   std::vector<Dart> darts_;
@@ -808,14 +1331,20 @@ class GraphBuilder {
   std::vector<std::pair<Index, Index>> chords_;
   std::size_t split_faces_ = 0;
   std::size_t crossings_ = 0, ends_ = 0;
+  // Feature chains: per halfedge its chain, edge index and direction; per vertex its (chain, parameter) pairs.
+  std::vector<Index> he_chain_, he_index_;
+  std::vector<char> he_forward_, is_corner_;
+  std::unordered_map<Index, std::vector<std::pair<Index, double>>> vertex_feats_;
+  std::vector<std::vector<std::pair<double, Index>>> chain_nodes_;
+  std::vector<Index> merged_into_;
 };
 
 }  // namespace
 
 ExtractResult extract_mesh(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g2,
                            const FlowNet& net, const CriticalSeeds& critical, const VertexData<double>& h,
-                           const ExtractOptions& options) {
-  GraphBuilder b(mesh, u, g2, net, critical, h, options);
+                           const ExtractOptions& options, const FeatureSkeleton* features) {
+  GraphBuilder b(mesh, u, g2, net, critical, h, options, features);
   return b.build();
 }
 

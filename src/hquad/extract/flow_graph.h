@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hquad/mesh/features.h"
 #include "hquad/mesh/poly_mesh.h"
 #include "hquad/trace/seeding.h"
 
@@ -17,6 +18,17 @@ struct ExtractOptions {
   /// where consecutive nodes are farther apart than this many times the local
   /// spacing, so output boundaries follow input boundaries. Default 1.5.
   double boundary_gap = 1.5;
+  /// Feature chains (and boundaries) get extra output vertices at input
+  /// vertices wherever the output edge would stray farther than this fraction
+  /// of the bounding-box diagonal from the chain. Default 0.0005.
+  double feature_deviation = 0.0005;
+  /// Consecutive nodes of a feature chain closer than this many times the
+  /// local spacing are merged into one (paper section 6.1). Default 0.25.
+  double feature_merge = 0.25;
+  /// A crossing of two flow lines closer than this many times the local
+  /// spacing to a feature node it is joined to is contracted into it, so no
+  /// sliver is left between a crease and a line running next to it. Default 0.3.
+  double feature_contract = 0.3;
 };
 
 struct ExtractStats {
@@ -26,6 +38,8 @@ struct ExtractStats {
   std::size_t fans = 0;          ///< faces around point extrema split into fans
   std::size_t t_junctions = 0;   ///< ends of stopped lines (T-junctions and L corners)
   std::size_t split_faces = 0;   ///< faces touching themselves, split by a chord
+  std::size_t feature_nodes = 0; ///< nodes on feature chains (line crossings, corners, inserted chain vertices)
+  std::size_t feature_contractions = 0;  ///< nodes merged into feature nodes
 };
 
 struct ExtractResult {
@@ -38,9 +52,12 @@ struct ExtractResult {
 };
 
 /// Builds the output polygon mesh from the traced lines. `h` is the local
-/// spacing per vertex (for boundary node spacing).
+/// spacing per vertex (for boundary node spacing). With `features`, every
+/// point where a line meets a feature chain is an output vertex, consecutive
+/// ones along a chain are joined by output edges, and corners are output
+/// vertices (paper sections 5.4 and 6.1).
 ExtractResult extract_mesh(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g2,
                            const FlowNet& net, const CriticalSeeds& critical, const VertexData<double>& h,
-                           const ExtractOptions& options = {});
+                           const ExtractOptions& options = {}, const FeatureSkeleton* features = nullptr);
 
 }  // namespace hquad

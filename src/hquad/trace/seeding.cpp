@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <thread>
 #include <unordered_map>
@@ -112,6 +113,7 @@ class FamilyPlacer {
                             PlacementStats* stats) {
     if (family_ == Family::Gradient) seed_critical(crit);
     else if (other_family) seed_from_gradient_lines(*other_family);
+    seed_corners(crit);
     drain(stats);
     if (opt_.coverage_pass) {
       // Any face whose centroid is farther than h from every line gets a seed,
@@ -288,6 +290,26 @@ class FamilyPlacer {
         for (auto sec : sectors(m_, v, not_in_set)) from_vertex(v, any_up ? +1 : -1, sec);
         flush(v);
       }
+    }
+  }
+
+  // Feature corners (paper section 5.2): a line of each family through every
+  // corner, before any other seed, so corners are proper crossings.
+  void seed_corners(const CriticalSeeds& crit) {
+    constexpr double kFirst = std::numeric_limits<double>::max();
+    for (Index v : crit.corners) {
+      if (m_.vertex_halfedge(v) == kInvalid) continue;
+      if (family_ == Family::Gradient) {
+        push(SurfacePoint::at_vertex(v), kFirst);
+        continue;
+      }
+      // An isoline never passes through a vertex: start a hair away from v
+      // on an edge going downhill, where the level u(v) crosses.
+      Index down = kInvalid;
+      m_.for_each_outgoing(v, [&](Index h) {
+        if (down == kInvalid && u_[m_.to(h)] < u_[v]) down = h;
+      });
+      if (down != kInvalid) push(SurfacePoint::on_edge(m_, down, level_parameter(m_, u_, down, u_[v])), kFirst);
     }
   }
 

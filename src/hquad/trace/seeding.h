@@ -15,6 +15,7 @@ struct CriticalSeeds {
   std::vector<Index> minima, maxima;                ///< point extrema
   std::vector<Index> saddles;                       ///< saddle vertices (any multiplicity)
   std::vector<std::vector<Index>> flat_extrema;     ///< vertices of extremal plateaus (constraint curves, loops)
+  std::vector<Index> corners;                       ///< feature corners: each gets a line of both families first
 };
 
 struct PlacementOptions {
