@@ -535,6 +535,8 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
     progress.start();
     hquad::RemeshResult r = hquad::remesh_with_field(l.prepared, field.u, run.options);
     progress.start();
+    if (r.features_dropped)
+      progress.note("warning: no valid mesh could be built along the feature chains; features were not kept");
     write_output(out, r.mesh, {});
     const double write_s = progress.stage("write", out);
     json stages = json::object();
@@ -571,7 +573,8 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                  {{"chains", r.feature_chains},
                   {"corners", r.feature_corners},
                   {"edges", r.feature_edges},
-                  {"output_feature_vertices", r.extraction.feature_nodes}}},
+                  {"output_feature_vertices", r.extraction.feature_nodes},
+                  {"dropped", r.features_dropped}}},
                 {"gradient_lines", r.gradient_lines},
                 {"isolines", r.isolines},
                 {"attempts", r.attempts},

@@ -247,6 +247,14 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       // Failures are local (a thin handle or a tangle near a critical point), so
       // a slightly different net usually clears them.
       if (++retries > 10) break;
+      // Feature chains add nodes and edges in tight places; when they keep
+      // the net from cutting the surface into disks, go on without them
+      // (reported) rather than fail.
+      if (feature_ptr && retries == 6) {
+        feature_ptr = nullptr;
+        r.features_dropped = true;
+        seeded.corners.clear();
+      }
       // First a slightly different net at the same density (a perturbed stop
       // distance); if that fails too, a finer spacing where the output was wrong.
       if (retries % 2 == 1) {

@@ -61,6 +61,9 @@ struct RemeshResult {
   ExtractStats extraction;
   /// Feature skeleton used (empty when features are off).
   std::size_t feature_chains = 0, feature_corners = 0, feature_edges = 0;
+  /// True when no valid net could be built with the feature chains, so the
+  /// output was built without them.
+  bool features_dropped = false;
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
   std::vector<std::pair<std::string, double>> stage_seconds;

@@ -863,7 +863,10 @@ class GraphBuilder {
 
   // Contracts the edge of dart `dab` into its tail a: b's other darts join a's
   // rotation where the edge was, in b's order, so the embedding is kept.
-  void contract(Index dab, std::vector<std::vector<Index>>& at) {
+  // Refused (false) when a and b share a neighbour x without a, b, x being a
+  // triangle face: the two edges to x would become parallel around a region
+  // with more inside, and no collapse could remove them.
+  bool contract(Index dab, std::vector<std::vector<Index>>& at) {
     const Index dba = darts_[dab].twin;
     const Index a = darts_[dab].tail, b = darts_[dba].tail;
     auto rotation = [&](Index node) {
@@ -878,6 +881,18 @@ class GraphBuilder {
     const std::size_t pa = std::find(ra.begin(), ra.end(), dab) - ra.begin();
     const std::size_t pb = std::find(rb.begin(), rb.end(), dba) - rb.begin();
     HQUAD_ASSERT(pa < ra.size() && pb < rb.size(), "feature contraction lost a dart");
+    auto head = [&](Index d) { return darts_[darts_[d].twin].tail; };
+    auto next_to = [](const std::vector<Index>& r, std::size_t p, Index x, const auto& hd) {
+      const std::size_t n = r.size();
+      return hd(r[(p + 1) % n]) == x || hd(r[(p + n - 1) % n]) == x;
+    };
+    for (Index d : rb) {
+      if (d == dba) continue;
+      const Index x = head(d);
+      if (x == a) return false;  // a second edge between a and b
+      const bool shared = std::any_of(ra.begin(), ra.end(), [&](Index e) { return head(e) == x; });
+      if (shared && !(next_to(rb, pb, x, head) && next_to(ra, pa, x, head))) return false;
+    }
     std::vector<Index> order(ra.begin(), ra.begin() + long(pa));
     for (std::size_t k = 1; k < rb.size(); ++k) order.push_back(rb[(pb + k) % rb.size()]);
     order.insert(order.end(), ra.begin() + long(pa) + 1, ra.end());
@@ -890,6 +905,7 @@ class GraphBuilder {
     at[a] = order;
     at[b].clear();
     merged_into_[b] = a;
+    return true;
   }
 
   Index representative(Index n) const {
@@ -919,8 +935,7 @@ class GraphBuilder {
         if (qa == 4 && qb == 4) continue;  // two corners both stay
         const Index keep = qb > qa ? b : a, drop = keep == a ? b : a;
         const Index d = dart_between(at, keep, drop);
-        if (d == kInvalid) continue;
-        contract(d, at);
+        if (d == kInvalid || !contract(d, at)) continue;
         ++st.feature_contractions;
       }
     }
@@ -941,8 +956,7 @@ class GraphBuilder {
           best = darts_[d].twin;
         }
       }
-      if (best == kInvalid) continue;
-      contract(best, at);
+      if (best == kInvalid || !contract(best, at)) continue;
       ++st.feature_contractions;
     }
   }
