@@ -886,10 +886,20 @@ class GraphBuilder {
       const std::size_t n = r.size();
       return hd(r[(p + 1) % n]) == x || hd(r[(p + n - 1) % n]) == x;
     };
-    for (Index d : rb) {
+    const std::size_t nb = rb.size(), na = ra.size();
+    for (std::size_t k = 0; k < nb; ++k) {
+      const Index d = rb[k];
       if (d == dba) continue;
       const Index x = head(d);
-      if (x == a) return false;  // a second edge between a and b
+      if (x == a) {
+        // A second edge between a and b: fine when the two bound an empty
+        // digon (it becomes an empty loop, removed with the 1-gons).
+        const bool beside_b = rb[(pb + 1) % nb] == d || rb[(pb + nb - 1) % nb] == d;
+        const Index t = darts_[d].twin;
+        const bool beside_a = ra[(pa + 1) % na] == t || ra[(pa + na - 1) % na] == t;
+        if (!(beside_a && beside_b)) return false;
+        continue;
+      }
       const bool shared = std::any_of(ra.begin(), ra.end(), [&](Index e) { return head(e) == x; });
       if (shared && !(next_to(rb, pb, x, head) && next_to(ra, pa, x, head))) return false;
     }
