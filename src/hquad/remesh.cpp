@@ -92,7 +92,20 @@ std::vector<long> euler_per_input_component(const TriMesh& m, const ExtractResul
   return chi;
 }
 
-CriticalSeeds seeds_from(const CriticalPoints& cp) {
+// The number of times the neighbours of v, in rotation order and skipping
+// those tied with v, change between above and below.
+int sign_changes(const TriMesh& m, const VertexData<double>& u, Index v) {
+  std::vector<int> signs;
+  m.for_each_neighbour(v, [&](Index w) {
+    if (u[w] != u[v]) signs.push_back(u[w] > u[v] ? 1 : -1);
+  });
+  int changes = 0;
+  for (std::size_t i = 0; i + 1 < signs.size(); ++i) changes += signs[i] != signs[i + 1];
+  if (!m.is_boundary_vertex(v) && signs.size() > 1) changes += signs.back() != signs.front();
+  return changes;
+}
+
+CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const VertexData<double>& u) {
   CriticalSeeds s;
   for (const CriticalSet& set : cp.sets) {
     if (set.vertices.size() == 1) {
@@ -102,7 +115,23 @@ CriticalSeeds seeds_from(const CriticalPoints& cp) {
       else if (set.kind == CriticalKind::Saddle) s.saddles.push_back(v);
       continue;
     }
-    if (set.lower_link_empty || set.upper_link_empty) s.flat_extrema.push_back(set.vertices);
+    if (set.lower_link_empty || set.upper_link_empty) {
+      s.flat_extrema.push_back(set.vertices);
+    } else if (set.kind == CriticalKind::Saddle) {
+      // A saddle plateau (a saddle with flat edges) had no seeds and vanished
+      // from the output: seed it as a saddle at the plateau vertex whose ring
+      // shows most of its up and down runs (interior vertices first).
+      Index best = set.vertices.front();
+      int best_score = -1;
+      for (Index v : set.vertices) {
+        const int score = 2 * sign_changes(m, u, v) + (m.is_boundary_vertex(v) ? 0 : 1);
+        if (score > best_score) {
+          best_score = score;
+          best = v;
+        }
+      }
+      s.saddles.push_back(best);
+    }
   }
   return s;
 }
@@ -144,7 +173,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   const GradientField grad = compute_gradient(m, u);
   const CriticalPoints cp = classify_critical_points(m, u);
   r.critical = cp.total;
-  const CriticalSeeds seeds = seeds_from(cp);
+  const CriticalSeeds seeds = seeds_from(m, cp, u);
   timer.done("gradient", std::to_string(cp.total.minima) + " minima, " + std::to_string(cp.total.maxima) +
                              " maxima, " + std::to_string(cp.total.saddles) + " saddles");
 

@@ -474,7 +474,13 @@ class GraphBuilder {
       for (Index li = 0; li < lines.size(); ++li) {
         auto& list = lists[li];
         std::sort(list.begin(), list.end());
+        // One node met twice in a row (a line end that is also a feature
+        // node, a crossing shared with a chain) is one stop of the line.
+        list.erase(std::unique(list.begin(), list.end(), [](auto& x, auto& y) { return x.second == y.second; }),
+                   list.end());
         const FlowLine& l = lines[li];
+        if (l.closed)
+          while (list.size() > 1 && list.back().second == list.front().second) list.pop_back();
         // Angle of the dart leaving node n along the line, forwards or backwards.
         auto dart_angle = [&](Index n, double param, bool forward) {
           if (nodes_[n].kind == NodeKind::Crossing) {

@@ -34,6 +34,27 @@ FaceFrame face_frame(const TriMesh& m, Index f) {
   return fr;
 }
 
+// Vertex v is a saddle of the piecewise-linear field: no neighbour ties with
+// it and its neighbours, in rotation order, change between above and below at
+// least 4 times round an interior vertex (index 1 - changes / 2 < 0), or form
+// at least 3 runs along a boundary vertex's open fan (its doubled ring has 4).
+// This is the classification of critical_points.h for a one-vertex set.
+bool is_saddle_vertex(const TriMesh& m, const VertexData<double>& u, Index v) {
+  int changes = 0, first = 0, last = 0;
+  bool tie = false;
+  m.for_each_neighbour(v, [&](Index w) {
+    if (u[w] == u[v]) tie = true;
+    const int s = u[w] > u[v] ? 1 : -1;
+    if (first == 0) first = s;
+    else if (s != last) ++changes;
+    last = s;
+  });
+  if (tie || first == 0) return false;
+  if (m.is_boundary_vertex(v)) return changes >= 2;
+  if (last != first) ++changes;  // close the ring
+  return changes >= 4;
+}
+
 struct Tracer {
   const TriMesh& m;
   const VertexData<double>& u;
@@ -184,13 +205,19 @@ struct Tracer {
   };
 
   // The steepest way out of vertex v: through a face corner whose gradient
-  // points inside the corner, or along an edge (paper Fig. 4b).
+  // points inside the corner, or along an edge (paper Fig. 4b). With a
+  // sector [first, last], only its edges and the corners of their faces count.
   VertexStep best_step(Index v, std::pair<Index, Index> allowed) const {
     VertexStep best;
-    bool in_range = allowed.first == kInvalid;
-    const Index start = m.vertex_halfedge(v);
+    const bool sector = allowed.first != kInvalid;
+    // The walk starts at the sector's first halfedge: starting at the vertex's
+    // own first halfedge, a sector that wraps past it (e.g. [n-2, 1] of an
+    // n-ring) ended at `last` before `first` was ever reached, and the line
+    // never left (a saddle lost one of its separatrices).
+    const Index start = sector ? allowed.first : m.vertex_halfedge(v);
     if (start == kInvalid) return best;
-    Index h = start;
+    HQUAD_ASSERT(m.from(start) == v && (!sector || (allowed.second != kInvalid && m.from(allowed.second) == v)),
+                 "trace_gradient: allowed_first must be outgoing halfedges of the start vertex");
     const Vec3 pv = m.position(v);
     auto consider_edge = [&](Index he, Index w) {
       // A line never runs along the boundary: where the flow leaves the
@@ -201,24 +228,23 @@ struct Tracer {
       const double rate = su(u[w] - u[v]) / len;
       if (rate > best.rate) best = {StepKind::Edge, he, rate};
     };
+    // The corner of v in the face of h (h leaves v).
+    auto consider_corner = [&](Index h) {
+      const Index f = TriMesh::face_of(h);
+      const FaceFrame fr = face_frame(m, f);
+      const Vec3 d = dir(f);
+      const double dn = d.norm();
+      if (!fr.ok || !(dn > 0)) return;
+      const int ci = int(h % 3);  // corner of v in f
+      const double r1 = (d / dn).dot(fr.grad_bary[(ci + 1) % 3]);
+      const double r2 = (d / dn).dot(fr.grad_bary[(ci + 2) % 3]);
+      if (r1 > kSnap && r2 > kSnap && dn > best.rate) best = {StepKind::Face, h, dn};
+    };
+    Index h = start;
     do {
-      if (allowed.first != kInvalid && h == allowed.first) in_range = true;
-      if (in_range) {
-        consider_edge(h, m.to(h));
-        const Index f = TriMesh::face_of(h);
-        const FaceFrame fr = face_frame(m, f);
-        const Vec3 d = dir(f);
-        const double dn = d.norm();
-        if (fr.ok && dn > 0) {
-          const int ci = int(h % 3);  // corner of v in f
-          const double r1 = (d / dn).dot(fr.grad_bary[(ci + 1) % 3]);
-          const double r2 = (d / dn).dot(fr.grad_bary[(ci + 2) % 3]);
-          if (r1 > kSnap && r2 > kSnap && dn > best.rate) best = {StepKind::Face, h, dn};
-        }
-        const Index nx = m.ccw_rotate(h);
-        if (nx == kInvalid) consider_edge(TriMesh::prev(h), m.from(TriMesh::prev(h)));
-      }
-      if (allowed.first != kInvalid && h == allowed.second) break;
+      consider_edge(h, m.to(h));
+      consider_corner(h);
+      if (sector && h == allowed.second) break;
       h = m.ccw_rotate(h);
     } while (h != kInvalid && h != start);
     return best;
@@ -256,6 +282,15 @@ struct Tracer {
       if (p.kind == SurfacePoint::Kind::Vertex) {
         const Index v = p.element;
         if (stats) ++stats->vertex_passes;
+        // A line that runs into a saddle is one of its separatrices (a saddle
+        // connection): it ends there. Continuing through the saddle it would
+        // follow one of that saddle's own separatrices, which could then not
+        // be traced, and the saddle would be a plain point of the line instead
+        // of a node with a line in each sector (paper section 5.2).
+        if (line.points.size() > 1 && is_saddle_vertex(m, u, v)) {
+          line.end_reason = StopReason::ReachedExtremum;
+          return;
+        }
         const VertexStep st = best_step(v, allowed);
         allowed = {kInvalid, kInvalid};
         if (st.kind == StepKind::None) {

@@ -39,8 +39,13 @@ struct GradientTraceStats {
 /// Traces a half gradient line from `start` (vertex, edge or face point)
 /// ascending (`sign` = +1) or descending (-1). The result starts at `start`.
 /// `allowed_first` restricts the first step from a vertex start to the
-/// outgoing halfedges in that CCW range [first, last] of the vertex fan
-/// (used to leave a saddle into one sector); pass {kInvalid, kInvalid} for none.
+/// outgoing halfedges in that CCW range [first, last] of the vertex fan (and
+/// the corners of their faces); the range may wrap past the vertex's first
+/// halfedge. Used to leave a saddle into one sector; pass {kInvalid, kInvalid}
+/// for none. A line that reaches a saddle vertex other than its start (one
+/// whose neighbours change between above and below at least 4 times, no ties;
+/// 3 runs at a boundary vertex) ends there with ReachedExtremum: it is a
+/// separatrix of that saddle, and no line passes through a saddle (section 5.2).
 FlowLine trace_gradient(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g1,
                         const SurfacePoint& start, int sign, const TraceOptions& options = {},
                         const PointFilter& filter = nullptr, GradientTraceStats* stats = nullptr,

@@ -247,12 +247,21 @@ class FamilyPlacer {
     // Lines leaving one critical vertex all start at the same point: near it
     // they must not stop each other, but farther out they must, or two of them
     // could merge onto one path and cross the net without a node.
-    auto from_vertex = [&](Index v, int sign, std::pair<Index, Index> sector) {
+    // `free_factor` > 0 (saddles): the free disk is measured in the stop
+    // distance of the face the point is in, the radius the proximity query
+    // uses. A point at distance r from the vertex is never farther than r from
+    // a sibling line (they all start at the vertex), so with a free radius of
+    // tau * h[v] a sibling stopped the line as soon as it left the disk
+    // wherever h grows away from the vertex (the critical factor, curvature),
+    // and the line was dropped as too short.
+    auto from_vertex = [&](Index v, int sign, std::pair<Index, Index> sector, double free_factor = 0.0) {
       const Vec3 centre = m_.position(v);
       const double free_radius = opt_.tau * h_[v];
-      const PointFilter f = [this, centre, free_radius](const Vec3& p, Index face) {
-        if ((p - centre).norm() < free_radius) return true;
-        return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]);
+      const PointFilter f = [this, centre, free_radius, free_factor](const Vec3& p, Index face) {
+        const double stop = opt_.tau * face_h_[face];
+        const double r = (p - centre).norm();
+        if (r < free_radius || r < free_factor * stop) return true;
+        return !grid_.any_within(p, face_n_[face], stop);
       };
       FlowLine l = trace_gradient(m_, u_, g1_, SurfacePoint::at_vertex(v), sign, trace_opt_, f, nullptr, sector);
       l.start_reason = StopReason::ReachedExtremum;
@@ -265,17 +274,30 @@ class FamilyPlacer {
       accept(std::move(l), h_[v], nullptr);
     };
     auto flush = [](Index) {};
+    // Separatrices first (paper section 5.2: the saddle's seeds "prevent the
+    // tracing of other flow lines through the saddle"): traced after the
+    // extrema's lines, one could be stopped at once by a line from an
+    // extremum running close to its path and dropped as too short.
+    for (Index v : crit.saddles) {
+      const auto up = sectors(m_, v, [&](Index w) { return u_[w] > u_[v]; });
+      const auto down = sectors(m_, v, [&](Index w) { return u_[w] < u_[v]; });
+      // A saddle of multiplicity m sends out k = 2 (m + 1) lines, about 2 pi / k
+      // apart: at distance r from it neighbours are min(r, 2 r sin(pi / k))
+      // apart, which is below tau h at r = tau h from k = 6 (a monkey saddle)
+      // on, so they stopped each other at the edge of the free disk and were
+      // dropped as too short. Keep them free until they are 1.25 tau h apart.
+      const double k = double(std::max<std::size_t>(4, up.size() + down.size()));
+      const double free_factor = 1.25 / std::min(1.0, 2.0 * std::sin(3.14159265358979323846 / k));
+      for (auto sec : up) from_vertex(v, +1, sec, free_factor);
+      for (auto sec : down) from_vertex(v, -1, sec, free_factor);
+      flush(v);
+    }
     for (Index v : crit.minima) {
       from_vertex(v, +1, {kInvalid, kInvalid});
       flush(v);
     }
     for (Index v : crit.maxima) {
       from_vertex(v, -1, {kInvalid, kInvalid});
-      flush(v);
-    }
-    for (Index v : crit.saddles) {
-      for (auto sec : sectors(m_, v, [&](Index w) { return u_[w] > u_[v]; })) from_vertex(v, +1, sec);
-      for (auto sec : sectors(m_, v, [&](Index w) { return u_[w] < u_[v]; })) from_vertex(v, -1, sec);
       flush(v);
     }
     for (const auto& set : crit.flat_extrema) {
