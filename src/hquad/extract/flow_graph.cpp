@@ -343,6 +343,10 @@ class GraphBuilder {
     }
     grad_nodes_.resize(net_.gradient.size());
     iso_nodes_.resize(ni);
+    // u rises strictly along a gradient line, so it meets each level set,
+    // and each isoline, once: a second crossing of the same pair is an
+    // isoline running over itself where it closed, and would double an edge.
+    std::vector<Index> crossed_by(ni, kInvalid);
     for (Index gi = 0; gi < net_.gradient.size(); ++gi) {
       const FlowLine& g = net_.gradient[gi];
       for (Index k = 0; k < g.faces.size(); ++k) {
@@ -353,6 +357,8 @@ class GraphBuilder {
           const FlowLine& iso = net_.isolines[ii];
           const double c = iso.level;
           if ((ua >= c) == (ub >= c)) continue;
+          if (crossed_by[ii] == gi) continue;
+          crossed_by[ii] = gi;
           // Strictly inside both segments: a crossing never ties in order with
           // a node at a segment end (a feature node the line passes through).
           constexpr double inside = 1e-7;
