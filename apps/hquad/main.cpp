@@ -393,6 +393,8 @@ struct RemeshArgs {
   double tau = 0.5;
   double feature_angle = 40;
   bool no_features = false;
+  bool conforming = false;
+  bool triangulate = false;
 };
 
 json faces_by_size_json(const hquad::MeshCheck& c) {
@@ -472,6 +474,8 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   base.tau = a.tau;
   base.features = !a.no_features;
   base.feature_angle_deg = a.feature_angle;
+  base.conforming = a.conforming;
+  base.triangulate = a.triangulate;
   base.progress = [&](const std::string& stage, double seconds, const std::string& detail) {
     (void)seconds;
     progress.stage(stage, detail);
@@ -552,6 +556,8 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                   {"tau", a.tau},
                   {"features", !a.no_features},
                   {"feature_angle", a.feature_angle},
+                  {"conforming", a.conforming},
+                  {"triangulate", a.triangulate},
                   {"weights", a.weights},
                   {"weld", a.common.weld},
                   {"constraints", a.constraints.empty() ? json(nullptr) : json(a.constraints)},
@@ -568,7 +574,8 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                 {"closed", r.check.closed()},
                 {"manifold", r.check.manifold()},
                 {"boundary_loops", r.check.boundary_loops},
-                {"t_junctions", r.extraction.t_junctions},
+                {"t_junctions", hquad::count_t_junctions(r.mesh)},
+                {"straight_vertices", a.conforming || a.triangulate ? std::size_t(0) : r.extraction.t_junctions},
                 {"features",
                  {{"chains", r.feature_chains},
                   {"corners", r.feature_corners},
@@ -583,6 +590,14 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                 {"constraint_method", chosen.method},
                 {"repairs", repairs_json(l.prepared.repairs)}};
     if (chosen.method == "auto") rep["auto_constraints"] = chosen.report;
+    if (a.conforming)
+      rep["conforming"] = {{"merged_groups", r.conform.merged_groups},
+                           {"split_polygons", r.conform.split_polygons},
+                           {"added_vertices", r.conform.added_vertices},
+                           {"triangles", r.conform.triangles_out},
+                           {"quads", r.conform.quads_out},
+                           {"quad_fraction", r.conform.quad_fraction()},
+                           {"fallback_faces", r.conform.fallback_faces}};
     if (!a.report.empty() && (runs.size() == 1 || a.report.find("{}") != std::string::npos)) {
       try {
         hquad::write_file_atomically(replace_placeholder(a.report, run.label), rep.dump(2) + "\n");
@@ -720,6 +735,10 @@ int main(int argc, char** argv) {
                   "Input edges with a dihedral angle above DEG degrees are sharp features, kept as output edges")
       ->capture_default_str();
   rem->add_flag("--no-features", remesh_args.no_features, "Do not keep sharp features");
+  rem->add_flag("--conforming", remesh_args.conforming,
+                "Conforming output of quads and triangles only: T-junctions resolved, larger polygons cut");
+  rem->add_flag("--triangulate", remesh_args.triangulate,
+                "All-triangle output: each quad split along its shorter diagonal (after --conforming if given)");
   rem->add_option("--report", remesh_args.report, "Write a JSON report (options, stage times, counts)");
   add_auto(rem, remesh_args.autoc);
 

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "hquad/errors.h"
+#include "hquad/extract/collapse_short_edges.h"
 #include "hquad/field/gradient.h"
 #include "hquad/mesh/edge_paths.h"
 #include "hquad/mesh/features.h"
@@ -162,6 +163,38 @@ SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, cons
   return sf;
 }
 
+// The conforming and triangulating post-processes, each checked like the
+// extraction: a result that lost the topology is an internal error, never a
+// file.
+void post_process(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o, RemeshResult& r) {
+  auto verify = [&](const char* step) {
+    ExtractResult view;
+    view.mesh = r.mesh;
+    view.vertex_points = r.vertex_points;
+    const MeshCheck chk = check_mesh(r.mesh);
+    const bool ok = chk.manifold() && euler_per_input_component(m, view) == want_chi &&
+                    chk.boundary_loops == m.boundary_loops().size();
+    if (!ok) throw InternalError(std::string("the ") + step + " step broke the mesh topology");
+    r.check = chk;
+  };
+  if (o.conforming) {
+    ConformResult c = make_conforming(m, r.mesh, r.vertex_points, r.straight_vertices, o.conform);
+    r.mesh = std::move(c.mesh);
+    r.vertex_points = std::move(c.vertex_points);
+    r.conform = c.stats;
+    r.straight_vertices.assign(r.mesh.num_vertices(), 0);
+    verify("conforming");
+    if (c.stats.other_out > 0)
+      throw InternalError(std::to_string(c.stats.other_out) +
+                          " polygons with more than four sides could not be split into valid quads and triangles");
+  }
+  if (o.triangulate) {
+    r.mesh = triangulate_faces(r.mesh);
+    r.straight_vertices.assign(r.mesh.num_vertices(), 0);
+    verify("triangulating");
+  }
+}
+
 }  // namespace
 
 RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
@@ -248,6 +281,8 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     timer.done("tracing", std::to_string(net.gradient.size()) + " gradient lines, " +
                               std::to_string(net.isolines.size()) + " isolines");
     ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeded, hv, options.extraction, feature_ptr);
+    // Nodes a rounding error apart make edges nobody can see and faces of no area.
+    collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h);
     const MeshCheck chk = check_mesh(ex.mesh);
     const std::vector<long> got_chi = euler_per_input_component(m, ex);
     const bool topo_ok = chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();
@@ -321,6 +356,10 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   if (!have)
     throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
                         "try a smaller spacing");
+  if (options.conforming || options.triangulate) post_process(m, want_chi, options, r);
+  if (options.conforming || options.triangulate) timer.done(options.conforming ? "conforming" : "triangulate",
+                                                             std::to_string(r.mesh.num_vertices()) + " vertices, " +
+                                                                 std::to_string(r.mesh.num_faces()) + " faces");
   r.u = std::move(u);
   return r;
 }

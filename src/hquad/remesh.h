@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hquad/extract/check_mesh.h"
+#include "hquad/extract/conforming.h"
 #include "hquad/extract/flow_graph.h"
 #include "hquad/field/critical_points.h"
 #include "hquad/field/harmonic.h"
@@ -45,6 +46,13 @@ struct RemeshOptions {
   /// Feature chains shorter than this many times h that end at a dart (or are
   /// closed) are noise and ignored. Default 2.
   double feature_min_chain = 2.0;
+  /// Post-process to a conforming mesh of quads and triangles (paper 6.2):
+  /// T-junctions resolved, polygons beyond four sides cut. Default false.
+  bool conforming = false;
+  ConformOptions conform;
+  /// Split every face into triangles at the end (quads along the shorter
+  /// diagonal), after the conforming step when both are asked. Default false.
+  bool triangulate = false;
   PlacementOptions placement;
   ExtractOptions extraction;
   /// Called after each stage with its name and seconds (the CLI prints these).
@@ -64,6 +72,7 @@ struct RemeshResult {
   /// True when no valid net could be built with the feature chains, so the
   /// output was built without them.
   bool features_dropped = false;
+  ConformStats conform;  ///< of the conforming step, when it ran
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
   std::vector<std::pair<std::string, double>> stage_seconds;

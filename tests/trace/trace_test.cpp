@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hquad/trace/gradient_flow.h"
 #include "hquad/trace/isoline_flow.h"
+#include "hquad/trace/proximity_grid.h"
+#include "hquad/trace/seeding.h"
 #include "shapes.h"
 
 using namespace hquad;
@@ -150,4 +154,92 @@ TEST(IsolineFlow, OpenSurfaceEndsAtBoundaries) {
   EXPECT_EQ(l.end_reason, StopReason::HitBoundary);
   EXPECT_NEAR(l.length(m), 1.0, 1e-9);
   expect_consistent(m, l, u);
+}
+
+TEST(GradientFlow, ProximityStopIsInsideTheFaceNotAtItsEntry) {
+  // Cells of 0.5 (the coarse-input case: triangles longer than the spacing).
+  // The line must end where the filter first fails, to within a 32nd of the
+  // sampling step, not at the last edge it crossed before that.
+  const TriMesh m = shapes::grid(2, 2).mesh();
+  const auto u = coordinate(m, 0);
+  const auto g = face_gradient(m, u);
+  const double x0 = -m.origin().x(), y0 = -m.origin().y();
+  const double stop = x0 + 0.37;
+  TraceOptions o;
+  o.sample_step = 0.05;
+  for (double y : {0.2, 0.7}) {
+    SurfacePoint s;
+    for (Index f = 0; f < m.num_faces(); ++f) {  // the face containing (0.01, y)
+      const Triangle& t = m.triangle(f);
+      const Vec3 p(x0 + 0.01, y0 + y, 0.0);
+      const Vec3 a = m.position(t[0]), b = m.position(t[1]), c = m.position(t[2]);
+      const double area = (b - a).cross(c - a).z();
+      const Vec3 bary((b - p).cross(c - p).z() / area, (c - p).cross(a - p).z() / area,
+                      (a - p).cross(b - p).z() / area);
+      if (bary.minCoeff() >= 0) s = SurfacePoint::in_face(f, bary);
+    }
+    ASSERT_EQ(s.kind, SurfacePoint::Kind::Face);
+    const FlowLine l = trace_gradient(m, u, g, s, +1, o, [&](const Vec3& p, Index) { return p.x() < stop; });
+    expect_consistent(m, l, u);
+    EXPECT_EQ(l.end_reason, StopReason::TooClose);
+    EXPECT_EQ(l.points.back().kind, SurfacePoint::Kind::Face);
+    const double end = l.points.back().position(m).x();
+    EXPECT_LT(end, stop);
+    EXPECT_GT(end, stop - o.sample_step / 32) << "y " << y;
+    for (std::size_t i = 1; i < l.u.size(); ++i) EXPECT_GT(l.u[i], l.u[i - 1]);
+  }
+  // Without sampling only the segment's far end is tested; the bisection still
+  // finds the stop to 1/32 of the segment.
+  const SurfacePoint s = SurfacePoint::on_edge(m, [&] {
+    for (Index h = 0; h < m.num_halfedges(); ++h)
+      if (m.twin(h) == kInvalid && std::abs(m.position(m.from(h)).x() - x0) < 1e-12 &&
+          std::abs(m.position(m.to(h)).x() - x0) < 1e-12)
+        return h;
+    return kInvalid;
+  }(), 0.5);
+  const FlowLine l = trace_gradient(m, u, g, s, +1, {}, [&](const Vec3& p, Index) { return p.x() < stop; });
+  EXPECT_EQ(l.end_reason, StopReason::TooClose);
+  EXPECT_LT(l.points.back().position(m).x(), stop);
+  EXPECT_GT(l.points.back().position(m).x(), stop - 0.5 / 32 - 1e-12);
+}
+
+TEST(Placement, StoppedGradientLinesEndAtTheStopDistance) {
+  // A coarse sphere (triangles about 0.4 across) with a spacing far below the
+  // triangle size, as on a coarse input remeshed finely: gradient lines of
+  // u = z converge towards the poles and stop within tau * h of a neighbour.
+  // Each stopped end must be that close to another line, not up to a whole
+  // triangle farther out (which left polygons several h wide near extrema).
+  const TriMesh m = shapes::uv_sphere(8, 12).mesh();
+  const auto u = coordinate(m, 2);
+  const auto g = face_gradient(m, u);
+  const double h = 0.15;
+  const VertexData<double> hv(m.num_vertices(), h);
+  CriticalSeeds crit;
+  crit.minima = {0};
+  crit.maxima = {m.num_vertices() - 1};
+  PlacementOptions po;
+  const FlowNet net = place_flow_lines(m, u, g, hv, hv, crit, po);
+  ASSERT_GT(net.gradient.size(), 20u);
+  std::size_t stopped = 0;
+  double worst = 0;
+  for (std::size_t i = 0; i < net.gradient.size(); ++i) {
+    const FlowLine& l = net.gradient[i];
+    for (const bool at_end : {false, true}) {
+      if ((at_end ? l.end_reason : l.start_reason) != StopReason::TooClose) continue;
+      ++stopped;
+      const Vec3 p = (at_end ? l.points.back() : l.points.front()).position(m);
+      double gap = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < net.gradient.size(); ++j) {
+        if (j == i) continue;
+        const FlowLine& o = net.gradient[j];
+        for (std::size_t k = 0; k + 1 < o.points.size(); ++k)
+          gap = std::min(gap, point_segment_distance(p, o.points[k].position(m), o.points[k + 1].position(m)));
+      }
+      worst = std::max(worst, gap);
+    }
+  }
+  EXPECT_GT(stopped, 10u);
+  // The last sample that passed is at least tau * h away; the stop is found to
+  // 1/32 of a sampling step (0.25 tau h) beyond it.
+  EXPECT_LT(worst, po.tau * h * 1.02);
 }

@@ -1,6 +1,9 @@
 #include "hquad/extract/check_mesh.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
 #include <numeric>
 
 namespace hquad {
@@ -166,6 +169,63 @@ std::vector<int> vertex_valences(const PolyMesh& m) {
     ++val[e.second];
   }
   return val;
+}
+
+}  // namespace hquad
+
+namespace hquad {
+
+std::size_t count_t_junctions(const PolyMesh& m, double relative_tolerance) {
+  const std::size_t nv = m.num_vertices();
+  if (nv == 0) return 0;
+  Vec3 lo = m.positions[0], hi = m.positions[0];
+  for (const Vec3& p : m.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double diag = (hi - lo).norm();
+  const double tol = relative_tolerance * diag;
+  std::vector<std::pair<Index, Index>> edges;
+  for (std::size_t f = 0; f < m.num_faces(); ++f)
+    for (Index i = 0; i < m.face_size(f); ++i) {
+      const Index a = m.face(f)[i], b = m.face(f)[(i + 1) % m.face_size(f)];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  if (edges.empty() || !(diag > 0)) return 0;
+  double mean = 0;
+  for (const auto& [a, b] : edges) mean += (m.positions[a] - m.positions[b]).norm();
+  mean /= double(edges.size());
+  // Vertices bucketed in a grid of cells about an edge long.
+  const double cell = std::max(mean, 1e-12 * diag);
+  auto key = [&](const Vec3& p) {
+    const Eigen::Vector3d q = (p - lo) / cell;
+    return std::array<long, 3>{long(std::floor(q.x())), long(std::floor(q.y())), long(std::floor(q.z()))};
+  };
+  std::map<std::array<long, 3>, std::vector<Index>> grid;
+  for (Index v = 0; v < nv; ++v) grid[key(m.positions[v])].push_back(v);
+  std::vector<char> hit(nv, 0);
+  for (const auto& [a, b] : edges) {
+    const Vec3 A = m.positions[a], B = m.positions[b], AB = B - A;
+    const double L2 = AB.squaredNorm(), L = std::sqrt(L2);
+    if (L <= 2 * tol) continue;
+    const auto k0 = key(A.cwiseMin(B) - Vec3::Constant(tol)), k1 = key(A.cwiseMax(B) + Vec3::Constant(tol));
+    for (long x = k0[0]; x <= k1[0]; ++x)
+      for (long y = k0[1]; y <= k1[1]; ++y)
+        for (long z = k0[2]; z <= k1[2]; ++z) {
+          auto it = grid.find({x, y, z});
+          if (it == grid.end()) continue;
+          for (Index v : it->second) {
+            if (v == a || v == b) continue;
+            const Vec3 AP = m.positions[v] - A;
+            const double s = AP.dot(AB) / L2;
+            if (s * L <= tol || (1 - s) * L <= tol) continue;
+            if ((AP - s * AB).norm() <= tol) hit[v] = 1;
+          }
+        }
+  }
+  return std::size_t(std::count(hit.begin(), hit.end(), 1));
 }
 
 }  // namespace hquad

@@ -31,6 +31,13 @@ struct MeshCheck {
 /// Counts everything above.
 MeshCheck check_mesh(const PolyMesh& mesh);
 
+/// Vertices lying on the interior of an edge they are not an end of, within
+/// relative_tolerance times the bounding-box diagonal (cracks a renderer or
+/// solver would see; the independent evaluator's definition of a T-junction).
+/// The straight-angle corners of hquad's non-conforming output are corners of
+/// every face around them, so they are not counted.
+std::size_t count_t_junctions(const PolyMesh& mesh, double relative_tolerance = 1e-6);
+
 /// Number of distinct edges at each vertex.
 std::vector<int> vertex_valences(const PolyMesh& mesh);
 

@@ -55,6 +55,30 @@ bool is_saddle_vertex(const TriMesh& m, const VertexData<double>& u, Index v) {
   return changes >= 4;
 }
 
+// Where the straight move a -> b (length seg, inside `face`) first fails
+// `filter`: the filter is tested at b and every `sample_step` before it (at b
+// only for 0). Returns 1 when every tested point passes (a itself passed
+// before); otherwise s in [0, 1) with a + s (b - a) passing (or s = 0, the
+// point a), found by bisection to 1/32 of the sampling interval. A line thus
+// stops within about sample_step / 32 of where it comes too close, however
+// long the input's triangles are (paper section 5.2: stop "when it gets
+// closer than tau h1 to an existing flow").
+double stop_parameter(const PointFilter& filter, const Vec3& a, const Vec3& b, Index face, double seg,
+                      double sample_step) {
+  const int n = sample_step > 0 && seg > sample_step ? int(std::ceil(seg / sample_step)) : 1;
+  auto at = [&](double t) { return filter(t >= 1.0 ? b : Vec3(a + (b - a) * t), face); };
+  for (int k = 1; k <= n; ++k) {
+    if (at(double(k) / n)) continue;
+    double lo = double(k - 1) / n, hi = double(k) / n;
+    for (int i = 0; i < 5; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (at(mid) ? lo : hi) = mid;
+    }
+    return lo;
+  }
+  return 1.0;
+}
+
 struct Tracer {
   const TriMesh& m;
   const VertexData<double>& u;
@@ -120,15 +144,23 @@ struct Tracer {
       return false;
     }
     if (filter) {
-      if (opt.sample_step > 0 && seg > opt.sample_step) {
-        const int n = int(std::ceil(seg / opt.sample_step));
-        for (int k = 1; k < n; ++k)
-          if (!filter(last_pos + (q - last_pos) * (double(k) / n), face)) {
-            line.end_reason = StopReason::TooClose;
-            return false;
+      const double s = stop_parameter(filter, last_pos, q, face, seg, opt.sample_step);
+      if (s < 1.0) {
+        // The line ends where it comes too close, inside the face, not at the
+        // segment's start: on a coarse input a segment can be longer than the
+        // spacing, and dropping all of it would leave a gap of up to a whole
+        // triangle between stopped lines and their neighbours.
+        if (s > 0.0) {
+          const Vec3 b0 = line.points.back().bary_in(m, face), b1 = p.bary_in(m, face);
+          const SurfacePoint cut = SurfacePoint::in_face(face, (1 - s) * b0 + s * b1);
+          const double uc = cut.interpolate(m, u);
+          if (su(uc) > su(line.u.back()) && su(uc) < su(p.interpolate(m, u))) {
+            line.points.push_back(cut);
+            line.u.push_back(uc);
+            line.faces.push_back(face);
+            length += s * seg;
           }
-      }
-      if (!filter(q, face)) {
+        }
         line.end_reason = StopReason::TooClose;
         return false;
       }

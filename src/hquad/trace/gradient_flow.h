@@ -46,6 +46,9 @@ struct GradientTraceStats {
 /// whose neighbours change between above and below at least 4 times, no ties;
 /// 3 runs at a boundary vertex) ends there with ReachedExtremum: it is a
 /// separatrix of that saddle, and no line passes through a saddle (section 5.2).
+/// A line the filter stops (TooClose) ends inside the face where it first
+/// fails, at a face point within options.sample_step / 32 of that place (the
+/// segment's length / 32 without sampling), not at the last edge it crossed.
 FlowLine trace_gradient(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g1,
                         const SurfacePoint& start, int sign, const TraceOptions& options = {},
                         const PointFilter& filter = nullptr, GradientTraceStats* stats = nullptr,

@@ -84,6 +84,9 @@ HalfTrace walk(const TriMesh& m, const VertexData<double>& u, SurfacePoint p, do
       return out;
     }
     if (filter) {
+      // Unlike a gradient line, a stopped isoline ends at the edge it entered
+      // this face by: extraction finds crossings by value and takes every
+      // isoline segment to span its face from edge to edge.
       bool ok = true;
       if (opt.sample_step > 0 && seg > opt.sample_step) {
         const int n = int(std::ceil(seg / opt.sample_step));

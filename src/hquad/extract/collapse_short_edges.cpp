@@ -1,0 +1,168 @@
+#include "hquad/extract/collapse_short_edges.h"
+
+#include <algorithm>
+#include <map>
+
+namespace hquad {
+
+namespace {
+
+using Faces = std::vector<std::vector<Index>>;
+
+std::pair<Index, Index> key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
+
+bool consecutive(const std::vector<Index>& f, Index a, Index b) {
+  const std::size_t n = f.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if ((f[i] == a && f[(i + 1) % n] == b) || (f[i] == b && f[(i + 1) % n] == a)) return true;
+  return false;
+}
+
+// Replaces o by s in f and drops the repeats that leaves.
+void substitute(std::vector<Index>& f, Index o, Index s) {
+  for (Index& v : f)
+    if (v == o) v = s;
+  std::vector<Index> out;
+  for (Index v : f)
+    if (out.empty() || out.back() != v) out.push_back(v);
+  while (out.size() > 1 && out.back() == out.front()) out.pop_back();
+  f = std::move(out);
+}
+
+class Collapser {
+ public:
+  Collapser(PolyMesh& m, std::vector<SurfacePoint>& p, std::vector<char>& fl, double min_length)
+      : m_(m), points_(p), flags_(fl), min_(min_length) {
+    for (std::size_t f = 0; f < m.num_faces(); ++f) faces_.emplace_back(m.face(f), m.face(f) + m.face_size(f));
+  }
+
+  CollapseStats run() {
+    CollapseStats st;
+    for (int pass = 0; pass < 8; ++pass) {
+      const std::size_t before = st.collapsed;
+      one_pass(st);
+      if (st.collapsed == before) break;
+    }
+    if (st.collapsed > 0) rebuild();
+    return st;
+  }
+
+ private:
+  void one_pass(CollapseStats& st) {
+    const std::size_t nv = m_.num_vertices();
+    std::vector<std::vector<Index>> inc(nv);
+    std::map<std::pair<Index, Index>, int> uses;
+    for (Index f = 0; f < faces_.size(); ++f) {
+      const auto& fv = faces_[f];
+      for (std::size_t i = 0; i < fv.size(); ++i) {
+        inc[fv[i]].push_back(f);
+        ++uses[key(fv[i], fv[(i + 1) % fv.size()])];
+      }
+    }
+    std::vector<char> boundary(nv, 0);
+    for (const auto& [e, c] : uses)
+      if (c == 1) boundary[e.first] = boundary[e.second] = 1;
+    std::vector<std::pair<double, std::pair<Index, Index>>> shorts;
+    for (const auto& [e, c] : uses) {
+      const double len = (m_.positions[e.first] - m_.positions[e.second]).norm();
+      if (len < min_) shorts.push_back({len, e});
+    }
+    std::sort(shorts.begin(), shorts.end());
+    std::vector<char> touched(nv, 0);
+    for (const auto& [len, e] : shorts) {
+      const auto [a, b] = e;
+      if (touched[a] || touched[b]) continue;
+      if (!collapsible(a, b, inc, uses, boundary)) {
+        ++st.refused;
+        continue;
+      }
+      Index s = a, o = b;
+      const bool va = points_[a].kind == SurfacePoint::Kind::Vertex, vb = points_[b].kind == SurfacePoint::Kind::Vertex;
+      if (boundary[b] && !boundary[a]) std::swap(s, o);
+      else if (boundary[a] == boundary[b] && vb && !va) std::swap(s, o);
+      for (Index f : inc[a])
+        for (Index v : faces_[f]) touched[v] = 1;
+      for (Index f : inc[b])
+        for (Index v : faces_[f]) touched[v] = 1;
+      for (Index f : inc[o]) substitute(faces_[f], o, s);
+      flags_[s] = flags_[s] || flags_[o];
+      ++st.collapsed;
+    }
+    faces_.erase(std::remove_if(faces_.begin(), faces_.end(), [](const auto& f) { return f.size() < 3; }),
+                 faces_.end());
+  }
+
+  bool collapsible(Index a, Index b, const std::vector<std::vector<Index>>& inc,
+                   const std::map<std::pair<Index, Index>, int>& uses, const std::vector<char>& boundary) const {
+    // Merging two boundary vertices across the interior would pinch the surface.
+    if (boundary[a] && boundary[b] && uses.at(key(a, b)) != 1) return false;
+    std::vector<Index> thirds;
+    for (Index f : inc[a]) {
+      const auto& fv = faces_[f];
+      if (std::find(fv.begin(), fv.end(), b) == fv.end()) continue;
+      if (!consecutive(fv, a, b)) return false;  // the face would touch itself
+      if (fv.size() == 3)
+        for (Index v : fv)
+          if (v != a && v != b) thirds.push_back(v);
+    }
+    auto neighbours = [&](Index v) {
+      std::vector<Index> out;
+      for (Index f : inc[v]) {
+        const auto& fv = faces_[f];
+        const std::size_t n = fv.size();
+        for (std::size_t i = 0; i < n; ++i)
+          if (fv[i] == v) {
+            out.push_back(fv[(i + 1) % n]);
+            out.push_back(fv[(i + n - 1) % n]);
+          }
+      }
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+      return out;
+    };
+    const auto na = neighbours(a), nb = neighbours(b);
+    std::vector<Index> common;
+    std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+    std::sort(thirds.begin(), thirds.end());
+    thirds.erase(std::unique(thirds.begin(), thirds.end()), thirds.end());
+    return common == thirds;
+  }
+
+  void rebuild() {
+    std::vector<Index> id(m_.num_vertices(), kInvalid);
+    PolyMesh out;
+    std::vector<SurfacePoint> pts;
+    std::vector<char> fl;
+    for (auto& f : faces_) {
+      for (Index& v : f) {
+        if (id[v] == kInvalid) {
+          id[v] = Index(out.positions.size());
+          out.positions.push_back(m_.positions[v]);
+          pts.push_back(points_[v]);
+          fl.push_back(flags_[v]);
+        }
+        v = id[v];
+      }
+      out.add_face(f);
+    }
+    m_ = std::move(out);
+    points_ = std::move(pts);
+    flags_ = std::move(fl);
+  }
+
+  PolyMesh& m_;
+  std::vector<SurfacePoint>& points_;
+  std::vector<char>& flags_;
+  double min_;
+  Faces faces_;
+};
+
+}  // namespace
+
+CollapseStats collapse_short_edges(PolyMesh& mesh, std::vector<SurfacePoint>& points, std::vector<char>& flags,
+                                   double min_length) {
+  if (points.size() != mesh.num_vertices() || flags.size() != mesh.num_vertices() || !(min_length > 0)) return {};
+  return Collapser(mesh, points, flags, min_length).run();
+}
+
+}  // namespace hquad
