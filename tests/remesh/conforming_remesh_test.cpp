@@ -79,6 +79,8 @@ void expect_conforming(const PreparedMesh& pm, const RemeshResult& r, const Conf
     ASSERT_TRUE(c.mesh.face_size(f) == 3 || c.mesh.face_size(f) == 4)
         << "face " << f << ": " << c.mesh.face_size(f);
   EXPECT_EQ(c.stats.unsplit_polygons, 0u);
+  // No vertex on another edge's interior (the evaluator's T-junction test).
+  EXPECT_EQ(count_t_junctions(c.mesh), 0u);
   EXPECT_TRUE(after.manifold()) << "nonmanifold edges " << after.nonmanifold_edges << ", inconsistent "
                                 << after.inconsistent_edges << ", nm vertices " << after.nonmanifold_vertices;
   long chi = 0;
@@ -90,7 +92,9 @@ void expect_conforming(const PreparedMesh& pm, const RemeshResult& r, const Conf
   EXPECT_EQ(after.vertices, before.vertices + c.stats.added_vertices);
   EXPECT_GE(c.stats.quad_fraction(), min_quad_fraction);
   const double raw_quads = before.faces_by_size.size() > 4 ? double(before.faces_by_size[4]) : 0.0;
-  EXPECT_GT(c.stats.quad_fraction(), raw_quads / double(before.faces)) << "never fewer quads than before";
+  // Every quad is kept or gains company, except poor quads (a straight
+  // corner: a triangle in disguise), which are split into two triangles.
+  EXPECT_GE(double(c.stats.quads_out) + double(c.stats.split_quads), raw_quads) << "quads were lost";
   // Old vertices stay; every vertex is exactly at its point of the surface.
   ASSERT_EQ(c.mesh.positions.size(), r.mesh.positions.size() + c.stats.added_vertices);
   ASSERT_EQ(c.vertex_points.size(), c.mesh.positions.size());
@@ -226,9 +230,10 @@ TEST(ConformingRemesh, SharedMeshes) {
     ao.cluster_radius = 5.0 * std::sqrt(1.08 * area / double(o.target_vertices));  // as the CLI does
     const RemeshResult r = remesh(pm, auto_constraints(pm.mesh, ao).constraints, o);
     const ConformResult c = make_conforming(pm.mesh, r.mesh, r.vertex_points, r.straight_vertices);
-    // Long sharp creases: the feature-following net has odd faces all along
-    // them (extra chain vertices on one side only), which pair up badly.
+    // Long sharp creases cut the net into odd faces along them, which pair
+    // up badly: the 85% is not reached there yet (0.83-0.85 measured,
+    // docs/PERFORMANCE.md), so this guards against a fall below 80%.
     const bool creases = path.stem() == "fandisk" || path.stem() == "joint" || path.stem() == "plane_holes";
-    expect_conforming(pm, r, c, false, creases ? 0.75 : 0.85);
+    expect_conforming(pm, r, c, false, creases ? 0.80 : 0.85);
   }
 }

@@ -185,15 +185,22 @@ std::size_t count_t_junctions(const PolyMesh& m, double relative_tolerance) {
   }
   const double diag = (hi - lo).norm();
   const double tol = relative_tolerance * diag;
-  std::vector<std::pair<Index, Index>> edges;
+  // Each edge with the faces it bounds: a vertex of such a face lying on the
+  // edge makes a degenerate face (counted as such), not a T-junction.
+  std::map<std::pair<Index, Index>, std::vector<Index>> edge_faces;
   for (std::size_t f = 0; f < m.num_faces(); ++f)
     for (Index i = 0; i < m.face_size(f); ++i) {
       const Index a = m.face(f)[i], b = m.face(f)[(i + 1) % m.face_size(f)];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
+      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(Index(f));
     }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<std::pair<Index, Index>> edges;
+  for (const auto& e : edge_faces) edges.push_back(e.first);
   if (edges.empty() || !(diag > 0)) return 0;
+  auto in_own_face = [&](const std::pair<Index, Index>& e, Index v) {
+    for (Index f : edge_faces.at(e))
+      if (std::find(m.face(f), m.face(f) + m.face_size(f), v) != m.face(f) + m.face_size(f)) return true;
+    return false;
+  };
   double mean = 0;
   for (const auto& [a, b] : edges) mean += (m.positions[a] - m.positions[b]).norm();
   mean /= double(edges.size());
@@ -206,7 +213,8 @@ std::size_t count_t_junctions(const PolyMesh& m, double relative_tolerance) {
   std::map<std::array<long, 3>, std::vector<Index>> grid;
   for (Index v = 0; v < nv; ++v) grid[key(m.positions[v])].push_back(v);
   std::vector<char> hit(nv, 0);
-  for (const auto& [a, b] : edges) {
+  for (const auto& e : edges) {
+    const auto [a, b] = e;
     const Vec3 A = m.positions[a], B = m.positions[b], AB = B - A;
     const double L2 = AB.squaredNorm(), L = std::sqrt(L2);
     if (L <= 2 * tol) continue;
@@ -221,7 +229,7 @@ std::size_t count_t_junctions(const PolyMesh& m, double relative_tolerance) {
             const Vec3 AP = m.positions[v] - A;
             const double s = AP.dot(AB) / L2;
             if (s * L <= tol || (1 - s) * L <= tol) continue;
-            if ((AP - s * AB).norm() <= tol) hit[v] = 1;
+            if ((AP - s * AB).norm() <= tol && !in_own_face(e, v)) hit[v] = 1;
           }
         }
   }

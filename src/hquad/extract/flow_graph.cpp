@@ -842,7 +842,7 @@ class GraphBuilder {
         return base + arc[i] + (p - i) * (arc[i + 1] - arc[i]);
       };
       const double a0 = arc_at(p0), a1 = arc_at(p1);
-      const double gap = opt_.boundary_gap * h_[cv[j0 % n]];
+      const double gap = opt_.feature_gap * h_[cv[j0 % n]];
       if (a1 - a0 <= gap) return;
       // The chain vertex nearest the middle of the span.
       const double mid = 0.5 * (a0 + a1);
