@@ -46,7 +46,37 @@ void BM_Remesh(benchmark::State& state) {
   state.counters["peak_MiB"] = peak_rss_mib();
 }
 
+const PreparedMesh& noisy_box(int n) {
+  static std::map<int, PreparedMesh> cache;
+  auto it = cache.find(n);
+  if (it != cache.end()) return it->second;
+  return cache.emplace(n, prepare_mesh(shapes::box(n, 1.0, 0.05, 1).poly())).first->second;
+}
+
+// Sharp features and the conforming post-process on a cube with bumpy sides
+// (12 feature chains, 8 corners): arg 1 = 1 adds --conforming.
+void BM_RemeshFeatures(benchmark::State& state) {
+  const PreparedMesh& pm = noisy_box(int(state.range(0)));
+  const VertexConstraints c = diameter_constraints(pm.mesh);
+  RemeshOptions o;
+  o.target_vertices = 5000;
+  o.conforming = state.range(1) != 0;
+  RemeshResult r;
+  for (auto _ : state) {
+    r = remesh(pm, c, o);
+    benchmark::DoNotOptimize(r.mesh.positions.data());
+  }
+  state.counters["input_vertices"] = pm.mesh.num_vertices();
+  state.counters["output_vertices"] = double(r.mesh.num_vertices());
+  state.counters["attempts"] = r.attempts;
+  for (const auto& [stage, s] : r.stage_seconds) state.counters[stage + "_s"] = s;
+  if (o.conforming) state.counters["quad_fraction"] = r.conform.quad_fraction();
+  state.counters["peak_MiB"] = peak_rss_mib();
+}
+
 }  // namespace
+
+BENCHMARK(BM_RemeshFeatures)->Args({80, 0})->Args({80, 1})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 // ~40k input vertices to 5000, and ~1M to 20000 (issue 3's speed targets).
 BENCHMARK(BM_Remesh)->Args({284, 5000})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);

@@ -334,3 +334,48 @@ TEST_F(Cli, OutputIsByteIdenticalRunAfterRunAndForAnyThreadCount) {
     fs::remove(out);
   }
 }
+
+TEST_F(Cli, FeaturesConformingAndTriangulate) {
+  const fs::path in = write_mesh_file("box.obj", shapes::box(12, 1.0, 0.05, 3).poly());
+  // Features on by default, reported; --no-features turns them off.
+  CmdResult r = run("remesh " + in.string() + " " + (dir_ / "a.obj").string() + " --target-vertices 500 --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["features"]["chains"], 12);
+  EXPECT_EQ(j["features"]["corners"], 8);
+  EXPECT_EQ(j["features"]["dropped"], false);
+  EXPECT_GT(j["features"]["output_feature_vertices"].get<int>(), 8);
+  EXPECT_EQ(j["options"]["feature_angle"], 40.0);
+  EXPECT_EQ(j["t_junctions"], 0);
+  r = run("remesh " + in.string() + " " + (dir_ / "b.obj").string() + " --target-vertices 500 --no-features --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["features"]["chains"], 0);
+  // A threshold above the cube's 90 degrees finds none.
+  r = run("remesh " + in.string() + " " + (dir_ / "c.obj").string() +
+          " --target-vertices 500 --feature-angle 95 --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["features"]["chains"], 0);
+  EXPECT_EQ(run("remesh " + in.string() + " " + (dir_ / "d.obj").string() + " --feature-angle 200").code, 3);
+  EXPECT_FALSE(fs::exists(dir_ / "d.obj"));
+  // --conforming: only triangles and quads, reported.
+  r = run("remesh " + in.string() + " " + (dir_ / "e.obj").string() + " --target-vertices 500 --conforming --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  for (const auto& [size, count] : j["faces_by_size"].items()) EXPECT_TRUE(size == "3" || size == "4") << size;
+  EXPECT_EQ(j["straight_vertices"], 0);
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  EXPECT_TRUE(j["manifold"].get<bool>());
+  EXPECT_GT(j["conforming"]["quad_fraction"].get<double>(), 0.75);  // the wiring; quality is in docs/PERFORMANCE.md
+  const PolyMesh e = read_mesh((dir_ / "e.obj").string());
+  for (std::size_t f = 0; f < e.num_faces(); ++f) ASSERT_LE(e.face_size(f), 4u);
+  // --triangulate: all triangles, same topology.
+  r = run("remesh " + in.string() + " " + (dir_ / "t.obj").string() +
+          " --target-vertices 500 --conforming --triangulate --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  EXPECT_EQ(j["faces_by_size"].size(), 1u);
+  EXPECT_TRUE(j["faces_by_size"].contains("3"));
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  const PolyMesh t = read_mesh((dir_ / "t.obj").string());
+  for (std::size_t f = 0; f < t.num_faces(); ++f) ASSERT_EQ(t.face_size(f), 3u);
+}
