@@ -18,19 +18,20 @@ struct ExtractOptions {
   /// where consecutive nodes are farther apart than this many times the local
   /// spacing, so output boundaries follow input boundaries. Default 1.5.
   double boundary_gap = 1.5;
-  /// Feature chains (and boundaries) get extra output vertices at input
-  /// vertices wherever the output edge would stray farther than this fraction
-  /// of the bounding-box diagonal from the chain. Default 0.0005.
+  /// Feature chains get extra output vertices at input vertices wherever the
+  /// output edge would stray farther than this fraction of the bounding-box
+  /// diagonal from the chain. Each one makes the faces on both sides odd, so
+  /// only where needed. Default 0.0015.
   double feature_deviation = 0.0015;
   /// Feature chains get extra output vertices where consecutive nodes are
-  /// farther apart than this many times the local spacing. Default 1.5.
+  /// farther apart than this many times the local spacing. Default 3.
   double feature_gap = 3.0;
   /// Consecutive nodes of a feature chain closer than this many times the
-  /// local spacing are merged into one (paper section 6.1). Default 0.25.
+  /// local spacing are merged into one (paper section 6.1). Default 0.35.
   double feature_merge = 0.35;
   /// A crossing of two flow lines closer than this many times the local
   /// spacing to a feature node it is joined to is contracted into it, so no
-  /// sliver is left between a crease and a line running next to it. Default 0.3.
+  /// sliver is left between a crease and a line running next to it. Default 0.45.
   double feature_contract = 0.45;
 };
 
