@@ -19,6 +19,14 @@ double peak_rss_mib() {
   return double(u.ru_maxrss) / 1024.0;
 }
 
+// Sizes, attempts and per-stage seconds of the last run as counters.
+void report(benchmark::State& state, const PreparedMesh& pm, const RemeshResult& r) {
+  state.counters["input_vertices"] = pm.mesh.num_vertices();
+  state.counters["output_vertices"] = double(r.mesh.num_vertices());
+  state.counters["attempts"] = r.attempts;
+  for (const auto& [stage, s] : r.stage_seconds) state.counters[stage + "_s"] = s;
+}
+
 const PreparedMesh& bumpy_torus(int n) {
   static std::map<int, PreparedMesh> cache;
   auto it = cache.find(n);
@@ -39,10 +47,7 @@ void BM_Remesh(benchmark::State& state) {
     r = remesh(pm, c, o);
     benchmark::DoNotOptimize(r.mesh.positions.data());
   }
-  state.counters["input_vertices"] = pm.mesh.num_vertices();
-  state.counters["output_vertices"] = double(r.mesh.num_vertices());
-  state.counters["attempts"] = r.attempts;
-  for (const auto& [stage, s] : r.stage_seconds) state.counters[stage + "_s"] = s;
+  report(state, pm, r);
   state.counters["peak_MiB"] = peak_rss_mib();
 }
 
@@ -66,10 +71,7 @@ void BM_RemeshFeatures(benchmark::State& state) {
     r = remesh(pm, c, o);
     benchmark::DoNotOptimize(r.mesh.positions.data());
   }
-  state.counters["input_vertices"] = pm.mesh.num_vertices();
-  state.counters["output_vertices"] = double(r.mesh.num_vertices());
-  state.counters["attempts"] = r.attempts;
-  for (const auto& [stage, s] : r.stage_seconds) state.counters[stage + "_s"] = s;
+  report(state, pm, r);
   if (o.conforming) state.counters["quad_fraction"] = r.conform.quad_fraction();
   state.counters["peak_MiB"] = peak_rss_mib();
 }

@@ -57,18 +57,6 @@ void check_options(const RemeshOptions& o) {
     throw OptionError("feature minimum chain length must be a finite number >= 0");
 }
 
-Index component_of(const TriMesh& m, const SurfacePoint& p) {
-  switch (p.kind) {
-    case SurfacePoint::Kind::Vertex:
-      return m.vertex_component(p.element);
-    case SurfacePoint::Kind::Edge:
-      return m.face_component(TriMesh::face_of(p.element));
-    case SurfacePoint::Kind::Face:
-      return m.face_component(p.element);
-  }
-  return kInvalid;
-}
-
 // V - E + F of the output per input component.
 std::vector<long> euler_per_input_component(const TriMesh& m, const ExtractResult& ex) {
   std::vector<long> chi(m.num_components(), 0);

@@ -13,10 +13,12 @@
 #include "hquad/io/read_mesh.h"
 #include "hquad/mesh/closest_point.h"
 #include "hquad/remesh.h"
+#include "remesh_checks.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
 using namespace hquad;
+using namespace hquad::testing_util;
 
 namespace {
 
@@ -128,15 +130,6 @@ void expect_conforming(const PreparedMesh& pm, const RemeshResult& r, const Conf
   EXPECT_EQ(t.faces, c.stats.triangles_out + 2 * c.stats.quads_out);
   EXPECT_TRUE(t.manifold());
   EXPECT_EQ(t.euler_characteristic(), chi);
-}
-
-VertexConstraints points(std::initializer_list<std::pair<Index, double>> list) {
-  VertexConstraints c;
-  for (auto [v, x] : list) {
-    c.vertices.push_back(v);
-    c.values.push_back(x);
-  }
-  return c;
 }
 
 }  // namespace

@@ -11,33 +11,13 @@
 #include "hquad/mesh/closest_point.h"
 #include "hquad/mesh/features.h"
 #include "hquad/remesh.h"
+#include "remesh_checks.h"
 #include "shapes.h"
 
 using namespace hquad;
+using namespace hquad::testing_util;
 
 namespace {
-
-VertexConstraints points(std::initializer_list<std::pair<Index, double>> list) {
-  VertexConstraints c;
-  for (auto [v, x] : list) {
-    c.vertices.push_back(v);
-    c.values.push_back(x);
-  }
-  return c;
-}
-
-void expect_valid(const PreparedMesh& pm, const RemeshResult& r) {
-  const MeshCheck& c = r.check;
-  EXPECT_TRUE(c.manifold());
-  long chi = 0;
-  for (const auto& comp : pm.mesh.components()) chi += comp.euler_characteristic;
-  EXPECT_EQ(c.euler_characteristic(), chi);
-  EXPECT_EQ(c.boundary_loops, pm.mesh.boundary_loops().size());
-  for (Index v = 0; v < r.mesh.num_vertices(); ++v) {
-    const double d = closest_point(pm.mesh, r.mesh.positions[v] - pm.mesh.origin()).distance;
-    ASSERT_LT(d, 1e-9 * pm.mesh.bbox_diagonal());
-  }
-}
 
 // Length of the part of segment [a, b] covered by output edges lying on it.
 double covered_length(const PolyMesh& out, const Vec3& a, const Vec3& b, double tol) {

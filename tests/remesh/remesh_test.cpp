@@ -4,36 +4,13 @@
 
 #include "hquad/field/resolve_constraints.h"
 #include "hquad/mesh/closest_point.h"
+#include "remesh_checks.h"
 #include "shapes.h"
 
 using namespace hquad;
+using namespace hquad::testing_util;
 
 namespace {
-
-VertexConstraints points(std::initializer_list<std::pair<Index, double>> list) {
-  VertexConstraints c;
-  for (auto [v, x] : list) {
-    c.vertices.push_back(v);
-    c.values.push_back(x);
-  }
-  return c;
-}
-
-// Properties every output must have: closed/manifold/oriented as the input,
-// same chi, every vertex on the input surface.
-void expect_valid(const PreparedMesh& pm, const RemeshResult& r) {
-  const MeshCheck& c = r.check;
-  EXPECT_TRUE(c.manifold()) << "nonmanifold edges " << c.nonmanifold_edges << ", inconsistent " << c.inconsistent_edges
-                            << ", repeated " << c.repeated_vertex_faces << ", nm vertices " << c.nonmanifold_vertices;
-  long chi = 0;
-  for (const auto& comp : pm.mesh.components()) chi += comp.euler_characteristic;
-  EXPECT_EQ(c.euler_characteristic(), chi);
-  EXPECT_EQ(c.boundary_loops, pm.mesh.boundary_loops().size());
-  for (Index v = 0; v < r.mesh.num_vertices(); v += 7) {
-    const double d = closest_point(pm.mesh, r.mesh.positions[v] - pm.mesh.origin()).distance;
-    EXPECT_LT(d, 1e-9 * pm.mesh.bbox_diagonal());
-  }
-}
 
 // Two meridian rings of shapes::torus(80, 30): u = 0 on ring 0, u = 1 on ring 40.
 VertexConstraints torus_loops() {
@@ -132,7 +109,6 @@ TEST(Remesh, OpenCylinderKeepsItsBoundaryLoops) {
   const RemeshResult d = remesh(pm, diameter_constraints(pm.mesh), o);
   expect_valid(pm, d);
 }
-
 
 TEST(Remesh, TwoLoopsOnATorusGiveNoSingularVertex) {
   const auto s = shapes::torus(80, 30);

@@ -19,9 +19,11 @@
 #include "hquad/field/gradient.h"
 #include "hquad/remesh.h"
 #include "hquad/trace/gradient_flow.h"
+#include "remesh_checks.h"
 #include "shapes.h"
 
 using namespace hquad;
+using namespace hquad::testing_util;
 
 namespace {
 
@@ -71,26 +73,6 @@ shapes::Shape hex_disk(int radius) {
 Index torus_id(int i, int j) { return Index(((i % 60 + 60) % 60) * 24 + ((j % 24 + 24) % 24)); }
 
 // ---- checks ------------------------------------------------------------------
-
-// Closed / manifold / oriented as the input, the same chi and boundary loop
-// count, and every output vertex a valid surface point at its stored position.
-void expect_valid(const PreparedMesh& pm, const RemeshResult& r) {
-  const MeshCheck& c = r.check;
-  EXPECT_TRUE(c.manifold()) << "nonmanifold edges " << c.nonmanifold_edges << ", inconsistent " << c.inconsistent_edges
-                            << ", repeated " << c.repeated_vertex_faces << ", nm vertices " << c.nonmanifold_vertices;
-  long chi = 0;
-  for (const auto& comp : pm.mesh.components()) chi += comp.euler_characteristic;
-  EXPECT_EQ(c.euler_characteristic(), chi);
-  EXPECT_EQ(c.boundary_loops, pm.mesh.boundary_loops().size());
-  EXPECT_EQ(c.closed(), pm.mesh.boundary_loops().empty());
-  ASSERT_EQ(r.vertex_points.size(), r.mesh.num_vertices());
-  const double tol = 1e-9 * pm.mesh.bbox_diagonal();
-  for (Index v = 0; v < r.mesh.num_vertices(); ++v) {
-    const SurfacePoint& p = r.vertex_points[v];
-    EXPECT_NO_THROW(p.validate(pm.mesh)) << "output vertex " << v;
-    EXPECT_LT((r.mesh.positions[v] - (p.position(pm.mesh) + pm.mesh.origin())).norm(), tol) << "output vertex " << v;
-  }
-}
 
 bool is_vertex(const SurfacePoint& p, Index v) { return p.kind == SurfacePoint::Kind::Vertex && p.element == v; }
 

@@ -1010,7 +1010,7 @@ class GraphBuilder {
     for (const Dart& d : darts_) {
       if (!d.alive) continue;
       const Index r = find(d.tail);
-      const Index c = component_of(nodes_[d.tail].sp);
+      const Index c = hquad::component_of(m_, nodes_[d.tail].sp);
       comp[r] = c;
       auto it = largest.find(c);
       if (it == largest.end() || size[r] > size[it->second] || (size[r] == size[it->second] && r < it->second))
@@ -1025,17 +1025,6 @@ class GraphBuilder {
     }
   }
 
-  Index component_of(const SurfacePoint& p) const {
-    switch (p.kind) {
-      case SurfacePoint::Kind::Vertex:
-        return m_.vertex_component(p.element);
-      case SurfacePoint::Kind::Edge:
-        return m_.face_component(TriMesh::face_of(p.element));
-      case SurfacePoint::Kind::Face:
-        return m_.face_component(p.element);
-    }
-    return kInvalid;
-  }
 
   std::vector<std::vector<Index>> darts_at() const {
     std::vector<std::vector<Index>> at(nodes_.size());

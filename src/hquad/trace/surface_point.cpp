@@ -75,4 +75,16 @@ void SurfacePoint::validate(const TriMesh& m) const {
   }
 }
 
+Index component_of(const TriMesh& m, const SurfacePoint& p) {
+  switch (p.kind) {
+    case SurfacePoint::Kind::Vertex:
+      return m.vertex_component(p.element);
+    case SurfacePoint::Kind::Edge:
+      return m.face_component(TriMesh::face_of(p.element));
+    case SurfacePoint::Kind::Face:
+      return m.face_component(p.element);
+  }
+  return kInvalid;
+}
+
 }  // namespace hquad

@@ -32,4 +32,7 @@ struct SurfacePoint {
   void validate(const TriMesh& m) const;
 };
 
+/// The connected component of the mesh that holds p.
+Index component_of(const TriMesh& m, const SurfacePoint& p);
+
 }  // namespace hquad
