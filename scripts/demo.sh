@@ -10,5 +10,8 @@ mkdir -p out
 ./build/hquad field data/sample.obj -c data/sample_constraints.json -o out/sample_field.ply --json > out/sample_field.json
 ./build/hquad remesh data/sample.obj out/sample_quads.obj -c data/sample_constraints.json \
   --target-vertices 3000 --report out/sample_report.json
+./build/hquad remesh data/sample.obj out/sample_conforming.obj -c data/sample_constraints.json \
+  --target-vertices 3000 --conforming -q
 echo "demo: wrote out/sample_quads.obj (the quad-dominant remesh), out/sample_report.json,"
+echo "      out/sample_conforming.obj (the same, conforming: quads and triangles only),"
 echo "      out/sample_field.ply (the harmonic field as vertex property 'u') and out/sample_field.json"
