@@ -224,7 +224,8 @@ TEST(Saddle, GradientLinesLeaveEverySectorEvenOneWrappingPastTheFirstHalfedge) {
   const RemeshField g = solve_remesh_field(s.pm, c);
   int wrapping = 0;
   for (Index v : {s.south(), s.north()}) {
-    const CriticalSet* set = set_of(classify_critical_points(s.pm.mesh, g.u), v);
+    const CriticalPoints cp = classify_critical_points(s.pm.mesh, g.u);  // kept alive: set points into it
+    const CriticalSet* set = set_of(cp, v);
     ASSERT_TRUE(set && set->kind == CriticalKind::Saddle && set->multiplicity() == 1);
     wrapping += expect_every_sector_leaves(s.pm.mesh, g.u, v);
   }
@@ -342,7 +343,8 @@ TEST(Saddle, LinesRunningIntoASaddleEndThere) {
   u[0] = 0;
   const double ring_u[6] = {-1, 1, -2, -1, -2, 1};
   for (int k = 0; k < 6; ++k) u[ring[k]] = ring_u[k];
-  const CriticalSet* saddle = set_of(classify_critical_points(m, u), 0);
+  const CriticalPoints cp = classify_critical_points(m, u);  // kept alive: saddle points into it
+  const CriticalSet* saddle = set_of(cp, 0);
   ASSERT_NE(saddle, nullptr);
   ASSERT_EQ(saddle->kind, CriticalKind::Saddle);
   Index face = kInvalid;  // the face (0, n2, n3)
