@@ -575,7 +575,7 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                 {"manifold", r.check.manifold()},
                 {"boundary_loops", r.check.boundary_loops},
                 {"t_junctions", hquad::count_t_junctions(r.mesh)},
-                {"straight_vertices", a.conforming || a.triangulate ? std::size_t(0) : r.extraction.t_junctions},
+                {"straight_vertices", std::count(r.straight_vertices.begin(), r.straight_vertices.end(), 1)},
                 {"features",
                  {{"chains", r.feature_chains},
                   {"corners", r.feature_corners},

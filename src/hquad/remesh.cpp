@@ -58,15 +58,16 @@ void check_options(const RemeshOptions& o) {
 }
 
 // V - E + F of the output per input component.
-std::vector<long> euler_per_input_component(const TriMesh& m, const ExtractResult& ex) {
+std::vector<long> euler_per_input_component(const TriMesh& m, const PolyMesh& mesh,
+                                            const std::vector<SurfacePoint>& points) {
   std::vector<long> chi(m.num_components(), 0);
-  std::vector<Index> comp(ex.mesh.num_vertices());
-  for (Index v = 0; v < ex.mesh.num_vertices(); ++v) comp[v] = component_of(m, ex.vertex_points[v]);
-  std::vector<char> used(ex.mesh.num_vertices(), 0);
+  std::vector<Index> comp(mesh.num_vertices());
+  for (Index v = 0; v < mesh.num_vertices(); ++v) comp[v] = component_of(m, points[v]);
+  std::vector<char> used(mesh.num_vertices(), 0);
   std::vector<std::pair<Index, Index>> edges;
-  for (std::size_t f = 0; f < ex.mesh.num_faces(); ++f) {
-    const Index n = ex.mesh.face_size(f);
-    const Index* fv = ex.mesh.face(f);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Index n = mesh.face_size(f);
+    const Index* fv = mesh.face(f);
     chi[comp[fv[0]]] += 1;
     for (Index i = 0; i < n; ++i) {
       used[fv[i]] = 1;
@@ -76,7 +77,7 @@ std::vector<long> euler_per_input_component(const TriMesh& m, const ExtractResul
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   for (const auto& e : edges) chi[comp[e.first]] -= 1;
-  for (Index v = 0; v < ex.mesh.num_vertices(); ++v)
+  for (Index v = 0; v < mesh.num_vertices(); ++v)
     if (used[v]) chi[comp[v]] += 1;
   return chi;
 }
@@ -156,11 +157,8 @@ SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, cons
 // file.
 void post_process(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o, RemeshResult& r) {
   auto verify = [&](const char* step) {
-    ExtractResult view;
-    view.mesh = r.mesh;
-    view.vertex_points = r.vertex_points;
     const MeshCheck chk = check_mesh(r.mesh);
-    const bool ok = chk.manifold() && euler_per_input_component(m, view) == want_chi &&
+    const bool ok = chk.manifold() && euler_per_input_component(m, r.mesh, r.vertex_points) == want_chi &&
                     chk.boundary_loops == m.boundary_loops().size();
     if (!ok) throw InternalError(std::string("the ") + step + " step broke the mesh topology");
     r.check = chk;
@@ -272,7 +270,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     // Nodes a rounding error apart make edges nobody can see and faces of no area.
     collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h);
     const MeshCheck chk = check_mesh(ex.mesh);
-    const std::vector<long> got_chi = euler_per_input_component(m, ex);
+    const std::vector<long> got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
     const bool topo_ok = chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();
     std::string why;
     if (!topo_ok) {
@@ -344,10 +342,11 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   if (!have)
     throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
                         "try a smaller spacing");
-  if (options.conforming || options.triangulate) post_process(m, want_chi, options, r);
-  if (options.conforming || options.triangulate) timer.done(options.conforming ? "conforming" : "triangulate",
-                                                             std::to_string(r.mesh.num_vertices()) + " vertices, " +
-                                                                 std::to_string(r.mesh.num_faces()) + " faces");
+  if (options.conforming || options.triangulate) {
+    post_process(m, want_chi, options, r);
+    timer.done(options.conforming ? "conforming" : "triangulate",
+               std::to_string(r.mesh.num_vertices()) + " vertices, " + std::to_string(r.mesh.num_faces()) + " faces");
+  }
   r.u = std::move(u);
   return r;
 }

@@ -576,17 +576,15 @@ class GraphBuilder {
       all.erase(std::unique(all.begin(), all.end(), [](auto& a, auto& b) { return a.second == b.second; }), all.end());
       const std::size_t k = all.size();
       if (k < 2) continue;
-      auto fwd_angle = [&](Index node) {
-        const SurfacePoint& sp = nodes_[node].sp;
-        return sp.kind == SurfacePoint::Kind::Vertex ? 0.0 : 0.0;
-      };
+      // Along the boundary the forward direction is angle 0 at vertex and
+      // edge nodes alike (a vertex's fan starts at its outgoing boundary edge).
       auto bwd_angle = [&](Index node) {
         const SurfacePoint& sp = nodes_[node].sp;
         return sp.kind == SurfacePoint::Kind::Vertex ? angles_.fan_total(sp.element) : kPi;
       };
       for (std::size_t i = 0; i < k; ++i) {
         const Index a = all[i].second, b = all[(i + 1) % k].second;
-        add_edge(a, fwd_angle(a), b, bwd_angle(b), false, true);
+        add_edge(a, 0.0, b, bwd_angle(b), false, true);
       }
     }
   }
