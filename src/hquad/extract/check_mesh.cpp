@@ -1,5 +1,7 @@
 #include "hquad/extract/check_mesh.h"
 
+#include "hquad/mesh/union_find.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,15 +11,6 @@
 namespace hquad {
 
 long MeshCheck::euler_characteristic() const { return long(vertices) - long(edges) + long(faces); }
-
-namespace {
-
-Index root(std::vector<Index>& p, Index i) {
-  while (p[i] != i) i = p[i] = p[p[i]];
-  return i;
-}
-
-}  // namespace
 
 MeshCheck check_mesh(const PolyMesh& m) {
   MeshCheck c;
@@ -68,7 +61,7 @@ MeshCheck check_mesh(const PolyMesh& m) {
       ++c.inconsistent_edges;
     }
     for (std::size_t q = i + 1; q < j; ++q) {
-      const Index a = root(parent, halves[i].face), b = root(parent, halves[q].face);
+      const Index a = find_root(parent, halves[i].face), b = find_root(parent, halves[q].face);
       if (a != b) parent[std::max(a, b)] = std::min(a, b);
     }
     i = j;
@@ -94,7 +87,7 @@ MeshCheck check_mesh(const PolyMesh& m) {
   std::vector<Index> comp(nf, kInvalid);
   std::vector<Index> comp_of_root(nf, kInvalid);
   for (std::size_t f = 0; f < nf; ++f) {
-    const Index r = root(parent, Index(f));
+    const Index r = find_root(parent, Index(f));
     if (comp_of_root[r] == kInvalid) comp_of_root[r] = c.components++;
     comp[f] = comp_of_root[r];
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -11,6 +10,7 @@
 #include <unordered_map>
 
 #include "hquad/errors.h"
+#include "hquad/mesh/union_find.h"
 
 namespace hquad {
 
@@ -989,10 +989,7 @@ class GraphBuilder {
   void drop_detached_parts(ExtractStats& st) {
     std::vector<Index> parent(nodes_.size());
     for (Index n = 0; n < nodes_.size(); ++n) parent[n] = n;
-    std::function<Index(Index)> find = [&](Index x) {
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
-      return x;
-    };
+    auto find = [&](Index x) { return find_root(parent, x); };
     for (const Dart& d : darts_)
       if (d.alive) parent[find(d.tail)] = find(darts_[d.twin].tail);
     std::vector<std::size_t> size(nodes_.size(), 0);

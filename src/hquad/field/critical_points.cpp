@@ -8,31 +8,13 @@
 #include <tbb/parallel_for.h>
 
 #include "hquad/errors.h"
+#include "hquad/mesh/union_find.h"
 
 namespace hquad {
 
 namespace {
 
 constexpr Index kVertexGrain = 4096;
-
-// Union-find with path halving; union by smaller id keeps roots deterministic.
-Index find_root(std::vector<Index>& parent, Index v) {
-  while (parent[v] != v) {
-    parent[v] = parent[parent[v]];
-    v = parent[v];
-  }
-  return v;
-}
-
-void unite(std::vector<Index>& parent, Index a, Index b) {
-  a = find_root(parent, a);
-  b = find_root(parent, b);
-  if (a == b) return;
-  if (a < b)
-    parent[b] = a;
-  else
-    parent[a] = b;
-}
 
 // What one vertex contributes to its plateau. Every simplex (vertex, edge,
 // face) is owned by its highest vertex in the order (u, id); a plateau's lower

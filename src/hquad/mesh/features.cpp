@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "hquad/errors.h"
+#include "hquad/mesh/union_find.h"
 
 namespace hquad {
 
@@ -237,10 +238,7 @@ class ChainPruner {
     return Index(std::lower_bound(nodes_.begin(), nodes_.end(), v) - nodes_.begin());
   }
 
-  Index find(Index i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  }
+  Index find(Index i) { return find_root(parent_, i); }
 
   bool is_dart(Index k) const { return degree_[k] == 1; }
 

@@ -1,5 +1,7 @@
 #include "hquad/mesh/prepare.h"
 
+#include "hquad/mesh/union_find.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -21,21 +23,6 @@ constexpr double kCollinear = 1e-12;
 
 std::string vertex_pair(Index a, Index b) {
   return "vertices " + std::to_string(a) + " and " + std::to_string(b) + " (0-based)";
-}
-
-Index find_root(std::vector<Index>& parent, Index i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-
-void unite(std::vector<Index>& parent, Index a, Index b) {
-  a = find_root(parent, a);
-  b = find_root(parent, b);
-  if (a == b) return;
-  if (a < b) parent[b] = a; else parent[a] = b;  // the smallest index represents the group
 }
 
 // Union-find of referenced vertices closer than `tol` (absolute). Points are
