@@ -268,7 +268,11 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                               std::to_string(net.isolines.size()) + " isolines");
     ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeded, hv, options.extraction, feature_ptr);
     // Nodes a rounding error apart make edges nobody can see and faces of no area.
-    collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h);
+    collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h, &ex.features);
+    ChainSimplifyStats simplified;
+    if (feature_ptr)
+      simplified = simplify_chain_faces(m, ex.mesh, ex.vertex_points, ex.straight_vertices, ex.features,
+                                        options.chain_simplify);
     const MeshCheck chk = check_mesh(ex.mesh);
     const std::vector<long> got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
     const bool topo_ok = chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();
@@ -331,6 +335,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       r.vertex_points = std::move(ex.vertex_points);
       r.straight_vertices = std::move(ex.straight_vertices);
       r.extraction = ex.stats;
+      r.chain_simplify = simplified;
       r.check = chk;
       r.spacing = h;
       r.gradient_lines = net.gradient.size();

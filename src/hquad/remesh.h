@@ -9,6 +9,7 @@
 #include "hquad/extract/check_mesh.h"
 #include "hquad/extract/conforming.h"
 #include "hquad/extract/flow_graph.h"
+#include "hquad/extract/simplify_chain_faces.h"
 #include "hquad/field/critical_points.h"
 #include "hquad/field/harmonic.h"
 #include "hquad/mesh/prepare.h"
@@ -55,6 +56,9 @@ struct RemeshOptions {
   bool triangulate = false;
   PlacementOptions placement;
   ExtractOptions extraction;
+  /// Triangles and pentagons left where feature chains cut the net are made
+  /// quads by moving net vertices onto the chains (features only).
+  ChainSimplifyOptions chain_simplify;
   /// Called after each stage with its name and seconds (the CLI prints these).
   std::function<void(const std::string& stage, double seconds, const std::string& detail)> progress;
 };
@@ -72,6 +76,7 @@ struct RemeshResult {
   /// True when no valid net could be built with the feature chains, so the
   /// output was built without them.
   bool features_dropped = false;
+  ChainSimplifyStats chain_simplify;  ///< of the pass along feature chains
   ConformStats conform;  ///< of the conforming step, when it ran
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)

@@ -167,3 +167,35 @@ TEST(FeatureRemesh, FeatureAngleIsValidated) {
   o.feature_angle_deg = -1;
   EXPECT_THROW(remesh(pm, points({{0, 0.0}, {5, 1.0}}), o), OptionError);
 }
+
+TEST(FeatureRemesh, CornerCutsAlongCreasesAreMadeQuads) {
+  // Poles at two opposite corners: the net crosses every cube edge at an
+  // angle, so each crossed quad of the net is cut into a triangle and a
+  // pentagon. Moving net vertices onto the chains must turn many of those
+  // into quads, and the edges must still be followed end to end.
+  const auto s = shapes::box(16, 1.0, 0.06, 7);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  const FeatureSkeleton sk = detect_features(pm.mesh);
+  const VertexConstraints c = points({{sk.corners.front(), 0.0}, {sk.corners.back(), 1.0}});
+  auto quad_share = [](const RemeshResult& r) {
+    std::size_t q = 0;
+    for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) q += r.mesh.face_size(f) == 4;
+    return double(q) / double(r.mesh.num_faces());
+  };
+  RemeshOptions o;
+  o.target_vertices = 600;
+  RemeshOptions off = o;
+  off.chain_simplify.max_move = 0;
+  const RemeshResult plain = remesh(pm, c, off);
+  const RemeshResult r = remesh(pm, c, o);
+  expect_valid(pm, plain);
+  expect_valid(pm, r);
+  EXPECT_EQ(plain.chain_simplify.snaps + plain.chain_simplify.slides, 0u);
+  EXPECT_GT(r.chain_simplify.snaps, 0u);
+  EXPECT_GT(quad_share(r), quad_share(plain) + 0.01);
+  for (const FeatureChain& ch : sk.chains) {
+    const Vec3 a = pm.mesh.position(ch.vertices.front()) + pm.mesh.origin();
+    const Vec3 b = pm.mesh.position(ch.vertices.back()) + pm.mesh.origin();
+    EXPECT_NEAR(covered_length(r.mesh, a, b, 1e-9), (b - a).norm(), 1e-6) << "a cube edge is not kept";
+  }
+}

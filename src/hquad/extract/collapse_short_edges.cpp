@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <tuple>
 
 namespace hquad {
 
@@ -31,8 +32,8 @@ void substitute(std::vector<Index>& f, Index o, Index s) {
 
 class Collapser {
  public:
-  Collapser(PolyMesh& m, std::vector<SurfacePoint>& p, std::vector<char>& fl, double min_length)
-      : m_(m), points_(p), flags_(fl), min_(min_length) {
+  Collapser(PolyMesh& m, std::vector<SurfacePoint>& p, std::vector<char>& fl, double min_length, OutputFeatures* feat)
+      : m_(m), points_(p), flags_(fl), min_(min_length), feat_(feat) {
     for (std::size_t f = 0; f < m.num_faces(); ++f) faces_.emplace_back(m.face(f), m.face(f) + m.face_size(f));
   }
 
@@ -76,16 +77,21 @@ class Collapser {
         ++st.refused;
         continue;
       }
+      // The survivor: a boundary vertex over an interior one, then a feature
+      // corner over a chain node over a plain vertex, then an input vertex.
+      auto rank = [&](Index v) {
+        const int f = feat_ && v < feat_->vertices.size() ? feat_->vertices[v] : 0;
+        return std::make_tuple(int(boundary[v]), f, int(points_[v].kind == SurfacePoint::Kind::Vertex));
+      };
       Index s = a, o = b;
-      const bool va = points_[a].kind == SurfacePoint::Kind::Vertex, vb = points_[b].kind == SurfacePoint::Kind::Vertex;
-      if (boundary[b] && !boundary[a]) std::swap(s, o);
-      else if (boundary[a] == boundary[b] && vb && !va) std::swap(s, o);
+      if (rank(b) > rank(a)) std::swap(s, o);
       for (Index f : inc[a])
         for (Index v : faces_[f]) touched[v] = 1;
       for (Index f : inc[b])
         for (Index v : faces_[f]) touched[v] = 1;
       for (Index f : inc[o]) substitute(faces_[f], o, s);
       flags_[s] = flags_[s] || flags_[o];
+      if (feat_) rename_feature_vertex(*feat_, o, s);
       ++st.collapsed;
     }
     faces_.erase(std::remove_if(faces_.begin(), faces_.end(), [](const auto& f) { return f.size() < 3; }),
@@ -145,6 +151,7 @@ class Collapser {
       }
       out.add_face(f);
     }
+    if (feat_) renumber_features(*feat_, id, out.positions.size());
     m_ = std::move(out);
     points_ = std::move(pts);
     flags_ = std::move(fl);
@@ -154,15 +161,17 @@ class Collapser {
   std::vector<SurfacePoint>& points_;
   std::vector<char>& flags_;
   double min_;
+  OutputFeatures* feat_;
   Faces faces_;
 };
 
 }  // namespace
 
 CollapseStats collapse_short_edges(PolyMesh& mesh, std::vector<SurfacePoint>& points, std::vector<char>& flags,
-                                   double min_length) {
+                                   double min_length, OutputFeatures* features) {
   if (points.size() != mesh.num_vertices() || flags.size() != mesh.num_vertices() || !(min_length > 0)) return {};
-  return Collapser(mesh, points, flags, min_length).run();
+  if (features && features->vertices.size() != mesh.num_vertices()) features = nullptr;
+  return Collapser(mesh, points, flags, min_length, features).run();
 }
 
 }  // namespace hquad

@@ -8,6 +8,7 @@
 // condition, keeps the topology.
 #include <vector>
 
+#include "hquad/extract/output_features.h"
 #include "hquad/mesh/poly_mesh.h"
 #include "hquad/trace/surface_point.h"
 
@@ -22,10 +23,11 @@ struct CollapseStats {
 /// collapse keeps the mesh manifold: the two ends' common neighbours are
 /// exactly the third corners of the triangles on the edge, no face holds both
 /// ends apart from along the edge, and a boundary vertex is never merged
-/// into the interior. The survivor is the end with `keep_first` set, else the
-/// lower index. `points` and `flags` (per vertex) follow the vertices;
-/// unreferenced vertices are removed.
+/// into the interior. The survivor is a boundary vertex before an interior
+/// one, then a feature corner, then a chain node, then an input vertex, else
+/// the lower index. `points`, `flags` and `features` (per vertex; `features`
+/// may be null) follow the vertices; unreferenced vertices are removed.
 CollapseStats collapse_short_edges(PolyMesh& mesh, std::vector<SurfacePoint>& points, std::vector<char>& flags,
-                                   double min_length);
+                                   double min_length, OutputFeatures* features = nullptr);
 
 }  // namespace hquad

@@ -1322,8 +1322,20 @@ class GraphBuilder {
         ++r.stats.t_junctions;
       }
     }
-    for (Index n = 0; n < nodes_.size(); ++n)
-      if (out_id[n] != kInvalid && feat_ && on_feature(nodes_[n].sp)) ++r.stats.feature_nodes;
+    if (feat_) {
+      r.features.vertices.assign(r.mesh.positions.size(), 0);
+      for (Index n = 0; n < nodes_.size(); ++n)
+        if (out_id[n] != kInvalid && on_feature(nodes_[n].sp)) {
+          ++r.stats.feature_nodes;
+          r.features.vertices[out_id[n]] = nodes_[n].corner ? 2 : 1;
+        }
+      for (const Dart& d : darts_) {
+        if (!d.alive || !d.chain) continue;
+        const Index a = out_id[d.tail], b = out_id[darts_[d.twin].tail];
+        if (a != kInvalid && b != kInvalid && a < b) r.features.chain_edges.push_back({a, b});
+      }
+      tidy_features(r.features);
+    }
     r.stats.crossings = crossings_;
     r.stats.split_faces = split_faces_;
     r.stats.line_ends = ends_;

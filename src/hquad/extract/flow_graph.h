@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hquad/extract/output_features.h"
 #include "hquad/mesh/features.h"
 #include "hquad/mesh/poly_mesh.h"
 #include "hquad/trace/seeding.h"
@@ -52,6 +53,8 @@ struct ExtractResult {
   /// 1 where a vertex is the end of a stopped line: a T-junction (a straight
   /// angle of the neighbouring polygon) or an L corner (two lines end there).
   std::vector<char> straight_vertices;
+  /// Output vertices on feature chains and edges along them (empty without features).
+  OutputFeatures features;
   ExtractStats stats;
 };
 

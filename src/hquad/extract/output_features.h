@@ -1,0 +1,32 @@
+#pragma once
+// Which output vertices and edges carry an input feature chain. The
+// extraction knows (a node on a chain, a dart along one); the post-passes
+// that edit the polygon mesh keep it, so a crease stays a crease.
+#include <array>
+#include <vector>
+
+#include "hquad/types.h"
+
+namespace hquad {
+
+struct OutputFeatures {
+  /// Per output vertex: 0 off the features, 1 on a feature chain, 2 a feature corner.
+  std::vector<char> vertices;
+  /// Output edges that follow a feature chain, as vertex pairs (each once, either order).
+  std::vector<std::array<Index, 2>> chain_edges;
+
+  bool empty() const { return chain_edges.empty(); }
+};
+
+/// Sorts the chain edges, each as (low, high), without loops and repeats.
+void tidy_features(OutputFeatures& f);
+
+/// Renames vertex `from` to `to` in `f` (after a collapse) and drops the chain
+/// edges that leaves as loops or repeats.
+void rename_feature_vertex(OutputFeatures& f, Index from, Index to);
+
+/// Renumbers after vertices were removed: `id[v]` is the new index of v, or
+/// kInvalid; edges with a removed end are dropped.
+void renumber_features(OutputFeatures& f, const std::vector<Index>& id, std::size_t new_count);
+
+}  // namespace hquad

@@ -1,0 +1,399 @@
+#include "hquad/extract/simplify_chain_faces.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace hquad {
+
+namespace {
+
+using Face = std::vector<Index>;
+using Edge = std::pair<Index, Index>;
+
+Edge key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
+
+// Replaces o by s in f and drops the repeats that leaves.
+void substitute(Face& f, Index o, Index s) {
+  for (Index& v : f)
+    if (v == o) v = s;
+  Face out;
+  for (Index v : f)
+    if (out.empty() || out.back() != v) out.push_back(v);
+  while (out.size() > 1 && out.back() == out.front()) out.pop_back();
+  f = std::move(out);
+}
+
+bool has(const Face& f, Index v) { return std::find(f.begin(), f.end(), v) != f.end(); }
+
+bool consecutive(const Face& f, Index a, Index b) {
+  const std::size_t n = f.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if ((f[i] == a && f[(i + 1) % n] == b) || (f[i] == b && f[(i + 1) % n] == a)) return true;
+  return false;
+}
+
+Vec3 surface_normal(const TriMesh& m, const SurfacePoint& p) {
+  Vec3 n = Vec3::Zero();
+  switch (p.kind) {
+    case SurfacePoint::Kind::Vertex:
+      m.for_each_outgoing(p.element, [&](Index h) { n += m.face_normal(TriMesh::face_of(h)); });
+      break;
+    case SurfacePoint::Kind::Edge:
+      n = m.face_normal(TriMesh::face_of(p.element));
+      if (!m.is_boundary_halfedge(p.element)) n += m.face_normal(TriMesh::face_of(m.twin(p.element)));
+      break;
+    case SurfacePoint::Kind::Face:
+      n = m.face_normal(p.element);
+      break;
+  }
+  const double len = n.norm();
+  return len > 0 ? Vec3(n / len) : Vec3::Zero();
+}
+
+// One candidate: a short sequence of collapses (o into s) tried on a copy of
+// the faces around it.
+struct Trial {
+  std::map<Index, Face> faces;  // face id -> corners after the moves (empty: removed)
+  std::set<Edge> chain_removed, chain_added;
+  std::vector<std::pair<Index, Index>> moves;
+  double score = 0;
+  double moved = 0;  // total distance moved, to prefer the gentlest of equal moves
+};
+
+class Simplifier {
+ public:
+  Simplifier(const TriMesh& in, PolyMesh& m, std::vector<SurfacePoint>& pts, std::vector<char>& st, OutputFeatures& f,
+             const ChainSimplifyOptions& o)
+      : in_(in), m_(m), points_(pts), straight_(st), feat_(f), opt_(o) {}
+
+  ChainSimplifyStats run() {
+    const std::size_t nv = m_.num_vertices();
+    for (std::size_t f = 0; f < m_.num_faces(); ++f) faces_.emplace_back(m_.face(f), m_.face(f) + m_.face_size(f));
+    inc_.assign(nv, {});
+    for (Index f = 0; f < faces_.size(); ++f)
+      for (Index v : faces_[f]) inc_[v].push_back(f);
+    for (const auto& e : feat_.chain_edges) chain_.insert(key(e[0], e[1]));
+    normal_.resize(nv);
+    for (Index v = 0; v < nv; ++v) normal_[v] = surface_normal(in_, points_[v]);
+    diag_ = in_.bbox_diagonal();
+    min_angle_ = std::asin(std::clamp(opt_.min_sine, 0.0, 1.0));
+
+    for (int pass = 0; pass < 6; ++pass) {
+      bool changed = false;
+      for (Index p = 0; p < nv; ++p) {
+        if (feat_.vertices[p] == 0 || inc_[p].empty() || !near_odd_face(p)) continue;
+        Trial best;
+        for (const auto& seq : candidates(p)) {
+          Trial t;
+          if (!simulate(seq, t)) continue;
+          if (t.score > best.score + 1e-9 || (std::abs(t.score - best.score) <= 1e-9 && t.score > 1e-9 && t.moved < best.moved))
+            best = std::move(t);
+        }
+        if (best.score > 1e-9) {
+          apply(best);
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+    if (st_.snaps + st_.slides > 0) rebuild();
+    return st_;
+  }
+
+ private:
+  bool near_odd_face(Index p) const {
+    for (Index f : inc_[p])
+      if (faces_[f].size() != 4 && has(faces_[f], p)) return true;
+    return false;
+  }
+
+  std::vector<Index> neighbours(Index v) const {
+    std::vector<Index> out;
+    for (Index f : inc_[v]) {
+      const Face& fv = faces_[f];
+      const std::size_t n = fv.size();
+      for (std::size_t i = 0; i < n; ++i)
+        if (fv[i] == v) {
+          out.push_back(fv[(i + 1) % n]);
+          out.push_back(fv[(i + n - 1) % n]);
+        }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  bool is_chain(Index a, Index b) const { return chain_.count(key(a, b)) > 0; }
+
+  std::vector<std::vector<std::pair<Index, Index>>> candidates(Index p) const {
+    std::vector<std::vector<std::pair<Index, Index>>> out;
+    const std::vector<Index> np = neighbours(p);
+    std::vector<Index> chain_nb;
+    for (Index q : np)
+      if (is_chain(p, q)) chain_nb.push_back(q);
+    for (Index b : np) {
+      if (feat_.vertices[b] != 0) continue;
+      out.push_back({{b, p}});
+      const std::vector<Index> nb = neighbours(b);
+      for (Index q : chain_nb) {
+        if (!std::binary_search(nb.begin(), nb.end(), q)) continue;
+        out.push_back({{b, p}, {q, p}});
+        out.push_back({{b, q}, {p, q}});
+      }
+    }
+    for (Index q : chain_nb) out.push_back({{q, p}});
+    return out;
+  }
+
+  // Tries the moves on copies of the faces they touch; false if one is not allowed.
+  bool simulate(const std::vector<std::pair<Index, Index>>& seq, Trial& t) const {
+    std::set<Index> involved;
+    for (const auto& [o, s] : seq) involved.insert({o, s});
+    for (Index v : involved)
+      for (Index f : inc_[v])
+        if (!faces_[f].empty() && has(faces_[f], v)) t.faces.emplace(f, faces_[f]);
+    std::set<Edge> chain;
+    for (const Edge& e : chain_)
+      if (involved.count(e.first) || involved.count(e.second)) chain.insert(e);
+    const std::set<Edge> chain_before = chain;
+    long q0 = 0, f0 = 0;
+    for (const auto& [id, f] : t.faces) {
+      ++f0;
+      q0 += f.size() == 4;
+    }
+    std::set<Index> survivors;
+    for (const auto& [o, s] : seq) {
+      if (!collapse_allowed(o, s, t, chain)) return false;
+      t.moved += (m_.positions[o] - m_.positions[s]).norm();
+      for (auto& [id, f] : t.faces)
+        if (has(f, o)) {
+          substitute(f, o, s);
+          if (f.size() < 3) f.clear();
+        }
+      std::set<Edge> renamed;
+      for (const Edge& e : chain)
+        renamed.insert(key(e.first == o ? s : e.first, e.second == o ? s : e.second));
+      for (auto it = renamed.begin(); it != renamed.end();)
+        it = it->first == it->second ? renamed.erase(it) : std::next(it);
+      chain = std::move(renamed);
+      survivors.erase(o);
+      survivors.insert(s);
+      t.moves.push_back({o, s});
+    }
+    long q1 = 0, f1 = 0;
+    for (const auto& [id, f] : t.faces)
+      if (!f.empty()) {
+        ++f1;
+        q1 += f.size() == 4;
+      }
+    t.score = double(q1 - q0) - opt_.quad_weight * double(f1 - f0);
+    if (t.score <= 1e-9) return false;
+    for (Index s : survivors) {
+      std::set<Index> nb;
+      for (const auto& [id, f] : t.faces) {
+        const std::size_t n = f.size();
+        for (std::size_t i = 0; i < n; ++i)
+          if (f[i] == s) {
+            nb.insert(f[(i + 1) % n]);
+            nb.insert(f[(i + n - 1) % n]);
+          }
+      }
+      if (int(nb.size()) > opt_.max_valence) return false;
+    }
+    for (const auto& [id, f] : t.faces) {
+      if (f.empty()) continue;
+      bool touched = false;
+      for (Index s : survivors) touched = touched || has(f, s);
+      if (touched && !well_shaped(f)) return false;
+    }
+    for (const Edge& e : chain_before)
+      if (!chain.count(e)) t.chain_removed.insert(e);
+    for (const Edge& e : chain)
+      if (!chain_before.count(e)) t.chain_added.insert(e);
+    return true;
+  }
+
+  bool collapse_allowed(Index o, Index s, const Trial& t, const std::set<Edge>& chain) const {
+    if (o == s || feat_.vertices[o] == 2) return false;
+    // Edges of the current faces around o and s with their use counts.
+    std::map<Edge, int> uses;
+    std::vector<const Face*> at_o, at_s;
+    for (const auto& [id, f] : t.faces) {
+      if (f.empty()) continue;
+      const bool ho = has(f, o), hs = has(f, s);
+      if (!ho && !hs) continue;
+      if (ho) at_o.push_back(&f);
+      if (hs) at_s.push_back(&f);
+      for (std::size_t i = 0; i < f.size(); ++i) ++uses[key(f[i], f[(i + 1) % f.size()])];
+    }
+    const auto os = uses.find(key(o, s));
+    if (os == uses.end()) return false;  // not an edge
+    auto on_boundary = [&](Index v) {
+      for (const auto& [e, c] : uses)
+        if (c == 1 && (e.first == v || e.second == v)) return true;
+      return false;
+    };
+    // A boundary vertex only slides along the boundary, as a chain node (so
+    // the boundary keeps its shape).
+    if (on_boundary(o) && (feat_.vertices[o] == 0 || os->second != 1)) return false;
+    if (feat_.vertices[o] == 0) {
+      if (feat_.vertices[s] == 0) return false;
+    } else {
+      // A chain node slides only along its chain, which must stay straight enough.
+      if (!chain.count(key(o, s))) return false;
+      std::vector<Index> other;
+      for (const Edge& e : chain)
+        if (e.first == o || e.second == o) other.push_back(e.first == o ? e.second : e.first);
+      if (other.size() != 2) return false;
+      const Index r = other[0] == s ? other[1] : other[0];
+      const Vec3 a = m_.positions[s], b = m_.positions[r], x = m_.positions[o];
+      const Vec3 ab = b - a;
+      const double tt = ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((a + tt * ab - x).norm() > opt_.chain_deviation * diag_) return false;
+    }
+    // How far o moves, against the size of the faces around it.
+    double sum = 0;
+    int count = 0;
+    for (const auto& [e, c] : uses)
+      if ((e.first == o || e.second == o) && e != key(o, s)) {
+        sum += (m_.positions[e.first] - m_.positions[e.second]).norm();
+        ++count;
+      }
+    if (count == 0 || (m_.positions[o] - m_.positions[s]).norm() > opt_.max_move * sum / count) return false;
+    // Link condition: faces holding both hold them as an edge, and the common
+    // neighbours are the third corners of the triangles on the edge.
+    std::vector<Index> thirds;
+    for (const Face* f : at_o) {
+      if (!has(*f, s)) continue;
+      if (!consecutive(*f, o, s)) return false;
+      if (f->size() == 3)
+        for (Index v : *f)
+          if (v != o && v != s) thirds.push_back(v);
+    }
+    auto nbrs = [&](const std::vector<const Face*>& fs, Index v) {
+      std::vector<Index> out;
+      for (const Face* f : fs) {
+        const std::size_t n = f->size();
+        for (std::size_t i = 0; i < n; ++i)
+          if ((*f)[i] == v) {
+            out.push_back((*f)[(i + 1) % n]);
+            out.push_back((*f)[(i + n - 1) % n]);
+          }
+      }
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+      return out;
+    };
+    const auto no = nbrs(at_o, o), ns = nbrs(at_s, s);
+    std::vector<Index> common;
+    std::set_intersection(no.begin(), no.end(), ns.begin(), ns.end(), std::back_inserter(common));
+    std::sort(thirds.begin(), thirds.end());
+    thirds.erase(std::unique(thirds.begin(), thirds.end()), thirds.end());
+    return common == thirds;
+  }
+
+  // Turned like the surface, and corners neither slivers nor (for triangles
+  // and quads) straight; larger polygons may keep straight corners (the ends
+  // of stopped lines) but no reflex ones.
+  bool well_shaped(const Face& f) const {
+    const std::size_t n = f.size();
+    Vec3 newell = Vec3::Zero(), surf = Vec3::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      newell += m_.positions[f[i]].cross(m_.positions[f[(i + 1) % n]]);
+      surf += normal_[f[i]];
+    }
+    if (!(newell.norm() > 0) || newell.dot(surf) <= 0) return false;
+    const Vec3 nn = newell.normalized();
+    const double kPi = 3.14159265358979323846;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 p = m_.positions[f[i]];
+      const Vec3 a = m_.positions[f[(i + 1) % n]] - p, b = m_.positions[f[(i + n - 1) % n]] - p;
+      if (!(a.norm() > 0) || !(b.norm() > 0)) return false;
+      const double angle = std::atan2(a.cross(b).dot(nn), a.dot(b));  // interior angle, negative if reflex
+      if (n <= 4) {
+        if (angle < min_angle_ || angle > kPi - min_angle_) return false;
+      } else if (angle >= 0 ? angle < min_angle_ : angle > -kPi + 10 * kPi / 180) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void apply(const Trial& t) {
+    for (const auto& [id, f] : t.faces) {
+      const Face& before = faces_[id];
+      if (f.empty()) ++st_.faces_removed;
+      st_.quads_gained += long(f.size() == 4) - long(before.size() == 4);
+      faces_[id] = f;
+      for (Index v : f) inc_[v].push_back(id);
+    }
+    for (const auto& [o, s] : t.moves) {
+      (feat_.vertices[o] == 0 ? st_.snaps : st_.slides) += 1;
+      straight_[s] = straight_[s] || straight_[o];
+      inc_[o].clear();
+    }
+    for (const Edge& e : t.chain_removed) chain_.erase(e);
+    for (const Edge& e : t.chain_added) chain_.insert(e);
+    std::set<Index> touched;
+    for (const auto& [id, f] : t.faces) touched.insert(f.begin(), f.end());
+    for (Index v : touched) {
+      auto& list = inc_[v];
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+      list.erase(std::remove_if(list.begin(), list.end(), [&](Index f) { return !has(faces_[f], v); }), list.end());
+    }
+  }
+
+  void rebuild() {
+    std::vector<Index> id(m_.num_vertices(), kInvalid);
+    PolyMesh out;
+    std::vector<SurfacePoint> pts;
+    std::vector<char> st;
+    for (Face& f : faces_) {
+      if (f.empty()) continue;
+      for (Index& v : f) {
+        if (id[v] == kInvalid) {
+          id[v] = Index(out.positions.size());
+          out.positions.push_back(m_.positions[v]);
+          pts.push_back(points_[v]);
+          st.push_back(straight_[v]);
+        }
+        v = id[v];
+      }
+      out.add_face(f);
+    }
+    feat_.chain_edges.clear();
+    for (const Edge& e : chain_) feat_.chain_edges.push_back({e.first, e.second});
+    renumber_features(feat_, id, out.positions.size());
+    m_ = std::move(out);
+    points_ = std::move(pts);
+    straight_ = std::move(st);
+  }
+
+  const TriMesh& in_;
+  PolyMesh& m_;
+  std::vector<SurfacePoint>& points_;
+  std::vector<char>& straight_;
+  OutputFeatures& feat_;
+  const ChainSimplifyOptions& opt_;
+  std::vector<Face> faces_;
+  std::vector<std::vector<Index>> inc_;
+  std::set<Edge> chain_;
+  std::vector<Vec3> normal_;
+  double diag_ = 1, min_angle_ = 0;
+  ChainSimplifyStats st_;
+};
+
+}  // namespace
+
+ChainSimplifyStats simplify_chain_faces(const TriMesh& input, PolyMesh& mesh, std::vector<SurfacePoint>& points,
+                                        std::vector<char>& straight, OutputFeatures& features,
+                                        const ChainSimplifyOptions& options) {
+  const std::size_t nv = mesh.num_vertices();
+  if (features.empty() || features.vertices.size() != nv || points.size() != nv || straight.size() != nv) return {};
+  return Simplifier(input, mesh, points, straight, features, options).run();
+}
+
+}  // namespace hquad
