@@ -164,6 +164,7 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
     r.check = chk;
   };
   if (o.conforming) {
+
     ConformResult c = make_conforming(m, r.mesh, r.vertex_points, r.straight_vertices, o.conform);
     r.mesh = std::move(c.mesh);
     r.vertex_points = std::move(c.vertex_points);

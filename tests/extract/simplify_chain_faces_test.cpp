@@ -157,3 +157,67 @@ TEST(SimplifyChainFaces, WithoutChainsNothingHappens) {
   EXPECT_EQ(st.snaps + st.slides, 0u);
   EXPECT_EQ(g.mesh.face_vertices, before.face_vertices);
 }
+
+TEST(SimplifyChainFaces, StraightBoundaryPointIsDropped) {
+  // A 2x2 grid of unit quads whose bottom boundary has an extra node in the
+  // middle of its first edge (as the extraction leaves where it followed a
+  // boundary): that quad is a pentagon with a straight corner. The boundary
+  // is not listed among the chain edges (the extraction lists chains only),
+  // yet its nodes slide along it like along a chain.
+  TriMesh input = shapes::grid(20, 20, 2.0, 2.0).mesh();
+  PolyMesh m;
+  std::vector<SurfacePoint> pts;
+  auto add = [&](double x, double y) {
+    m.positions.push_back(Vec3(x, y, 0) + input.origin());
+    pts.push_back(SurfacePoint::at_vertex(Index(std::lround(y * 10) * 21 + std::lround(x * 10))));
+  };
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) add(i, j);
+  add(0.5, 0);  // 9
+  m.add_face({0, 9, 1, 4, 3});
+  m.add_face({1, 2, 5, 4});
+  m.add_face({3, 4, 7, 6});
+  m.add_face({4, 5, 8, 7});
+  std::vector<char> straight(m.num_vertices(), 0);
+  OutputFeatures f;
+  f.vertices.assign(m.num_vertices(), 0);
+  for (Index v : {0u, 1u, 2u, 9u}) f.vertices[v] = 1;
+  f.vertices[4] = 1;
+  f.chain_edges = {{1, 4}};
+  const ChainSimplifyStats st = simplify_chain_faces(input, m, pts, straight, f);
+  EXPECT_EQ(st.slides, 1u);
+  EXPECT_EQ(m.num_faces(), 4u);
+  for (std::size_t k = 0; k < m.num_faces(); ++k) EXPECT_EQ(m.face_size(k), 4u);
+  EXPECT_EQ(m.num_vertices(), 9u);
+  const MeshCheck chk = check_mesh(m);
+  EXPECT_TRUE(chk.manifold());
+  EXPECT_EQ(chk.boundary_loops, 1u);
+  EXPECT_EQ(chk.euler_characteristic(), 1);
+}
+
+TEST(SimplifyChainFaces, BentBoundaryPointIsKept) {
+  // The same, with the extra node off the straight line between its
+  // neighbours by more than the allowed chain deviation: it stays.
+  TriMesh input = shapes::grid(20, 20, 2.0, 2.0).mesh();
+  PolyMesh m;
+  std::vector<SurfacePoint> pts;
+  auto add = [&](double x, double y) {
+    m.positions.push_back(Vec3(x, y, 0) + input.origin());
+    pts.push_back(SurfacePoint::at_vertex(Index(std::lround(y * 10) * 21 + std::lround(x * 10))));
+  };
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) add(i, j);
+  add(0.5, 0.1);  // 9: 0.1 off the bottom line, 3.5% of the diagonal
+  m.add_face({0, 9, 1, 4, 3});
+  m.add_face({1, 2, 5, 4});
+  m.add_face({3, 4, 7, 6});
+  m.add_face({4, 5, 8, 7});
+  std::vector<char> straight(m.num_vertices(), 0);
+  OutputFeatures f;
+  f.vertices.assign(m.num_vertices(), 0);
+  for (Index v : {0u, 1u, 2u, 9u, 4u}) f.vertices[v] = 1;
+  f.chain_edges = {{1, 4}};
+  const ChainSimplifyStats st = simplify_chain_faces(input, m, pts, straight, f);
+  EXPECT_EQ(st.slides, 0u);
+  EXPECT_EQ(m.num_vertices(), 10u);
+}

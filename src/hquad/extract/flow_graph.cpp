@@ -746,10 +746,11 @@ class GraphBuilder {
   }
 
   void add_feature_edges() {
-    std::set<std::pair<Index, Index>> joined;
+    // Node pairs already joined, by a dart between them.
+    std::map<std::pair<Index, Index>, Index> joined;
     for (Index d = 0; d < darts_.size(); ++d) {
       const Index a = darts_[d].tail, b = darts_[darts_[d].twin].tail;
-      joined.insert({std::min(a, b), std::max(a, b)});
+      joined.emplace(std::make_pair(std::min(a, b), std::max(a, b)), d);
     }
     const double tol = opt_.feature_deviation * m_.bbox_diagonal();
     for (Index c = 0; c < feat_->chains.size(); ++c) {
@@ -799,7 +800,14 @@ class GraphBuilder {
       for (std::size_t s = 0; s < edges; ++s) {
         const auto& [pa, a] = all[s];
         const auto& [pb, b] = all[(s + 1) % ka];
-        if (a == b || !joined.insert({std::min(a, b), std::max(a, b)}).second) continue;
+        if (a == b) continue;
+        const auto [it, fresh] = joined.emplace(std::make_pair(std::min(a, b), std::max(a, b)), Index(darts_.size()));
+        if (!fresh) {
+          // A line already runs from one chain node to the next: it is the
+          // chain's output edge.
+          darts_[it->second].chain = darts_[darts_[it->second].twin].chain = true;
+          continue;
+        }
         add_edge(a, chain_angle(c, a, pa, true), b, chain_angle(c, b, pb, false));
         darts_[darts_.size() - 1].chain = darts_[darts_.size() - 2].chain = true;
       }

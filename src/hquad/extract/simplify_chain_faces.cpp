@@ -130,9 +130,20 @@ class Simplifier {
   std::vector<std::vector<std::pair<Index, Index>>> candidates(Index p) const {
     std::vector<std::vector<std::pair<Index, Index>>> out;
     const std::vector<Index> np = neighbours(p);
+    // Neighbours along a chain or along the boundary (an edge of one face).
+    std::map<Index, int> uses;
+    for (Index f : inc_[p]) {
+      const Face& fv = faces_[f];
+      const std::size_t n = fv.size();
+      for (std::size_t i = 0; i < n; ++i)
+        if (fv[i] == p) {
+          ++uses[fv[(i + 1) % n]];
+          ++uses[fv[(i + n - 1) % n]];
+        }
+    }
     std::vector<Index> chain_nb;
     for (Index q : np)
-      if (is_chain(p, q)) chain_nb.push_back(q);
+      if (is_chain(p, q) || (feat_.vertices[q] != 0 && uses[q] == 1)) chain_nb.push_back(q);
     for (Index b : np) {
       if (feat_.vertices[b] != 0) continue;
       out.push_back({{b, p}});
@@ -229,7 +240,7 @@ class Simplifier {
       for (std::size_t i = 0; i < f.size(); ++i) ++uses[key(f[i], f[(i + 1) % f.size()])];
     }
     const auto os = uses.find(key(o, s));
-    if (os == uses.end()) return false;  // not an edge
+    if (os == uses.end()) return false;
     auto on_boundary = [&](Index v) {
       for (const auto& [e, c] : uses)
         if (c == 1 && (e.first == v || e.second == v)) return true;
@@ -241,11 +252,17 @@ class Simplifier {
     if (feat_.vertices[o] == 0) {
       if (feat_.vertices[s] == 0) return false;
     } else {
-      // A chain node slides only along its chain, which must stay straight enough.
-      if (!chain.count(key(o, s))) return false;
+      // A chain node slides only along the line it follows (its chain, or
+      // the boundary, whose edges the extraction does not list as chain
+      // edges), which must stay straight enough.
       std::vector<Index> other;
       for (const Edge& e : chain)
         if (e.first == o || e.second == o) other.push_back(e.first == o ? e.second : e.first);
+      for (const auto& [e, c] : uses)
+        if (c == 1 && (e.first == o || e.second == o)) other.push_back(e.first == o ? e.second : e.first);
+      std::sort(other.begin(), other.end());
+      other.erase(std::unique(other.begin(), other.end()), other.end());
+      if (!std::binary_search(other.begin(), other.end(), s)) return false;
       if (other.size() != 2) return false;
       const Index r = other[0] == s ? other[1] : other[0];
       const Vec3 a = m_.positions[s], b = m_.positions[r], x = m_.positions[o];
@@ -253,15 +270,20 @@ class Simplifier {
       const double tt = ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
       if ((a + tt * ab - x).norm() > opt_.chain_deviation * diag_) return false;
     }
-    // How far o moves, against the size of the faces around it.
+    // How far o moves, against the size of the faces around it. A chain node
+    // with no line through it (only its two chain edges) moves no line: its
+    // faces just lose a corner.
     double sum = 0;
-    int count = 0;
+    int count = 0, lines = 0;
     for (const auto& [e, c] : uses)
       if ((e.first == o || e.second == o) && e != key(o, s)) {
         sum += (m_.positions[e.first] - m_.positions[e.second]).norm();
         ++count;
+        lines += !chain.count(e) && c != 1;
       }
-    if (count == 0 || (m_.positions[o] - m_.positions[s]).norm() > opt_.max_move * sum / count) return false;
+    if (count == 0) return false;
+    if ((feat_.vertices[o] == 0 || lines > 0) && (m_.positions[o] - m_.positions[s]).norm() > opt_.max_move * sum / count)
+      return false;
     // Link condition: faces holding both hold them as an edge, and the common
     // neighbours are the third corners of the triangles on the edge.
     std::vector<Index> thirds;
