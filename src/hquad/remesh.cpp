@@ -7,6 +7,7 @@
 
 #include "hquad/errors.h"
 #include "hquad/extract/collapse_short_edges.h"
+#include "hquad/extract/repair_faces.h"
 #include "hquad/field/gradient.h"
 #include "hquad/mesh/edge_paths.h"
 #include "hquad/mesh/features.h"
@@ -269,9 +270,40 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeded, hv, options.extraction, feature_ptr);
     // Nodes a rounding error apart make edges nobody can see and faces of no area.
     collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h);
-    const MeshCheck chk = check_mesh(ex.mesh);
-    const std::vector<long> got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
-    const bool topo_ok = chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();
+    // The vertex count steering the spacing is the extraction's: the repair below is local.
+    const double count = double(ex.mesh.num_vertices());
+    MeshCheck chk = check_mesh(ex.mesh);
+    std::vector<long> got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
+    auto topology_ok = [&] {
+      return chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();
+    };
+    // Faces folded over thin parts, wound against the surface or of no area:
+    // split along diagonals or collapsed away. Only a valid extraction is
+    // repaired (so the repair never changes which net is kept), and the
+    // repair keeps the topology; should the check disagree, the unrepaired
+    // mesh is kept.
+    RepairFacesStats repaired;
+    if (options.repair_faces && topology_ok()) {
+      PolyMesh unrepaired_mesh = ex.mesh;
+      std::vector<SurfacePoint> unrepaired_points = ex.vertex_points;
+      std::vector<char> unrepaired_flags = ex.straight_vertices;
+      repaired = repair_faces(m, ex.mesh, ex.vertex_points, ex.straight_vertices, options.repair);
+      if (repaired.splits + repaired.collapses > 0) {
+        const MeshCheck chk0 = chk;
+        const std::vector<long> chi0 = got_chi;
+        chk = check_mesh(ex.mesh);
+        got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
+        if (!topology_ok()) {
+          ex.mesh = std::move(unrepaired_mesh);
+          ex.vertex_points = std::move(unrepaired_points);
+          ex.straight_vertices = std::move(unrepaired_flags);
+          repaired = RepairFacesStats{};
+          chk = chk0;
+          got_chi = chi0;
+        }
+      }
+    }
+    const bool topo_ok = topology_ok();
     std::string why;
     if (!topo_ok) {
       const std::vector<long>& got = got_chi;
@@ -321,7 +353,6 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       if (!local) h *= 0.95;
       continue;
     }
-    const double count = double(ex.mesh.num_vertices());
     const double err =
         options.spacing > 0 ? 0.0 : std::abs(count - double(options.target_vertices)) / double(options.target_vertices);
     if (!have || err < best_err) {
@@ -331,6 +362,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       r.vertex_points = std::move(ex.vertex_points);
       r.straight_vertices = std::move(ex.straight_vertices);
       r.extraction = ex.stats;
+      r.repair = repaired;
       r.check = chk;
       r.spacing = h;
       r.gradient_lines = net.gradient.size();

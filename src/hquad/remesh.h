@@ -9,6 +9,7 @@
 #include "hquad/extract/check_mesh.h"
 #include "hquad/extract/conforming.h"
 #include "hquad/extract/flow_graph.h"
+#include "hquad/extract/repair_faces.h"
 #include "hquad/field/critical_points.h"
 #include "hquad/field/harmonic.h"
 #include "hquad/mesh/prepare.h"
@@ -49,6 +50,11 @@ struct RemeshOptions {
   /// Post-process to a conforming mesh of quads and triangles (paper 6.2):
   /// T-junctions resolved, polygons beyond four sides cut. Default false.
   bool conforming = false;
+  /// Split or collapse output faces that are inverted relative to the input
+  /// surface or degenerate, right after extraction (extract/repair_faces.h).
+  /// Default true.
+  bool repair_faces = true;
+  RepairFacesOptions repair;
   ConformOptions conform;
   /// Split every face into triangles at the end (quads along the shorter
   /// diagonal), after the conforming step when both are asked. Default false.
@@ -73,6 +79,7 @@ struct RemeshResult {
   /// output was built without them.
   bool features_dropped = false;
   ConformStats conform;  ///< of the conforming step, when it ran
+  RepairFacesStats repair;  ///< of the face repair of the output kept
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
   std::vector<std::pair<std::string, double>> stage_seconds;

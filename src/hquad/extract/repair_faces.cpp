@@ -1,0 +1,475 @@
+#include "hquad/extract/repair_faces.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "hquad/mesh/closest_point.h"
+
+namespace hquad {
+
+namespace {
+
+using Face = std::vector<Index>;
+
+// Input triangles hashed into a uniform grid by their bounding boxes, for the
+// closest triangle to a face centre.
+class TriangleGrid {
+ public:
+  explicit TriangleGrid(const TriMesh& m) : m_(m) {
+    double total = 0;
+    std::size_t count = 0;
+    for (Index f = 0; f < m.num_faces(); ++f)
+      for (int i = 0; i < 3; ++i) {
+        total += (m.position(m.triangle(f)[i]) - m.position(m.triangle(f)[(i + 1) % 3])).norm();
+        ++count;
+      }
+    cell_ = std::max(count ? 2.0 * total / double(count) : 1.0, 1e-9 * std::max(m.bbox_diagonal(), 1e-300));
+    for (Index f = 0; f < m.num_faces(); ++f) {
+      Vec3 lo = m.position(m.triangle(f)[0]), hi = lo;
+      for (int i = 1; i < 3; ++i) {
+        lo = lo.cwiseMin(m.position(m.triangle(f)[i]));
+        hi = hi.cwiseMax(m.position(m.triangle(f)[i]));
+      }
+      const auto a = cell_of(lo), b = cell_of(hi);
+      // A triangle much larger than the cell (rare: cell is twice the mean edge)
+      // is still registered everywhere it reaches.
+      for (std::int64_t x = a[0]; x <= b[0]; ++x)
+        for (std::int64_t y = a[1]; y <= b[1]; ++y)
+          for (std::int64_t z = a[2]; z <= b[2]; ++z) cells_[key(x, y, z)].push_back(f);
+    }
+  }
+
+  /// The input triangle closest to p (recentred coordinates); `bound` is a
+  /// distance within which some surface point is known to lie.
+  Index closest(const Vec3& p, double bound) const {
+    const auto c = cell_of(p);
+    Index best = kInvalid;
+    double best_d = std::numeric_limits<double>::infinity();
+    const std::int64_t kmax = std::int64_t(std::ceil(bound / cell_)) + 1;
+    for (std::int64_t k = 0; k <= kmax; ++k) {
+      for (std::int64_t x = -k; x <= k; ++x)
+        for (std::int64_t y = -k; y <= k; ++y)
+          for (std::int64_t z = -k; z <= k; ++z) {
+            if (std::max({std::abs(x), std::abs(y), std::abs(z)}) != k) continue;
+            const auto it = cells_.find(key(c[0] + x, c[1] + y, c[2] + z));
+            if (it == cells_.end()) continue;
+            for (Index f : it->second) {
+              const auto& t = m_.triangle(f);
+              const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &cc = m_.position(t[2]);
+              const Vec3 w = closest_point_on_triangle(p, a, b, cc);
+              const double d = (w[0] * a + w[1] * b + w[2] * cc - p).norm();
+              if (d < best_d) {
+                best_d = d;
+                best = f;
+              }
+            }
+          }
+      // Every triangle not yet seen is in a cell at least k cells away.
+      if (best != kInvalid && best_d <= double(k) * cell_) break;
+    }
+    return best;
+  }
+
+ private:
+  std::array<std::int64_t, 3> cell_of(const Vec3& p) const {
+    return {std::int64_t(std::floor(p[0] / cell_)), std::int64_t(std::floor(p[1] / cell_)),
+            std::int64_t(std::floor(p[2] / cell_))};
+  }
+  static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (std::uint64_t(x) * 73856093ULL) ^ (std::uint64_t(y) * 19349663ULL * 1024ULL) ^
+           (std::uint64_t(z) * 83492791ULL * 1048576ULL);
+  }
+  const TriMesh& m_;
+  double cell_ = 1;
+  std::unordered_map<std::uint64_t, std::vector<Index>> cells_;
+};
+
+// Output geometry and the defect tests (the definitions of find_face_defects).
+class Judge {
+ public:
+  Judge(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& o) : m_(m), grid_(m), opt_(o) {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    std::vector<char> used(mesh.num_vertices(), 0);
+    for (Index v : mesh.face_vertices) used[v] = 1;
+    for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
+      if (used[v]) {
+        lo = lo.cwiseMin(mesh.positions[v]);
+        hi = hi.cwiseMax(mesh.positions[v]);
+      }
+    diag_ = used.empty() || !(hi[0] >= lo[0]) ? 0.0 : (hi - lo).norm();
+  }
+
+  bool degenerate(const std::vector<Vec3>& pos, const Face& f) const {
+    const std::size_t n = f.size();
+    if (n < 3) return true;
+    Face s = f;
+    std::sort(s.begin(), s.end());
+    if (std::adjacent_find(s.begin(), s.end()) != s.end()) return true;
+    double lmax = 0, lmin = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double l = (pos[f[(i + 1) % n]] - pos[f[i]]).norm();
+      lmax = std::max(lmax, l);
+      lmin = std::min(lmin, l);
+    }
+    auto tri = [&](Index a, Index b, Index c) { return 0.5 * (pos[b] - pos[a]).cross(pos[c] - pos[a]).norm(); };
+    double area = 0;
+    if (n == 4) {
+      if ((pos[f[0]] - pos[f[2]]).norm() <= (pos[f[1]] - pos[f[3]]).norm())
+        area = tri(f[0], f[1], f[2]) + tri(f[0], f[2], f[3]);
+      else
+        area = tri(f[1], f[2], f[3]) + tri(f[1], f[3], f[0]);
+    } else {
+      for (std::size_t i = 1; i + 1 < n; ++i) area += tri(f[0], f[i], f[i + 1]);
+    }
+    return lmin <= opt_.degenerate_length * diag_ || area <= opt_.degenerate_area * lmax * lmax;
+  }
+
+  bool inverted(const std::vector<Vec3>& pos, const Face& f) const {
+    const std::size_t n = f.size();
+    if (n < 3) return false;
+    Vec3 c = Vec3::Zero();
+    for (Index v : f) c += pos[v];
+    c /= double(n);
+    Vec3 normal = Vec3::Zero();
+    double bound = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      normal += (pos[f[i]] - c).cross(pos[f[(i + 1) % n]] - c);
+      bound = std::min(bound, (pos[f[i]] - c).norm());
+    }
+    const Vec3 q = c - m_.origin();
+    const Index t = grid_.closest(q, bound);
+    if (t == kInvalid) return false;
+    return normal.dot(m_.face_vector_area(t)) < 0;
+  }
+
+  bool bad(const std::vector<Vec3>& pos, const Face& f) const { return degenerate(pos, f) || inverted(pos, f); }
+  double diagonal() const { return diag_; }
+
+ private:
+  const TriMesh& m_;
+  TriangleGrid grid_;
+  RepairFacesOptions opt_;
+  double diag_ = 0;
+};
+
+std::uint64_t edge_key(Index a, Index b) {
+  if (a > b) std::swap(a, b);
+  return (std::uint64_t(a) << 32) | std::uint64_t(b);
+}
+
+bool consecutive(const Face& f, Index a, Index b) {
+  const std::size_t n = f.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if ((f[i] == a && f[(i + 1) % n] == b) || (f[i] == b && f[(i + 1) % n] == a)) return true;
+  return false;
+}
+
+// Replaces o by s in f and drops the repeats that leaves.
+Face substituted(const Face& f, Index o, Index s) {
+  Face out;
+  for (Index v : f) {
+    const Index w = v == o ? s : v;
+    if (out.empty() || out.back() != w) out.push_back(w);
+  }
+  while (out.size() > 1 && out.back() == out.front()) out.pop_back();
+  return out;
+}
+
+class Repairer {
+ public:
+  Repairer(const TriMesh& m, PolyMesh& mesh, std::vector<SurfacePoint>& points, std::vector<char>& flags,
+           const RepairFacesOptions& o)
+      : mesh_(mesh), points_(points), flags_(flags), opt_(o), judge_(m, mesh, o) {
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+      faces_.emplace_back(mesh.face(f), mesh.face(f) + mesh.face_size(f));
+  }
+
+  RepairFacesStats run() {
+    RepairFacesStats st;
+    st.before = defects();
+    if (st.before.inverted.empty() && st.before.degenerate.empty()) {
+      st.after = st.before;
+      return st;
+    }
+    for (int pass = 0; pass < opt_.max_passes; ++pass)
+      if (!one_pass(st)) break;
+    if (st.splits + st.collapses > 0) rebuild();
+    st.after = defects();
+    return st;
+  }
+
+ private:
+  FaceDefects defects() const {
+    FaceDefects d;
+    for (Index f = 0; f < faces_.size(); ++f) {
+      if (judge_.degenerate(mesh_.positions, faces_[f])) d.degenerate.push_back(f);
+      if (judge_.inverted(mesh_.positions, faces_[f])) d.inverted.push_back(f);
+    }
+    return d;
+  }
+
+  int bad(const Face& f) const { return judge_.bad(mesh_.positions, f) ? 1 : 0; }
+
+  struct Op {
+    bool valid = false;
+    int gain = 0;          // bad faces removed (> 0 to apply)
+    int odd = 0;           // change in the number of non-quads
+    double cost = 0;       // geometric tie-break: moved distance or diagonal length
+    bool split = false;
+    Index i = 0, j = 0;    // split: corner positions; collapse: survivor i, removed j
+    bool better(const Op& o) const {
+      if (!o.valid) return true;
+      if (gain != o.gain) return gain > o.gain;
+      if (odd != o.odd) return odd < o.odd;
+      return cost < o.cost;
+    }
+  };
+
+  bool one_pass(RepairFacesStats& st) {
+    const std::size_t nv = mesh_.num_vertices();
+    inc_.assign(nv, {});
+    uses_.clear();
+    for (Index f = 0; f < faces_.size(); ++f) {
+      const Face& fv = faces_[f];
+      for (std::size_t i = 0; i < fv.size(); ++i) {
+        inc_[fv[i]].push_back(f);
+        ++uses_[edge_key(fv[i], fv[(i + 1) % fv.size()])];
+      }
+    }
+    boundary_.assign(nv, 0);
+    for (const auto& [e, c] : uses_)
+      if (c == 1) boundary_[Index(e >> 32)] = boundary_[Index(e & 0xffffffffu)] = 1;
+    std::vector<Index> bads;
+    for (Index f = 0; f < faces_.size(); ++f)
+      if (bad(faces_[f])) bads.push_back(f);
+    if (bads.empty()) return false;
+    std::vector<char> touched(nv, 0);
+    bool changed = false;
+    for (Index f : bads) {
+      const Face& fv = faces_[f];
+      if (fv.size() < 3) continue;
+      bool skip = false;
+      for (Index v : fv) skip = skip || touched[v];
+      if (skip) continue;
+      Op best;
+      if (opt_.split) consider_splits(f, best);
+      if (opt_.collapse) consider_collapses(f, best, touched);
+      if (!best.valid || best.gain <= 0) continue;
+      if (best.split) {
+        for (Index v : fv) touched[v] = 1;
+        apply_split(f, best.i, best.j);
+        ++st.splits;
+      } else {
+        for (Index g : inc_[best.i])
+          for (Index v : faces_[g]) touched[v] = 1;
+        for (Index g : inc_[best.j])
+          for (Index v : faces_[g]) touched[v] = 1;
+        apply_collapse(best.i, best.j);
+        ++st.collapses;
+      }
+      changed = true;
+    }
+    faces_.erase(std::remove_if(faces_.begin(), faces_.end(), [](const Face& g) { return g.size() < 3; }),
+                 faces_.end());
+    return changed;
+  }
+
+  static Face arc(const Face& f, std::size_t i, std::size_t j) {
+    Face out;
+    for (std::size_t k = i;; k = (k + 1) % f.size()) {
+      out.push_back(f[k]);
+      if (k == j) break;
+    }
+    return out;
+  }
+
+  void consider_splits(Index f, Op& best) const {
+    const Face& fv = faces_[f];
+    const std::size_t n = fv.size();
+    if (n < 4) return;
+    {
+      Face s = fv;
+      std::sort(s.begin(), s.end());
+      if (std::adjacent_find(s.begin(), s.end()) != s.end()) return;
+    }
+    const int before = bad(fv);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 2; j < n; ++j) {
+        if (i == 0 && j == n - 1) continue;
+        if (uses_.count(edge_key(fv[i], fv[j]))) continue;  // the diagonal is an edge already
+        const Face a = arc(fv, i, j), b = arc(fv, j, i);
+        Op op;
+        op.valid = true;
+        op.split = true;
+        op.i = Index(i);
+        op.j = Index(j);
+        op.gain = before - bad(a) - bad(b);
+        op.odd = int(a.size() != 4) + int(b.size() != 4) - int(n != 4);
+        op.cost = (mesh_.positions[fv[i]] - mesh_.positions[fv[j]]).norm();
+        if (op.better(best)) best = op;
+      }
+  }
+
+  void consider_collapses(Index f, Op& best, const std::vector<char>& touched) const {
+    const Face& fv = faces_[f];
+    const std::size_t n = fv.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Index a = fv[k], b = fv[(k + 1) % n];
+      if (a == b || !collapsible(a, b)) continue;
+      bool near = false;
+      for (Index g : inc_[a])
+        for (Index v : faces_[g]) near = near || touched[v];
+      for (Index g : inc_[b])
+        for (Index v : faces_[g]) near = near || touched[v];
+      if (near) continue;
+      for (int side = 0; side < 2; ++side) {
+        const Index s = side ? b : a, o = side ? a : b;
+        // A boundary vertex stays where it is.
+        if (boundary_[o] && !boundary_[s]) continue;
+        std::vector<Index> aff = inc_[a];
+        aff.insert(aff.end(), inc_[b].begin(), inc_[b].end());
+        std::sort(aff.begin(), aff.end());
+        aff.erase(std::unique(aff.begin(), aff.end()), aff.end());
+        int before = 0, after = 0, odd = 0;
+        // How far the removed vertex is from what is left (fans of the new faces).
+        double deviation = std::numeric_limits<double>::infinity();
+        const Vec3& po = mesh_.positions[o];
+        for (Index g : aff) {
+          before += bad(faces_[g]);
+          const Face h = substituted(faces_[g], o, s);
+          odd -= int(faces_[g].size() != 4);
+          if (h.size() >= 3) {
+            after += bad(h);
+            odd += int(h.size() != 4);
+            for (std::size_t i = 1; i + 1 < h.size(); ++i) {
+              const Vec3 &x = mesh_.positions[h[0]], &y = mesh_.positions[h[i]], &z = mesh_.positions[h[i + 1]];
+              const Vec3 w = closest_point_on_triangle(po, x, y, z);
+              deviation = std::min(deviation, (w[0] * x + w[1] * y + w[2] * z - po).norm());
+            }
+          }
+        }
+        if (!(deviation <= opt_.max_collapse_deviation * judge_.diagonal())) continue;
+        Op op;
+        op.valid = true;
+        op.split = false;
+        op.i = s;
+        op.j = o;
+        op.gain = before - after;
+        op.odd = odd;
+        op.cost = (mesh_.positions[a] - mesh_.positions[b]).norm();
+        if (op.better(best)) best = op;
+      }
+    }
+  }
+
+  // The link condition of collapse_short_edges: the two ends' common
+  // neighbours are exactly the third corners of the triangles on the edge,
+  // and no face holds both ends apart from along the edge.
+  bool collapsible(Index a, Index b) const {
+    const auto it = uses_.find(edge_key(a, b));
+    if (it == uses_.end()) return false;
+    if (boundary_[a] && boundary_[b] && it->second != 1) return false;
+    std::vector<Index> thirds;
+    for (Index f : inc_[a]) {
+      const Face& fv = faces_[f];
+      if (std::find(fv.begin(), fv.end(), b) == fv.end()) continue;
+      if (!consecutive(fv, a, b)) return false;
+      if (fv.size() == 3)
+        for (Index v : fv)
+          if (v != a && v != b) thirds.push_back(v);
+    }
+    auto neighbours = [&](Index v) {
+      std::vector<Index> out;
+      for (Index f : inc_[v]) {
+        const Face& fv = faces_[f];
+        const std::size_t n = fv.size();
+        for (std::size_t i = 0; i < n; ++i)
+          if (fv[i] == v) {
+            out.push_back(fv[(i + 1) % n]);
+            out.push_back(fv[(i + n - 1) % n]);
+          }
+      }
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+      return out;
+    };
+    const auto na = neighbours(a), nb = neighbours(b);
+    std::vector<Index> common;
+    std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+    std::sort(thirds.begin(), thirds.end());
+    thirds.erase(std::unique(thirds.begin(), thirds.end()), thirds.end());
+    return common == thirds;
+  }
+
+  void apply_split(Index f, Index i, Index j) {
+    const Face fv = faces_[f];
+    faces_[f] = arc(fv, i, j);
+    faces_.push_back(arc(fv, j, i));
+  }
+
+  void apply_collapse(Index s, Index o) {
+    for (Index g : inc_[o]) {
+      faces_[g] = substituted(faces_[g], o, s);
+      if (faces_[g].size() < 3) faces_[g].clear();
+    }
+    flags_[s] = flags_[s] || flags_[o];
+  }
+
+  void rebuild() {
+    std::vector<Index> id(mesh_.num_vertices(), kInvalid);
+    PolyMesh out;
+    std::vector<SurfacePoint> pts;
+    std::vector<char> fl;
+    for (Face& f : faces_) {
+      for (Index& v : f) {
+        if (id[v] == kInvalid) {
+          id[v] = Index(out.positions.size());
+          out.positions.push_back(mesh_.positions[v]);
+          pts.push_back(points_[v]);
+          fl.push_back(flags_[v]);
+        }
+        v = id[v];
+      }
+      out.add_face(f);
+    }
+    mesh_ = std::move(out);
+    points_ = std::move(pts);
+    flags_ = std::move(fl);
+  }
+
+  PolyMesh& mesh_;
+  std::vector<SurfacePoint>& points_;
+  std::vector<char>& flags_;
+  RepairFacesOptions opt_;
+  Judge judge_;
+  std::vector<Face> faces_;
+  std::vector<std::vector<Index>> inc_;
+  std::unordered_map<std::uint64_t, int> uses_;
+  std::vector<char> boundary_;
+};
+
+}  // namespace
+
+FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options) {
+  const Judge judge(m, mesh, options);
+  FaceDefects d;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Face fv(mesh.face(f), mesh.face(f) + mesh.face_size(f));
+    if (judge.degenerate(mesh.positions, fv)) d.degenerate.push_back(Index(f));
+    if (judge.inverted(mesh.positions, fv)) d.inverted.push_back(Index(f));
+  }
+  return d;
+}
+
+RepairFacesStats repair_faces(const TriMesh& m, PolyMesh& mesh, std::vector<SurfacePoint>& points,
+                              std::vector<char>& flags, const RepairFacesOptions& options) {
+  if (points.size() != mesh.num_vertices() || flags.size() != mesh.num_vertices() || m.num_faces() == 0) return {};
+  return Repairer(m, mesh, points, flags, options).run();
+}
+
+}  // namespace hquad

@@ -1,0 +1,70 @@
+#pragma once
+// Repairs output faces that are inverted relative to the input surface or
+// degenerate. Extraction leaves a few: a polygon whose corners fold over a
+// thin or strongly curved part (its Newell normal points away from the
+// surface under its centre), a small triangle wound against the surface where
+// two nodes landed out of order, a spike triangle whose two base corners are
+// one point (a vertex of valence two on its tip), and triangles whose corners
+// are collinear. The repair uses only two local operations, both of which keep
+// every output vertex on the input surface (no vertex is moved or created) and
+// keep the topology (closed 2-manifold, orientation, Euler characteristic,
+// boundary loops):
+//  - splitting a polygon along a diagonal into two consistently oriented parts
+//    (the diagonal must not be an edge already);
+//  - collapsing an edge of a bad face into one of its ends, under the link
+//    condition (as collapse_short_edges; a boundary vertex is never moved
+//    into the interior).
+// An operation is kept only when the faces it touches have fewer bad faces
+// afterwards than before.
+#include <vector>
+
+#include "hquad/mesh/poly_mesh.h"
+#include "hquad/mesh/tri_mesh.h"
+#include "hquad/trace/surface_point.h"
+
+namespace hquad {
+
+struct RepairFacesOptions {
+  /// An edge shorter than this fraction of the output's bounding-box diagonal
+  /// makes its face degenerate. Default 1e-9.
+  double degenerate_length = 1e-9;
+  /// A face whose area (of its triangulation: a quad split along its shorter
+  /// diagonal, other faces as a fan from the first corner) is at most this
+  /// many times its longest edge squared is degenerate. Default 1e-10.
+  double degenerate_area = 1e-10;
+  /// Passes over the mesh; each pass repairs disjoint neighbourhoods. Default 8.
+  int max_passes = 8;
+  /// Allow diagonal splits (they turn some polygons into two). Default true.
+  bool split = true;
+  /// Allow edge collapses. Default true.
+  bool collapse = true;
+  /// A collapse is refused when the removed vertex ends up farther than this
+  /// fraction of the bounding-box diagonal from the faces left around it
+  /// (so no tip or ridge of the output is cut off). Default 0.002.
+  double max_collapse_deviation = 0.002;
+};
+
+struct FaceDefects {
+  std::vector<Index> inverted;    ///< faces whose Newell normal points away from the closest input triangle's
+  std::vector<Index> degenerate;  ///< faces with a repeated corner, a (near) zero edge or (near) zero area
+};
+
+struct RepairFacesStats {
+  FaceDefects before, after;
+  std::size_t splits = 0;     ///< diagonal splits applied
+  std::size_t collapses = 0;  ///< edge collapses applied
+};
+
+/// Finds the inverted and degenerate faces of `mesh` (model coordinates)
+/// relative to the input surface `m`. A face is inverted when its Newell
+/// normal has negative dot product with the normal of the input triangle
+/// closest to the mean of its corners.
+FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options = {});
+
+/// Repairs inverted and degenerate faces in place (see above). `points` and
+/// `flags` (per vertex) follow the vertices; vertices no face uses any more
+/// are removed.
+RepairFacesStats repair_faces(const TriMesh& m, PolyMesh& mesh, std::vector<SurfacePoint>& points,
+                              std::vector<char>& flags, const RepairFacesOptions& options = {});
+
+}  // namespace hquad
