@@ -180,6 +180,29 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
     r.straight_vertices.assign(r.mesh.num_vertices(), 0);
     verify("triangulating");
   }
+  // Cutting polygons into quads and triangles on a curved surface can leave
+  // a piece facing away from the surface under it: repair once more (splits
+  // and collapses keep the mesh conforming), keeping the unrepaired mesh
+  // should the topology check disagree.
+  if (o.repair_faces) {
+    PolyMesh mesh = r.mesh;
+    std::vector<SurfacePoint> points = r.vertex_points;
+    std::vector<char> flags = r.straight_vertices;
+    const RepairFacesStats st = repair_faces(m, mesh, points, flags, o.repair);
+    if (st.splits + st.collapses > 0) {
+      const MeshCheck chk = check_mesh(mesh);
+      if (chk.manifold() && euler_per_input_component(m, mesh, points) == want_chi &&
+          chk.boundary_loops == m.boundary_loops().size()) {
+        r.mesh = std::move(mesh);
+        r.vertex_points = std::move(points);
+        r.straight_vertices = std::move(flags);
+        r.check = chk;
+        r.repair.splits += st.splits;
+        r.repair.collapses += st.collapses;
+        r.repair.after = st.after;
+      }
+    }
+  }
 }
 
 }  // namespace

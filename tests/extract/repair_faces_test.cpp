@@ -1,0 +1,176 @@
+#include "hquad/extract/repair_faces.h"
+
+#include <gtest/gtest.h>
+
+#include "hquad/extract/check_mesh.h"
+#include "../shapes.h"
+
+using namespace hquad;
+
+namespace {
+
+// The input: a flat 4 x 4 square at z = 0 (normal +z); output meshes below lie in it.
+TriMesh flat_input() { return shapes::grid(16, 16, 4.0, 4.0).mesh(); }
+
+// Every vertex tagged with its own index, so a test can see which vertices survived.
+std::vector<SurfacePoint> tags(const PolyMesh& m) {
+  std::vector<SurfacePoint> p;
+  for (Index v = 0; v < m.num_vertices(); ++v) p.push_back(SurfacePoint::at_vertex(v));
+  return p;
+}
+
+// Survivors keep their positions, tags and flags together.
+void expect_vertices_follow(const PolyMesh& before, const PolyMesh& after, const std::vector<SurfacePoint>& pts,
+                            const std::vector<char>& flags, const std::vector<char>& flags_before) {
+  ASSERT_EQ(pts.size(), after.num_vertices());
+  ASSERT_EQ(flags.size(), after.num_vertices());
+  for (Index v = 0; v < after.num_vertices(); ++v) {
+    const Index old = pts[v].element;
+    ASSERT_LT(old, before.num_vertices());
+    EXPECT_EQ(after.positions[v], before.positions[old]);
+    EXPECT_GE(flags[v], flags_before[old]);
+  }
+}
+
+// A pentagon fan around an interior vertex c that sits a hair outside the
+// bottom side: the two triangles on that side are wound against the surface
+// (c placed out of order, as where two nodes swap on a thin strip).
+PolyMesh fan_with_vertex_out_of_order() {
+  PolyMesh m;
+  m.positions = {Vec3(1, 1, 0), Vec3(2, 1, 0), Vec3(3, 1, 0), Vec3(3, 3, 0), Vec3(1, 3, 0), Vec3(2, 0.998, 0)};
+  const Index c = 5;
+  for (Index i = 0; i < 5; ++i) m.add_face({i, Index((i + 1) % 5), c});
+  return m;
+}
+
+}  // namespace
+
+TEST(RepairFaces, TrianglesWoundAgainstTheSurfaceAreCollapsedAway) {
+  const TriMesh in = flat_input();
+  PolyMesh m = fan_with_vertex_out_of_order();
+  const PolyMesh before = m;
+  const FaceDefects d0 = find_face_defects(in, m);
+  ASSERT_EQ(d0.inverted.size(), 2u);  // faces 0 and 1, on the bottom side
+  const MeshCheck c0 = check_mesh(m);
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0), flags0;
+  flags[5] = 1;
+  flags0 = flags;
+  const RepairFacesStats st = repair_faces(in, m, pts, flags);
+  EXPECT_EQ(st.before.inverted.size(), 2u);
+  EXPECT_TRUE(st.after.inverted.empty());
+  EXPECT_TRUE(st.after.degenerate.empty());
+  EXPECT_GE(st.collapses, 1u);
+  const FaceDefects d1 = find_face_defects(in, m);
+  EXPECT_TRUE(d1.inverted.empty());
+  EXPECT_TRUE(d1.degenerate.empty());
+  const MeshCheck c1 = check_mesh(m);
+  EXPECT_TRUE(c1.manifold());
+  EXPECT_EQ(c1.euler_characteristic(), c0.euler_characteristic());
+  EXPECT_EQ(c1.boundary_loops, c0.boundary_loops);
+  // The boundary vertex stays where it is; the interior one goes.
+  EXPECT_EQ(m.num_vertices(), 5u);
+  expect_vertices_follow(before, m, pts, flags, std::vector<char>(before.num_vertices(), 0));
+  for (const SurfacePoint& p : pts) EXPECT_NE(p.element, 5u);
+  // Its flag went to the survivor.
+  std::size_t flagged = 0;
+  for (char f : flags) flagged += f != 0;
+  EXPECT_EQ(flagged, 1u);
+}
+
+TEST(RepairFaces, CollinearTriangleIsCollapsedIntoItsNeighbour) {
+  // A quad above a line a - m - b, a pentagon below using a - m - b, and the
+  // zero-area triangle (a, m, b) between them: the graph was right but m sits
+  // on the straight segment a - b.
+  const TriMesh in = flat_input();
+  PolyMesh m;
+  m.positions = {Vec3(1, 2, 0), Vec3(2, 2, 0), Vec3(3, 2, 0), Vec3(1, 3, 0), Vec3(3, 3, 0), Vec3(1, 1, 0), Vec3(3, 1, 0)};
+  const Index a = 0, mid = 1, b = 2, t1 = 3, t2 = 4, u1 = 5, u2 = 6;
+  m.add_face({a, b, t2, t1});
+  m.add_face({u1, u2, b, mid, a});
+  m.add_face({a, mid, b});
+  const PolyMesh before = m;
+  const MeshCheck c0 = check_mesh(m);
+  ASSERT_TRUE(c0.manifold());
+  const FaceDefects d0 = find_face_defects(in, m);
+  ASSERT_EQ(d0.degenerate.size(), 1u);
+  EXPECT_EQ(d0.degenerate[0], 2u);
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0);
+  const RepairFacesStats st = repair_faces(in, m, pts, flags);
+  EXPECT_TRUE(st.after.degenerate.empty());
+  EXPECT_TRUE(st.after.inverted.empty());
+  const MeshCheck c1 = check_mesh(m);
+  EXPECT_TRUE(c1.manifold());
+  EXPECT_EQ(c1.euler_characteristic(), c0.euler_characteristic());
+  EXPECT_EQ(c1.boundary_loops, c0.boundary_loops);
+  // Two quads are left.
+  ASSERT_EQ(m.num_faces(), 2u);
+  EXPECT_EQ(m.face_size(0), 4u);
+  EXPECT_EQ(m.face_size(1), 4u);
+  expect_vertices_follow(before, m, pts, flags, std::vector<char>(before.num_vertices(), 0));
+}
+
+TEST(RepairFaces, CollapseThatWouldCutOffATipIsRefused) {
+  // The same wound-back fan, but with the interior vertex far outside: taking
+  // it away would move the output surface by much more than the allowed
+  // deviation, so nothing is collapsed.
+  const TriMesh in = flat_input();
+  PolyMesh m = fan_with_vertex_out_of_order();
+  m.positions[5] = Vec3(2, 0.5, 0);
+  ASSERT_FALSE(find_face_defects(in, m).inverted.empty());
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0);
+  RepairFacesOptions o;
+  o.split = false;
+  repair_faces(in, m, pts, flags, o);
+  // (Collapsing the bottom side's middle vertex, which lies on the straight
+  // side, is allowed and leaves one inverted triangle; the tip stays.)
+  bool tip = false;
+  for (const SurfacePoint& p : pts) tip = tip || p.element == 5;
+  EXPECT_TRUE(tip);
+  EXPECT_FALSE(find_face_defects(in, m).inverted.empty());
+  // A larger allowance lets it go.
+  o.max_collapse_deviation = 0.2;
+  const RepairFacesStats st2 = repair_faces(in, m, pts, flags, o);
+  EXPECT_GE(st2.collapses, 1u);
+  EXPECT_TRUE(st2.after.inverted.empty());
+}
+
+TEST(RepairFaces, GoodMeshIsLeftAlone) {
+  const TriMesh in = flat_input();
+  PolyMesh m;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) m.positions.push_back(Vec3(0.5 + i, 0.5 + j, 0));
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const Index v = Index(4 * j + i);
+      m.add_face({v, v + 1, v + 5, v + 4});
+    }
+  const PolyMesh before = m;
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0);
+  const RepairFacesStats st = repair_faces(in, m, pts, flags);
+  EXPECT_TRUE(st.before.inverted.empty());
+  EXPECT_TRUE(st.before.degenerate.empty());
+  EXPECT_EQ(st.splits + st.collapses, 0u);
+  EXPECT_EQ(m.face_vertices, before.face_vertices);
+  EXPECT_EQ(m.positions, before.positions);
+}
+
+TEST(RepairFaces, DefectsAreMeasuredAgainstTheInputSide) {
+  // The same grid of quads, wound clockwise: every face is inverted relative
+  // to the input (normal +z), none is degenerate.
+  const TriMesh in = flat_input();
+  PolyMesh m;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) m.positions.push_back(Vec3(1.0 + i, 1.0 + j, 0));
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) {
+      const Index v = Index(3 * j + i);
+      m.add_face({v, v + 3, v + 4, v + 1});
+    }
+  const FaceDefects d = find_face_defects(in, m);
+  EXPECT_EQ(d.inverted.size(), 4u);
+  EXPECT_TRUE(d.degenerate.empty());
+}
