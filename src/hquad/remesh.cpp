@@ -7,6 +7,7 @@
 
 #include "hquad/errors.h"
 #include "hquad/extract/collapse_short_edges.h"
+#include "hquad/extract/repair_faces.h"
 #include "hquad/field/gradient.h"
 #include "hquad/mesh/edge_paths.h"
 #include "hquad/mesh/features.h"
@@ -155,7 +156,8 @@ SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, cons
 // The conforming and triangulating post-processes, each checked like the
 // extraction: a result that lost the topology is an internal error, never a
 // file.
-void post_process(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o, RemeshResult& r) {
+void post_process(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
+                  const FeatureSkeleton* features, RemeshResult& r) {
   auto verify = [&](const char* step) {
     const MeshCheck chk = check_mesh(r.mesh);
     const bool ok = chk.manifold() && euler_per_input_component(m, r.mesh, r.vertex_points) == want_chi &&
@@ -179,6 +181,31 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
     r.mesh = triangulate_faces(r.mesh);
     r.straight_vertices.assign(r.mesh.num_vertices(), 0);
     verify("triangulating");
+  }
+  // Cutting polygons into quads and triangles on a curved surface can leave
+  // a piece facing away from the surface under it: repair once more (splits
+  // and collapses keep the mesh conforming), keeping the unrepaired mesh
+  // should the topology check disagree.
+  if (o.repair_faces) {
+    PolyMesh mesh = r.mesh;
+    std::vector<SurfacePoint> points = r.vertex_points;
+    std::vector<char> flags = r.straight_vertices;
+    std::vector<char> marks;
+    if (features) marks = feature_marks(m, *features, points);
+    const RepairFacesStats st = repair_faces(m, mesh, points, flags, o.repair, features ? &marks : nullptr);
+    if (st.splits + st.collapses > 0) {
+      const MeshCheck chk = check_mesh(mesh);
+      if (chk.manifold() && euler_per_input_component(m, mesh, points) == want_chi &&
+          chk.boundary_loops == m.boundary_loops().size()) {
+        r.mesh = std::move(mesh);
+        r.vertex_points = std::move(points);
+        r.straight_vertices = std::move(flags);
+        r.check = chk;
+        r.repair.splits += st.splits;
+        r.repair.collapses += st.collapses;
+        r.repair.after = st.after;
+      }
+    }
   }
 }
 
@@ -271,12 +298,44 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     // Nodes a rounding error apart make edges nobody can see and faces of no area.
     collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h, &ex.features);
     ChainSimplifyStats simplified;
-    if (feature_ptr)
-      simplified = simplify_chain_faces(m, ex.mesh, ex.vertex_points, ex.straight_vertices, ex.features,
+    if (feature_ptr && options.simplify_chain_faces)
+      simplified = simplify_chain_faces(m, feature_ptr, ex.mesh, ex.vertex_points, ex.straight_vertices, ex.features,
                                         options.chain_simplify);
-    const MeshCheck chk = check_mesh(ex.mesh);
-    const std::vector<long> got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
-    const bool topo_ok = chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();
+    // The vertex count steering the spacing is the extraction's: the repair below is local.
+    const double count = double(ex.mesh.num_vertices());
+    MeshCheck chk = check_mesh(ex.mesh);
+    std::vector<long> got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
+    auto topology_ok = [&] {
+      return chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();
+    };
+    // Faces folded over thin parts, wound against the surface or of no area:
+    // split along diagonals or collapsed away. Only a valid extraction is
+    // repaired (so the repair never changes which net is kept), and the
+    // repair keeps the topology; should the check disagree, the unrepaired
+    // mesh is kept.
+    RepairFacesStats repaired;
+    if (options.repair_faces && topology_ok()) {
+      PolyMesh unrepaired_mesh = ex.mesh;
+      std::vector<SurfacePoint> unrepaired_points = ex.vertex_points;
+      std::vector<char> unrepaired_flags = ex.straight_vertices;
+      repaired = repair_faces(m, ex.mesh, ex.vertex_points, ex.straight_vertices, options.repair,
+                              feature_ptr ? &ex.features.vertices : nullptr);
+      if (repaired.splits + repaired.collapses > 0) {
+        const MeshCheck chk0 = chk;
+        const std::vector<long> chi0 = got_chi;
+        chk = check_mesh(ex.mesh);
+        got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
+        if (!topology_ok()) {
+          ex.mesh = std::move(unrepaired_mesh);
+          ex.vertex_points = std::move(unrepaired_points);
+          ex.straight_vertices = std::move(unrepaired_flags);
+          repaired = RepairFacesStats{};
+          chk = chk0;
+          got_chi = chi0;
+        }
+      }
+    }
+    const bool topo_ok = topology_ok();
     std::string why;
     if (!topo_ok) {
       const std::vector<long>& got = got_chi;
@@ -326,7 +385,6 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       if (!local) h *= 0.95;
       continue;
     }
-    const double count = double(ex.mesh.num_vertices());
     const double err =
         options.spacing > 0 ? 0.0 : std::abs(count - double(options.target_vertices)) / double(options.target_vertices);
     if (!have || err < best_err) {
@@ -337,6 +395,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       r.straight_vertices = std::move(ex.straight_vertices);
       r.extraction = ex.stats;
       r.chain_simplify = simplified;
+      r.repair = repaired;
       r.check = chk;
       r.spacing = h;
       r.gradient_lines = net.gradient.size();
@@ -349,7 +408,8 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
                         "try a smaller spacing");
   if (options.conforming || options.triangulate) {
-    post_process(m, want_chi, options, r);
+    // Marks from the skeleton protect corners and chain nodes (harmless where the chains were dropped).
+    post_process(m, want_chi, options, options.features && !features.chains.empty() ? &features : nullptr, r);
     timer.done(options.conforming ? "conforming" : "triangulate",
                std::to_string(r.mesh.num_vertices()) + " vertices, " + std::to_string(r.mesh.num_faces()) + " faces");
   }

@@ -25,6 +25,7 @@ struct CutGrid {
   std::vector<SurfacePoint> points;
   std::vector<char> straight;
   OutputFeatures features;
+  FeatureSkeleton skeleton;  // the crease as an input chain
 };
 
 CutGrid cut_grid() {
@@ -56,6 +57,9 @@ CutGrid cut_grid() {
   for (Index v : {O, P, Q, R}) g.features.vertices[v] = 1;
   g.features.chain_edges = {{O, P}, {P, Q}, {Q, R}};
   tidy_features(g.features);
+  FeatureChain crease;
+  for (int k = 0; k <= 17; ++k) crease.vertices.push_back(id_at(0.3 + 0.1 * k, 0.1 * k));
+  g.skeleton.chains.push_back(crease);
   return g;
 }
 
@@ -71,7 +75,7 @@ TEST(SimplifyChainFaces, CornerCutsBecomeQuadsAndTheCreaseStaysFollowed) {
   CutGrid g = cut_grid();
   ASSERT_TRUE(check_mesh(g.mesh).manifold());
   const long chi = check_mesh(g.mesh).euler_characteristic();
-  const ChainSimplifyStats st = simplify_chain_faces(g.input, g.mesh, g.points, g.straight, g.features);
+  const ChainSimplifyStats st = simplify_chain_faces(g.input, &g.skeleton, g.mesh, g.points, g.straight, g.features);
   const auto s = sizes(g.mesh);
   const int tris = s.count(3) ? s.at(3) : 0, quads = s.count(4) ? s.at(4) : 0;
   // Three triangles, three pentagons and a quad before.
@@ -126,7 +130,7 @@ TEST(SimplifyChainFaces, NothingMovesWhenMovesAreForbidden) {
   ChainSimplifyOptions o;
   o.max_move = 0;
   const PolyMesh before = g.mesh;
-  const ChainSimplifyStats st = simplify_chain_faces(g.input, g.mesh, g.points, g.straight, g.features, o);
+  const ChainSimplifyStats st = simplify_chain_faces(g.input, &g.skeleton, g.mesh, g.points, g.straight, g.features, o);
   EXPECT_EQ(st.snaps + st.slides, 0u);
   EXPECT_EQ(g.mesh.face_vertices, before.face_vertices);
 }
@@ -139,7 +143,7 @@ TEST(SimplifyChainFaces, ACornerNeverMoves) {
     if (f) f = 2;
   const std::vector<Vec3> corners = {g.mesh.positions[9], g.mesh.positions[10], g.mesh.positions[11],
                                      g.mesh.positions[12]};
-  const ChainSimplifyStats st = simplify_chain_faces(g.input, g.mesh, g.points, g.straight, g.features);
+  const ChainSimplifyStats st = simplify_chain_faces(g.input, &g.skeleton, g.mesh, g.points, g.straight, g.features);
   EXPECT_EQ(st.slides, 0u);
   for (const Vec3& c : corners) {
     bool kept = false;
@@ -153,7 +157,7 @@ TEST(SimplifyChainFaces, WithoutChainsNothingHappens) {
   CutGrid g = cut_grid();
   g.features = OutputFeatures{};
   const PolyMesh before = g.mesh;
-  const ChainSimplifyStats st = simplify_chain_faces(g.input, g.mesh, g.points, g.straight, g.features);
+  const ChainSimplifyStats st = simplify_chain_faces(g.input, &g.skeleton, g.mesh, g.points, g.straight, g.features);
   EXPECT_EQ(st.snaps + st.slides, 0u);
   EXPECT_EQ(g.mesh.face_vertices, before.face_vertices);
 }
@@ -184,7 +188,7 @@ TEST(SimplifyChainFaces, StraightBoundaryPointIsDropped) {
   for (Index v : {0u, 1u, 2u, 9u}) f.vertices[v] = 1;
   f.vertices[4] = 1;
   f.chain_edges = {{1, 4}};
-  const ChainSimplifyStats st = simplify_chain_faces(input, m, pts, straight, f);
+  const ChainSimplifyStats st = simplify_chain_faces(input, nullptr, m, pts, straight, f);
   EXPECT_EQ(st.slides, 1u);
   EXPECT_EQ(m.num_faces(), 4u);
   for (std::size_t k = 0; k < m.num_faces(); ++k) EXPECT_EQ(m.face_size(k), 4u);
@@ -217,7 +221,7 @@ TEST(SimplifyChainFaces, BentBoundaryPointIsKept) {
   f.vertices.assign(m.num_vertices(), 0);
   for (Index v : {0u, 1u, 2u, 9u, 4u}) f.vertices[v] = 1;
   f.chain_edges = {{1, 4}};
-  const ChainSimplifyStats st = simplify_chain_faces(input, m, pts, straight, f);
+  const ChainSimplifyStats st = simplify_chain_faces(input, nullptr, m, pts, straight, f);
   EXPECT_EQ(st.slides, 0u);
   EXPECT_EQ(m.num_vertices(), 10u);
 }

@@ -144,6 +144,43 @@ TEST(FeatureRemesh, CappedCylinderRimsAreFollowed) {
   }
 }
 
+TEST(FeatureRemesh, RimsStayFollowedWhenChainNodesAreMerged) {
+  // At these spacings nodes next to the deviation vertices of the rims are
+  // closer than the merge distance: merging them must not leave a chord.
+  const auto s = shapes::capped_cylinder(48, 24, 6);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  const FeatureSkeleton sk = detect_features(pm.mesh);
+  Index bottom = 0, top = 0;
+  for (Index v = 0; v < pm.mesh.num_vertices(); ++v) {
+    if (pm.mesh.position(v).z() < pm.mesh.position(bottom).z()) bottom = v;
+    if (pm.mesh.position(v).z() > pm.mesh.position(top).z()) top = v;
+  }
+  const double diag = pm.mesh.bbox_diagonal();
+  for (double spacing : {0.19, 0.222738, 0.26}) {
+    RemeshOptions o;
+    o.spacing = spacing;
+    const RemeshResult r = remesh(pm, points({{bottom, 0.0}, {top, 1.0}}), o);
+    expect_valid(pm, r);
+    double worst = 0;
+    for (const FeatureChain& ch : sk.chains)
+      for (Index v : ch.vertices) {
+        const Vec3 p = pm.mesh.position(v) + pm.mesh.origin();
+        double best = 1e300;
+        for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) {
+          const Index n = r.mesh.face_size(f);
+          const Index* fv = r.mesh.face(f);
+          for (Index i = 0; i < n; ++i) {
+            const Vec3 a = r.mesh.positions[fv[i]], b = r.mesh.positions[fv[(i + 1) % n]];
+            const double t = std::clamp((p - a).dot(b - a) / std::max(1e-300, (b - a).squaredNorm()), 0.0, 1.0);
+            best = std::min(best, (a + t * (b - a) - p).norm());
+          }
+        }
+        worst = std::max(worst, best);
+      }
+    EXPECT_LT(worst, 0.0015 * diag) << "spacing " << spacing;
+  }
+}
+
 TEST(FeatureRemesh, CreaseEndingInsideTheSurface) {
   // A ridge with a free end (a dart): the chain dangles and must not break
   // the extraction.
@@ -185,7 +222,7 @@ TEST(FeatureRemesh, CornerCutsAlongCreasesAreMadeQuads) {
   RemeshOptions o;
   o.target_vertices = 600;
   RemeshOptions off = o;
-  off.chain_simplify.max_move = 0;
+  off.simplify_chain_faces = false;
   const RemeshResult plain = remesh(pm, c, off);
   const RemeshResult r = remesh(pm, c, o);
   expect_valid(pm, plain);

@@ -814,6 +814,23 @@ class GraphBuilder {
     }
   }
 
+  // Largest distance of the chain's vertices strictly inside the span
+  // (p0, p1) from the segment x0 -> x1 (a loop's span may wrap).
+  double chain_span_deviation(Index c, double p0, const Vec3& x0, double p1, const Vec3& x1) const {
+    const auto& cv = feat_->chains[c].vertices;
+    const Index n = Index(cv.size());
+    if (feat_->chains[c].closed && p1 <= p0) p1 += n;
+    const Vec3 d = x1 - x0;
+    const double len2 = d.squaredNorm();
+    double worst = 0;
+    for (Index j = Index(std::floor(p0)) + 1; double(j) < p1; ++j) {
+      const Vec3 p = m_.position(cv[j % n]);
+      const double t = len2 > 0 ? std::clamp((p - x0).dot(d) / len2, 0.0, 1.0) : 0.0;
+      worst = std::max(worst, (x0 + t * d - p).norm());
+    }
+    return worst;
+  }
+
   // Splits the chain span (p0, p1) at its vertex farthest from the segment
   // x0 -> x1 while that is farther than tol, and where the span is longer than
   // the boundary gap. Parameters may exceed the chain length on a loop.
@@ -962,6 +979,24 @@ class GraphBuilder {
         const int qa = keep_priority(a), qb = keep_priority(b);
         if (qa == 4 && qb == 4) continue;  // two corners both stay
         const Index keep = qb > qa ? b : a, drop = keep == a ? b : a;
+        // The node beyond the dropped one must still be reachable by a
+        // straight edge that follows the chain (the extra nodes refine_span
+        // added are there because it would not).
+        {
+          const std::size_t ls = list.size();
+          const bool closed = feat_->chains[c].closed;
+          const bool forward = keep == a;  // the dropped node is after the kept one
+          const std::size_t si = forward ? s + 2 : s + ls - 1;
+          if (closed || (forward ? s + 2 < ls : s >= 1)) {
+            const auto& other = list[si % ls];
+            const Index on = representative(other.second);
+            const double pk = forward ? list[s].first : list[(s + 1) % ls].first;
+            const Vec3 xk = nodes_[keep].sp.position(m_), xo = nodes_[on].sp.position(m_);
+            const double dev = forward ? chain_span_deviation(c, pk, xk, other.first, xo)
+                                       : chain_span_deviation(c, other.first, xo, pk, xk);
+            if (dev > opt_.feature_deviation * m_.bbox_diagonal()) continue;
+          }
+        }
         const Index d = dart_between(at, keep, drop);
         if (d == kInvalid || !contract(d, at)) continue;
         ++st.feature_contractions;

@@ -5,6 +5,8 @@
 #include <array>
 #include <vector>
 
+#include "hquad/mesh/features.h"
+#include "hquad/trace/surface_point.h"
 #include "hquad/types.h"
 
 namespace hquad {
@@ -17,6 +19,11 @@ struct OutputFeatures {
 
   bool empty() const { return chain_edges.empty(); }
 };
+
+/// Per vertex at `points`: 2 at a corner of `skeleton`, 1 elsewhere on one of
+/// its chains, else 0 (for a mesh whose chain edges are no longer known).
+std::vector<char> feature_marks(const TriMesh& mesh, const FeatureSkeleton& skeleton,
+                                const std::vector<SurfacePoint>& points);
 
 /// Sorts the chain edges, each as (low, high), without loops and repeats.
 void tidy_features(OutputFeatures& f);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -52,6 +53,95 @@ Vec3 surface_normal(const TriMesh& m, const SurfacePoint& p) {
   return len > 0 ? Vec3(n / len) : Vec3::Zero();
 }
 
+// The input curves output chain and boundary nodes lie on (feature chains
+// and boundary loops, as vertex sequences), so dropping a node can be judged
+// by how far the input curve strays from the edge replacing it.
+class InputCurves {
+ public:
+  InputCurves(const TriMesh& m, const FeatureSkeleton* skeleton) : m_(m), at_(m.num_vertices()) {
+    if (skeleton)
+      for (const FeatureChain& c : skeleton->chains) add(c.vertices, c.closed);
+    for (const auto& loop : m.boundary_loops()) {
+      std::vector<Index> vs;
+      for (Index h : loop) vs.push_back(m.from(h));
+      add(vs, true);
+    }
+  }
+
+  // Largest distance of the input curve through a, x, b (in that order)
+  // from the segment a-b; infinity if no one curve holds all three.
+  double deviation(const SurfacePoint& a, const SurfacePoint& x, const SurfacePoint& b) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [c, pa] : params(a))
+      for (const auto& [cx, px] : params(x)) {
+        if (cx != c) continue;
+        for (const auto& [cb, pb] : params(b)) {
+          if (cb != c) continue;
+          best = std::min(best, span_deviation(c, pa, px, pb, a.position(m_), b.position(m_)));
+        }
+      }
+    return best;
+  }
+
+ private:
+  struct Curve {
+    std::vector<Index> vertices;
+    bool closed = false;
+  };
+
+  void add(const std::vector<Index>& vs, bool closed) {
+    const Index c = Index(curves_.size());
+    curves_.push_back({vs, closed});
+    for (std::size_t i = 0; i < vs.size(); ++i) at_[vs[i]].push_back({c, double(i)});
+  }
+
+  // (curve, parameter) pairs of a point: a vertex's positions on curves, or
+  // an edge point between two consecutive vertices of a curve.
+  std::vector<std::pair<Index, double>> params(const SurfacePoint& p) const {
+    std::vector<std::pair<Index, double>> out;
+    if (p.kind == SurfacePoint::Kind::Vertex) return at_[p.element];
+    if (p.kind != SurfacePoint::Kind::Edge) return out;
+    const Index u = m_.from(p.element), w = m_.to(p.element);
+    for (const auto& [c, iu] : at_[u])
+      for (const auto& [cw, iw] : at_[w]) {
+        if (cw != c) continue;
+        const double n = double(curves_[c].vertices.size());
+        if (iw == iu + 1 || (curves_[c].closed && iu == n - 1 && iw == 0)) out.push_back({c, iu + p.t});
+        else if (iu == iw + 1 || (curves_[c].closed && iw == n - 1 && iu == 0)) out.push_back({c, iw + 1 - p.t});
+      }
+    for (auto& [c, t] : out)
+      if (t >= double(curves_[c].vertices.size())) t -= double(curves_[c].vertices.size());
+    return out;
+  }
+
+  double span_deviation(Index c, double pa, double px, double pb, const Vec3& a, const Vec3& b) const {
+    const Curve& cv = curves_[c];
+    const double n = double(cv.vertices.size());
+    double lo = pa, hi = pb;
+    if (cv.closed) {
+      // The way round from a to b that passes x.
+      auto ahead = [&](double from, double to) { return std::fmod(to - from + 2 * n, n); };
+      if (!(ahead(pa, px) < ahead(pa, pb))) std::swap(lo, hi);
+      hi = lo + ahead(lo, hi);
+    } else {
+      if (lo > hi) std::swap(lo, hi);
+      if (!(px > lo && px < hi)) return std::numeric_limits<double>::infinity();
+    }
+    const Vec3 ab = b - a;
+    double worst = 0;
+    for (double i = std::floor(lo) + 1; i < hi; i += 1) {
+      const Vec3 q = m_.position(cv.vertices[std::size_t(std::fmod(i, n))]);
+      const double t = ab.squaredNorm() > 0 ? std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      worst = std::max(worst, (a + t * ab - q).norm());
+    }
+    return worst;
+  }
+
+  const TriMesh& m_;
+  std::vector<Curve> curves_;
+  std::vector<std::vector<std::pair<Index, double>>> at_;
+};
+
 // One candidate: a short sequence of collapses (o into s) tried on a copy of
 // the faces around it.
 struct Trial {
@@ -64,9 +154,9 @@ struct Trial {
 
 class Simplifier {
  public:
-  Simplifier(const TriMesh& in, PolyMesh& m, std::vector<SurfacePoint>& pts, std::vector<char>& st, OutputFeatures& f,
-             const ChainSimplifyOptions& o)
-      : in_(in), m_(m), points_(pts), straight_(st), feat_(f), opt_(o) {}
+  Simplifier(const TriMesh& in, const FeatureSkeleton* skeleton, PolyMesh& m, std::vector<SurfacePoint>& pts,
+             std::vector<char>& st, OutputFeatures& f, const ChainSimplifyOptions& o)
+      : in_(in), curves_(in, skeleton), m_(m), points_(pts), straight_(st), feat_(f), opt_(o) {}
 
   ChainSimplifyStats run() {
     const std::size_t nv = m_.num_vertices();
@@ -78,12 +168,20 @@ class Simplifier {
     normal_.resize(nv);
     for (Index v = 0; v < nv; ++v) normal_[v] = surface_normal(in_, points_[v]);
     diag_ = in_.bbox_diagonal();
+    boundary_.assign(nv, 0);
+    {
+      std::map<Edge, int> uses;
+      for (const Face& f : faces_)
+        for (std::size_t i = 0; i < f.size(); ++i) ++uses[key(f[i], f[(i + 1) % f.size()])];
+      for (const auto& [e, c] : uses)
+        if (c == 1) boundary_[e.first] = boundary_[e.second] = 1;
+    }
     min_angle_ = std::asin(std::clamp(opt_.min_sine, 0.0, 1.0));
 
     for (int pass = 0; pass < 6; ++pass) {
       bool changed = false;
       for (Index p = 0; p < nv; ++p) {
-        if (feat_.vertices[p] == 0 || inc_[p].empty() || !near_odd_face(p)) continue;
+        if ((feat_.vertices[p] == 0 && !boundary_[p]) || inc_[p].empty() || !near_odd_face(p)) continue;
         Trial best;
         for (const auto& seq : candidates(p)) {
           Trial t;
@@ -143,9 +241,9 @@ class Simplifier {
     }
     std::vector<Index> chain_nb;
     for (Index q : np)
-      if (is_chain(p, q) || (feat_.vertices[q] != 0 && uses[q] == 1)) chain_nb.push_back(q);
+      if (is_chain(p, q) || uses[q] == 1) chain_nb.push_back(q);
     for (Index b : np) {
-      if (feat_.vertices[b] != 0) continue;
+      if (feat_.vertices[b] != 0 || boundary_[b]) continue;
       out.push_back({{b, p}});
       const std::vector<Index> nb = neighbours(b);
       for (Index q : chain_nb) {
@@ -246,10 +344,13 @@ class Simplifier {
         if (c == 1 && (e.first == v || e.second == v)) return true;
       return false;
     };
-    // A boundary vertex only slides along the boundary, as a chain node (so
-    // the boundary keeps its shape).
-    if (on_boundary(o) && (feat_.vertices[o] == 0 || os->second != 1)) return false;
-    if (feat_.vertices[o] == 0) {
+    // A boundary vertex only slides along the boundary, like a chain node
+    // along its chain (so the boundary keeps its shape); a vertex of the net
+    // moves onto a chain node only (moved onto a boundary, its faces could
+    // span a hole next to it).
+    const bool o_boundary = on_boundary(o);
+    if (o_boundary && os->second != 1) return false;
+    if (feat_.vertices[o] == 0 && !o_boundary) {
       if (feat_.vertices[s] == 0) return false;
     } else {
       // A chain node slides only along the line it follows (its chain, or
@@ -265,10 +366,7 @@ class Simplifier {
       if (!std::binary_search(other.begin(), other.end(), s)) return false;
       if (other.size() != 2) return false;
       const Index r = other[0] == s ? other[1] : other[0];
-      const Vec3 a = m_.positions[s], b = m_.positions[r], x = m_.positions[o];
-      const Vec3 ab = b - a;
-      const double tt = ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-      if ((a + tt * ab - x).norm() > opt_.chain_deviation * diag_) return false;
+      if (!(curves_.deviation(points_[s], points_[o], points_[r]) <= opt_.chain_deviation * diag_)) return false;
     }
     // How far o moves, against the size of the faces around it. A chain node
     // with no line through it (only its two chain edges) moves no line: its
@@ -282,7 +380,8 @@ class Simplifier {
         lines += !chain.count(e) && c != 1;
       }
     if (count == 0) return false;
-    if ((feat_.vertices[o] == 0 || lines > 0) && (m_.positions[o] - m_.positions[s]).norm() > opt_.max_move * sum / count)
+    const bool snap = feat_.vertices[o] == 0 && !o_boundary;
+    if ((snap || lines > 0) && (m_.positions[o] - m_.positions[s]).norm() > (snap ? opt_.max_move : opt_.max_slide) * sum / count)
       return false;
     // Link condition: faces holding both hold them as an edge, and the common
     // neighbours are the third corners of the triangles on the edge.
@@ -321,6 +420,9 @@ class Simplifier {
   // of stopped lines) but no reflex ones.
   bool well_shaped(const Face& f) const {
     const std::size_t n = f.size();
+    // A large polygon is far from flat wherever the surface bends under it:
+    // dropping or moving one of its corners changes how it covers the surface.
+    if (n > 6) return false;
     Vec3 newell = Vec3::Zero(), surf = Vec3::Zero();
     for (std::size_t i = 0; i < n; ++i) {
       newell += m_.positions[f[i]].cross(m_.positions[f[(i + 1) % n]]);
@@ -352,7 +454,7 @@ class Simplifier {
       for (Index v : f) inc_[v].push_back(id);
     }
     for (const auto& [o, s] : t.moves) {
-      (feat_.vertices[o] == 0 ? st_.snaps : st_.slides) += 1;
+      (feat_.vertices[o] == 0 && !boundary_[o] ? st_.snaps : st_.slides) += 1;
       straight_[s] = straight_[s] || straight_[o];
       inc_[o].clear();
     }
@@ -395,6 +497,7 @@ class Simplifier {
   }
 
   const TriMesh& in_;
+  InputCurves curves_;
   PolyMesh& m_;
   std::vector<SurfacePoint>& points_;
   std::vector<char>& straight_;
@@ -404,18 +507,19 @@ class Simplifier {
   std::vector<std::vector<Index>> inc_;
   std::set<Edge> chain_;
   std::vector<Vec3> normal_;
+  std::vector<char> boundary_;  // on the boundary at the start (moves keep it there)
   double diag_ = 1, min_angle_ = 0;
   ChainSimplifyStats st_;
 };
 
 }  // namespace
 
-ChainSimplifyStats simplify_chain_faces(const TriMesh& input, PolyMesh& mesh, std::vector<SurfacePoint>& points,
-                                        std::vector<char>& straight, OutputFeatures& features,
-                                        const ChainSimplifyOptions& options) {
+ChainSimplifyStats simplify_chain_faces(const TriMesh& input, const FeatureSkeleton* skeleton, PolyMesh& mesh,
+                                        std::vector<SurfacePoint>& points, std::vector<char>& straight,
+                                        OutputFeatures& features, const ChainSimplifyOptions& options) {
   const std::size_t nv = mesh.num_vertices();
   if (features.empty() || features.vertices.size() != nv || points.size() != nv || straight.size() != nv) return {};
-  return Simplifier(input, mesh, points, straight, features, options).run();
+  return Simplifier(input, skeleton, mesh, points, straight, features, options).run();
 }
 
 }  // namespace hquad

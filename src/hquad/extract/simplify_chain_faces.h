@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hquad/extract/output_features.h"
+#include "hquad/mesh/features.h"
 #include "hquad/mesh/poly_mesh.h"
 #include "hquad/trace/surface_point.h"
 
@@ -23,9 +24,14 @@ struct ChainSimplifyOptions {
   /// edges (so a face changes shape, not size). Default 1: beyond it the
   /// shared meshes gain no more quads.
   double max_move = 1.0;
-  /// A chain node is dropped only where it lies within this fraction of the
-  /// bounding-box diagonal of the straight edge replacing its two chain
-  /// edges. Default 0.0005 (feature fidelity is judged at 0.002).
+  /// A chain or boundary node that lines pass through slides along its
+  /// chain at most this fraction of the mean length of its other edges: it
+  /// drags the lines' ends along, so the quads there are sheared. Default 0.5.
+  double max_slide = 0.5;
+  /// A chain or boundary node is dropped only where the input curve between
+  /// its two neighbours stays within this fraction of the bounding-box
+  /// diagonal of the straight edge replacing its two edges. Default 0.0005
+  /// (feature fidelity is judged at 0.002).
   double chain_deviation = 0.0005;
   /// Every triangle and quad a move touches keeps all corner angles between
   /// asin(min_sine) and 180 degrees minus that. Default 0.3 (17.5 degrees).
@@ -46,10 +52,11 @@ struct ChainSimplifyStats {
 
 /// Edits `mesh` in place; `points`, `straight` and `features` follow the
 /// vertices (removed vertices are dropped). `input` gives the surface
-/// normals the touched faces must agree with. Does nothing without chain
-/// edges.
-ChainSimplifyStats simplify_chain_faces(const TriMesh& input, PolyMesh& mesh, std::vector<SurfacePoint>& points,
-                                        std::vector<char>& straight, OutputFeatures& features,
-                                        const ChainSimplifyOptions& options = {});
+/// normals the touched faces must agree with, and with `skeleton` (the
+/// chains the extraction followed) and its own boundary loops the curves a
+/// dropped node must not stray from. Does nothing without chain edges.
+ChainSimplifyStats simplify_chain_faces(const TriMesh& input, const FeatureSkeleton* skeleton, PolyMesh& mesh,
+                                        std::vector<SurfacePoint>& points, std::vector<char>& straight,
+                                        OutputFeatures& features, const ChainSimplifyOptions& options = {});
 
 }  // namespace hquad
