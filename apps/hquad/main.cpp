@@ -395,6 +395,7 @@ struct RemeshArgs {
   bool no_features = false;
   bool conforming = false;
   bool triangulate = false;
+  bool keep_t_junctions = false;
 };
 
 json faces_by_size_json(const hquad::MeshCheck& c) {
@@ -476,6 +477,7 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   base.feature_angle_deg = a.feature_angle;
   base.conforming = a.conforming;
   base.triangulate = a.triangulate;
+  base.join_t_junctions = !a.keep_t_junctions;
   base.progress = [&](const std::string& stage, double seconds, const std::string& detail) {
     (void)seconds;
     progress.stage(stage, detail);
@@ -558,6 +560,7 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                   {"feature_angle", a.feature_angle},
                   {"conforming", a.conforming},
                   {"triangulate", a.triangulate},
+                  {"keep_t_junctions", a.keep_t_junctions},
                   {"weights", a.weights},
                   {"weld", a.common.weld},
                   {"constraints", a.constraints.empty() ? json(nullptr) : json(a.constraints)},
@@ -576,6 +579,7 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                 {"boundary_loops", r.check.boundary_loops},
                 {"t_junctions", hquad::count_t_junctions(r.mesh)},
                 {"straight_vertices", std::count(r.straight_vertices.begin(), r.straight_vertices.end(), 1)},
+                {"joined_t_junctions", r.joined_t_junctions},
                 {"features",
                  {{"chains", r.feature_chains},
                   {"corners", r.feature_corners},
@@ -741,6 +745,9 @@ int main(int argc, char** argv) {
   rem->add_flag("--no-features", remesh_args.no_features, "Do not keep sharp features");
   rem->add_flag("--conforming", remesh_args.conforming,
                 "Conforming output of quads and triangles only: T-junctions resolved, larger polygons cut");
+  rem->add_flag("--keep-t-junctions", remesh_args.keep_t_junctions,
+                "Keep every stopped flow line as it stops (the paper's output); by default stopped lines that meet "
+                "end to end across a few quads are carried on to each other");
   rem->add_flag("--triangulate", remesh_args.triangulate,
                 "All-triangle output: each quad split along its shorter diagonal (after --conforming if given)");
   rem->add_option("--report", remesh_args.report, "Write a JSON report (options, stage times, counts)");

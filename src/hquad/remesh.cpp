@@ -165,8 +165,9 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
     if (!ok) throw InternalError(std::string("the ") + step + " step broke the mesh topology");
     r.check = chk;
   };
+  bool changed = false;
   if (o.conforming) {
-
+    changed = true;
     ConformResult c = make_conforming(m, r.mesh, r.vertex_points, r.straight_vertices, o.conform);
     r.mesh = std::move(c.mesh);
     r.vertex_points = std::move(c.vertex_points);
@@ -176,8 +177,24 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
     if (c.stats.other_out > 0)
       throw InternalError(std::to_string(c.stats.other_out) +
                           " polygons with more than four sides could not be split into valid quads and triangles");
+  } else if (o.join_t_junctions) {
+    // Stopped lines carried on to each other: kept only if the topology
+    // checks out (it always should), else the mesh stays as extracted.
+    std::vector<char> straight;
+    ConformResult c = join_t_junctions(m, r.mesh, r.vertex_points, r.straight_vertices, o.conform, &straight);
+    const MeshCheck chk = check_mesh(c.mesh);
+    if (c.stats.strips > 0 && chk.manifold() && euler_per_input_component(m, c.mesh, c.vertex_points) == want_chi &&
+        chk.boundary_loops == m.boundary_loops().size()) {
+      r.mesh = std::move(c.mesh);
+      r.vertex_points = std::move(c.vertex_points);
+      r.straight_vertices = std::move(straight);
+      r.check = chk;
+      r.joined_t_junctions = c.stats.strips;
+      changed = true;
+    }
   }
   if (o.triangulate) {
+    changed = true;
     r.mesh = triangulate_faces(r.mesh);
     r.straight_vertices.assign(r.mesh.num_vertices(), 0);
     verify("triangulating");
@@ -186,7 +203,7 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
   // a piece facing away from the surface under it: repair once more (splits
   // and collapses keep the mesh conforming), keeping the unrepaired mesh
   // should the topology check disagree.
-  if (o.repair_faces) {
+  if (o.repair_faces && changed) {
     PolyMesh mesh = r.mesh;
     std::vector<SurfacePoint> points = r.vertex_points;
     std::vector<char> flags = r.straight_vertices;
@@ -407,11 +424,13 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   if (!have)
     throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
                         "try a smaller spacing");
-  if (options.conforming || options.triangulate) {
+  if (options.conforming || options.triangulate || options.join_t_junctions) {
     // Marks from the skeleton protect corners and chain nodes (harmless where the chains were dropped).
     post_process(m, want_chi, options, options.features && !features.chains.empty() ? &features : nullptr, r);
-    timer.done(options.conforming ? "conforming" : "triangulate",
-               std::to_string(r.mesh.num_vertices()) + " vertices, " + std::to_string(r.mesh.num_faces()) + " faces");
+    timer.done(options.conforming ? "conforming" : options.triangulate ? "triangulate" : "t-junctions",
+               std::to_string(r.mesh.num_vertices()) + " vertices, " + std::to_string(r.mesh.num_faces()) + " faces" +
+                   (options.conforming ? std::string()
+                                       : ", " + std::to_string(r.joined_t_junctions) + " stopped lines joined"));
   }
   r.u = std::move(u);
   return r;

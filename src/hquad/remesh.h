@@ -57,6 +57,11 @@ struct RemeshOptions {
   bool repair_faces = true;
   RepairFacesOptions repair;
   ConformOptions conform;
+  /// Without `conforming`: carry stopped flow lines on through the quads
+  /// beyond to another stopped line (or the boundary) where they meet end to
+  /// end, so both T-junctions become proper corners and the pentagons quads
+  /// (the strips of the conforming step, nothing else of it). Default true.
+  bool join_t_junctions = true;
   /// Split every face into triangles at the end (quads along the shorter
   /// diagonal), after the conforming step when both are asked. Default false.
   bool triangulate = false;
@@ -87,6 +92,7 @@ struct RemeshResult {
   bool features_dropped = false;
   ChainSimplifyStats chain_simplify;  ///< of the pass along feature chains
   ConformStats conform;  ///< of the conforming step, when it ran
+  std::size_t joined_t_junctions = 0;  ///< strips joining stopped lines (join_t_junctions)
   RepairFacesStats repair;  ///< of the face repair of the output kept
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)

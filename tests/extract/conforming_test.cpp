@@ -384,3 +384,41 @@ TEST(TriangulateFaces, AllTrianglesSameTopology) {
     EXPECT_NEAR(signed_area(t), signed_area(*m), 1e-12);
   }
 }
+
+TEST(JoinTJunctions, PartnersAreJoinedAndTheRestIsKept) {
+  // The column of StripCarriesTheTJunctionToItsPartner: the two stopped
+  // lines are joined through the middle cell, six quads, and both line
+  // ends become proper corners.
+  const Drawn d = draw({{1, 1}, {2, 1}, {2, 2}, {1, 2}, {2, 3}, {1, 3}, {2, 4}, {1, 4}, {1.5, 1}, {1.5, 4}},
+                       {{0, 8, 1, 2, 3}, {3, 2, 4, 5}, {5, 4, 6, 9, 7}}, {8, 9});
+  std::vector<char> straight;
+  const ConformResult r = join_t_junctions(d.input, d.mesh, d.points, d.straight, {}, &straight);
+  EXPECT_EQ(r.stats.strips, 1u);
+  EXPECT_EQ(r.stats.added_vertices, 2u);
+  EXPECT_EQ(r.stats.quads_out, 6u);
+  EXPECT_EQ(r.stats.triangles_out + r.stats.other_out, 0u);
+  ASSERT_EQ(straight.size(), r.mesh.num_vertices());
+  EXPECT_EQ(straight[8], 0) << "a joined line end is a proper corner";
+  EXPECT_EQ(straight[9], 0);
+  const MeshCheck chk = check_mesh(r.mesh);
+  EXPECT_TRUE(chk.manifold());
+  EXPECT_EQ(chk.euler_characteristic(), check_mesh(d.mesh).euler_characteristic());
+  EXPECT_EQ(r.vertex_points.size(), r.mesh.num_vertices());
+}
+
+TEST(JoinTJunctions, PentagonWithoutPartnerStaysAPentagon) {
+  // Two cells side by side. The left one has a T-junction on its top side,
+  // whose line runs down through it to the bottom boundary. The right one
+  // has its T-junction on its right side (on the boundary); its line would
+  // run left into the left cell, a pentagon not entered across from its own
+  // T-junction. make_conforming would cut it; joining keeps it.
+  const Drawn d = draw({{1, 1}, {2, 1}, {3, 1}, {3, 2}, {2, 2}, {1, 2}, {1.5, 2}, {3, 1.5}},
+                       {{0, 1, 4, 6, 5}, {1, 2, 7, 3, 4}}, {6, 7});
+  std::vector<char> straight;
+  const ConformResult r = join_t_junctions(d.input, d.mesh, d.points, d.straight, {}, &straight);
+  EXPECT_EQ(r.stats.strips, 1u);
+  EXPECT_EQ(r.stats.triangles_out, 0u);
+  EXPECT_EQ(r.stats.other_out, 1u) << "the unpaired pentagon is kept";
+  EXPECT_EQ(straight[7], 1) << "its line end is still a straight vertex";
+  EXPECT_TRUE(check_mesh(r.mesh).manifold());
+}

@@ -619,7 +619,14 @@ class LocalClosest {
 // its midpoint. Strips go first: halving the quads of a strip keeps their
 // shape better than the skewed quads of a merged group. Returns the number
 // of strips.
-std::size_t make_strips(const TriMesh& input, Context& c, std::vector<Polygon>& faces, ConformResult& r) {
+// A strip as made: its faces and the ends of the stopped lines it joins.
+struct MadeStrip {
+  std::vector<Index> faces;
+  std::vector<Index> ends;
+};
+
+std::size_t make_strips(const TriMesh& input, Context& c, std::vector<Polygon>& faces, ConformResult& r,
+                        std::vector<MadeStrip>* made_out = nullptr) {
   const std::size_t nf = faces.size();
   std::vector<int> corner(nf, -1);
   std::vector<char> busy(nf, 0);
@@ -672,6 +679,13 @@ std::size_t make_strips(const TriMesh& input, Context& c, std::vector<Polygon>& 
     }
     if (!clear) continue;
     for (Index f : s.faces) busy[f] = 1;
+    if (made_out) {
+      MadeStrip ms;
+      ms.faces = s.faces;
+      for (Index f : {s.faces.front(), s.faces.back()})
+        if (corner[f] >= 0) ms.ends.push_back(faces[f][std::size_t(corner[f])]);
+      made_out->push_back(std::move(ms));
+    }
     ++made;
     r.stats.boundary_strips += s.faces.size() == s.crossed.size();
     for (std::size_t k = 0; k < s.crossed.size(); ++k) {
@@ -872,6 +886,88 @@ ConformResult make_conforming(const TriMesh& input, const PolyMesh& mesh,
     }
   }
   count_output(c, r);
+  return r;
+}
+
+ConformResult join_t_junctions(const TriMesh& input, const PolyMesh& mesh, const std::vector<SurfacePoint>& vertex_points,
+                               const std::vector<char>& straight_vertices, const ConformOptions& options,
+                               std::vector<char>* straight_out) {
+  check_inputs(input, mesh, vertex_points, straight_vertices, options);
+  Context c;
+  c.options = &options;
+  c.straight = straight_vertices.empty() ? std::vector<char>(vertex_points.size(), 0) : straight_vertices;
+  c.straight_cos = std::cos(options.straight_angle_deg * kPi / 180.0);
+  c.normal_cos = std::cos(options.max_normal_angle_deg * kPi / 180.0);
+  for (const SurfacePoint& p : vertex_points) {
+    c.pos.push_back(p.position(input));
+    c.normal.push_back(input_normal(input, p));
+  }
+  const std::size_t nf = mesh.num_faces();
+  std::vector<Polygon> faces(nf);
+  for (std::size_t f = 0; f < nf; ++f) faces[f].assign(mesh.face(f), mesh.face(f) + mesh.face_size(f));
+  const std::vector<Polygon> original = faces;
+  ConformResult all;
+  all.mesh.positions = mesh.positions;
+  all.vertex_points = vertex_points;
+  std::vector<MadeStrip> strips;
+  make_strips(input, c, faces, all, &strips);
+  // A strip is kept only if every face of it splits into good quads along
+  // the carried-on line; otherwise its faces stay as they were.
+  EdgeSet edges(faces);
+  std::vector<std::vector<Polygon>> pieces(nf);
+  std::vector<char> straight = c.straight;
+  std::size_t kept = 0;
+  for (const MadeStrip& st : strips) {
+    std::vector<Split> splits;
+    bool good = true;
+    for (Index f : st.faces) {
+      splits.push_back(best_split(c, edges, faces[f]));
+      const Split& sp = splits.back();
+      good = good && sp.possible && sp.cost.invalid() == 0 && sp.cost.triangles == 0 && sp.cost.poor == 0;
+    }
+    if (!good) continue;
+    ++kept;
+    for (std::size_t k = 0; k < st.faces.size(); ++k) {
+      pieces[st.faces[k]] = splits[k].pieces;
+      for (const Polygon& q : splits[k].pieces) edges.insert_face(q.data(), q.size());
+    }
+    for (Index v : st.ends) straight[v] = 0;
+  }
+  // The output, without the vertices of strips given up.
+  ConformResult r;
+  std::vector<Index> id(c.pos.size(), kInvalid);
+  std::vector<char> straight_kept;
+  auto use = [&](Index v) {
+    if (id[v] == kInvalid) {
+      id[v] = Index(r.mesh.positions.size());
+      r.mesh.positions.push_back(all.mesh.positions[v]);
+      r.vertex_points.push_back(all.vertex_points[v]);
+      straight_kept.push_back(straight[v]);
+    }
+    return id[v];
+  };
+  for (Index v = 0; v < vertex_points.size(); ++v) use(v);  // the input's vertices keep their indices
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::vector<Polygon> own = {original[f]};
+    for (const Polygon& q : pieces[f].empty() ? own : pieces[f]) {
+      Polygon out;
+      for (Index v : q) out.push_back(use(v));
+      r.mesh.add_face(out);
+    }
+    if (!pieces[f].empty() && pieces[f].size() > 1) ++r.stats.split_polygons;
+  }
+  r.stats.strips = kept;
+  r.stats.added_vertices = r.mesh.positions.size() - vertex_points.size();
+  Context out = c;
+  out.pos.clear();
+  out.normal.clear();
+  for (const SurfacePoint& p : r.vertex_points) {
+    out.pos.push_back(p.position(input));
+    out.normal.push_back(input_normal(input, p));
+  }
+  out.straight = straight_kept;
+  count_output(out, r);
+  if (straight_out) *straight_out = straight_kept;
   return r;
 }
 

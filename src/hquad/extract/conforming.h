@@ -36,8 +36,10 @@ struct ConformOptions {
   std::size_t max_bridge_faces = 2;
   /// A group is merged only if every quad of its split has a corner sine
   /// of at least this: fewer triangles are not worth badly skewed quads.
-  /// Default 0.5 (corners between 30 and 150 degrees).
-  double group_min_sine = 0.5;
+  /// Default 0.4 (corners between 23.6 and 156.4 degrees). Against 0.5 it
+  /// gives 0.5-1.5% more quads on the shared meshes for a mean scaled
+  /// Jacobian 0.003-0.006 lower (docs/PERFORMANCE.md).
+  double group_min_sine = 0.4;
   /// Faces are never merged, and strips never cross, an edge where the
   /// faces' normals differ by more than this many degrees: that edge
   /// follows a sharp feature (as RemeshOptions::feature_angle_deg). Default 40.
@@ -49,8 +51,10 @@ struct ConformOptions {
   /// input surface) on each edge it crosses, so all the strip's faces split
   /// into quads. Default true.
   bool strips = true;
-  /// Longest strip, in quads crossed between its ends. Default 12.
-  std::size_t max_strip_quads = 12;
+  /// Longest strip, in quads crossed between its ends. A strip carries a
+  /// stopped line on along a row of quads, straight; longer ones are as good
+  /// and only cost a vertex per quad. Default 24.
+  std::size_t max_strip_quads = 24;
   /// A quad whose smallest corner sine (its scaled Jacobian against its own
   /// vector-area normal) is below this is "poor": two good triangles are
   /// preferred to it, a poor quad to an invalid triangle. 0.3 is a corner
@@ -155,6 +159,19 @@ struct ConformResult {
 ConformResult make_conforming(const TriMesh& input, const PolyMesh& mesh,
                               const std::vector<SurfacePoint>& vertex_points,
                               const std::vector<char>& straight_vertices, const ConformOptions& options = {});
+
+/// Only the strips of make_conforming, for a mesh that stays quad-dominant:
+/// each pair of pentagons whose stopped lines can be carried on to each other
+/// (or a pentagon whose line reaches the boundary) through free quads is
+/// joined, the strip's faces split along the line into quads; every other
+/// face is kept as it is (T-junctions that cannot be paired stay). Same
+/// guarantees as make_conforming for the faces it makes; stats count the
+/// strips and the output faces (other_out: the faces beyond four sides left).
+/// With `straight_out`, the straight-vertex flags of the result (the joined
+/// line ends cleared, the new vertices 0).
+ConformResult join_t_junctions(const TriMesh& input, const PolyMesh& mesh, const std::vector<SurfacePoint>& vertex_points,
+                               const std::vector<char>& straight_vertices, const ConformOptions& options = {},
+                               std::vector<char>* straight_out = nullptr);
 
 /// An all-triangle copy of `mesh` (same vertices, same orientation): each
 /// quad is split along its shorter diagonal (the other one if the shorter is
