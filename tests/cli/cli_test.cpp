@@ -379,3 +379,29 @@ TEST_F(Cli, FeaturesConformingAndTriangulate) {
   const PolyMesh t = read_mesh((dir_ / "t.obj").string());
   for (std::size_t f = 0; f < t.num_faces(); ++f) ASSERT_EQ(t.face_size(f), 3u);
 }
+
+TEST_F(Cli, KeepTJunctionsAndTheNewReportKeys) {
+  // A closed shape with stopped lines (a noisy cube): by default some are
+  // joined (reported), --keep-t-junctions keeps them all, and the report has
+  // the chain pass's keys.
+  const fs::path in = write_mesh_file("bumpy.obj", shapes::box(16, 1.0, 0.06, 7).poly());
+  CmdResult r = run("remesh " + in.string() + " " + (dir_ / "a.obj").string() + " --target-vertices 1500 --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  ASSERT_TRUE(j.contains("joined_t_junctions"));
+  EXPECT_EQ(j["options"]["keep_t_junctions"], false);
+  for (const char* key : {"snapped_vertices", "slid_chain_nodes", "faces_removed", "quads_gained"})
+    EXPECT_TRUE(j["features"].contains(key)) << key;
+  const long joined = j["joined_t_junctions"].get<long>();
+  const long straight = j["straight_vertices"].get<long>();
+  EXPECT_GT(joined, 0);
+  r = run("remesh " + in.string() + " " + (dir_ / "b.obj").string() +
+          " --target-vertices 1500 --keep-t-junctions --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  EXPECT_EQ(j["joined_t_junctions"], 0);
+  EXPECT_EQ(j["options"]["keep_t_junctions"], true);
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  // Each joined strip turns two straight vertices (or one, at the boundary) into corners.
+  EXPECT_GT(j["straight_vertices"].get<long>(), straight);
+}
