@@ -314,12 +314,14 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeded, hv, options.extraction, feature_ptr);
     // Nodes a rounding error apart make edges nobody can see and faces of no area.
     collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h, &ex.features);
+    // The vertex count steering the spacing is the extraction's: the passes
+    // below are local, and letting them steer would change which nets are
+    // tried for reasons that have nothing to do with the spacing.
+    const double count = double(ex.mesh.num_vertices());
     ChainSimplifyStats simplified;
     if (feature_ptr && options.simplify_chain_faces)
       simplified = simplify_chain_faces(m, feature_ptr, ex.mesh, ex.vertex_points, ex.straight_vertices, ex.features,
                                         options.chain_simplify);
-    // The vertex count steering the spacing is the extraction's: the repair below is local.
-    const double count = double(ex.mesh.num_vertices());
     MeshCheck chk = check_mesh(ex.mesh);
     std::vector<long> got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
     auto topology_ok = [&] {

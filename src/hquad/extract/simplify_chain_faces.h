@@ -32,7 +32,7 @@ struct ChainSimplifyOptions {
   /// its two neighbours stays within this fraction of the bounding-box
   /// diagonal of the straight edge replacing its two edges. Default 0.0005
   /// (feature fidelity is judged at 0.002).
-  double chain_deviation = 0.0005;
+  double chain_deviation = 0.001;
   /// Every triangle and quad a move touches keeps all corner angles between
   /// asin(min_sine) and 180 degrees minus that. Default 0.3 (17.5 degrees).
   double min_sine = 0.3;
