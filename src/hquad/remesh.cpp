@@ -193,7 +193,9 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
     std::vector<char> marks;
     if (features) marks = feature_marks(m, *features, points);
     const RepairFacesStats st = repair_faces(m, mesh, points, flags, o.repair, features ? &marks : nullptr);
-    if (st.splits + st.collapses > 0) {
+    // What is left is of the mesh kept: the repaired one, or the one repaired before.
+    r.repair.after = st.before;
+    if (st.splits + st.collapses + st.relocations > 0) {
       const MeshCheck chk = check_mesh(mesh);
       if (chk.manifold() && euler_per_input_component(m, mesh, points) == want_chi &&
           chk.boundary_loops == m.boundary_loops().size()) {
@@ -203,6 +205,7 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
         r.check = chk;
         r.repair.splits += st.splits;
         r.repair.collapses += st.collapses;
+        r.repair.relocations += st.relocations;
         r.repair.after = st.after;
       }
     }
@@ -320,7 +323,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       std::vector<char> unrepaired_flags = ex.straight_vertices;
       repaired = repair_faces(m, ex.mesh, ex.vertex_points, ex.straight_vertices, options.repair,
                               feature_ptr ? &ex.features.vertices : nullptr);
-      if (repaired.splits + repaired.collapses > 0) {
+      if (repaired.splits + repaired.collapses + repaired.relocations > 0) {
         const MeshCheck chk0 = chk;
         const std::vector<long> chi0 = got_chi;
         chk = check_mesh(ex.mesh);

@@ -174,3 +174,125 @@ TEST(RepairFaces, DefectsAreMeasuredAgainstTheInputSide) {
   EXPECT_EQ(d.inverted.size(), 4u);
   EXPECT_TRUE(d.degenerate.empty());
 }
+
+namespace {
+
+// A 3 x 3 grid of quads on the flat input whose lower-left interior vertex
+// (5) was placed past its diagonal neighbour (10): the quad between them is
+// wound against the surface, though every vertex is a point of the input.
+PolyMesh grid_with_folded_vertex() {
+  PolyMesh m;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) m.positions.push_back(Vec3(0.5 + i, 0.5 + j, 0));
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const Index v = Index(4 * j + i);
+      m.add_face({v, v + 1, v + 5, v + 4});
+    }
+  m.positions[5] = Vec3(2.8, 2.8, 0);
+  return m;
+}
+
+}  // namespace
+
+TEST(RepairFaces, FoldedVertexIsMovedBackOntoTheSurface) {
+  // Neither a split nor a collapse may be used: only moving vertex 5 (to the
+  // mean of its neighbours, on the input surface) unfolds the quads, and it
+  // keeps every face a quad.
+  const TriMesh in = flat_input();
+  PolyMesh m = grid_with_folded_vertex();
+  const PolyMesh before = m;
+  ASSERT_FALSE(find_face_defects(in, m).inverted.empty());
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0);
+  RepairFacesOptions o;
+  o.split = false;
+  o.collapse = false;
+  const RepairFacesStats st = repair_faces(in, m, pts, flags, o);
+  EXPECT_FALSE(st.before.inverted.empty());
+  EXPECT_GE(st.relocations, 1u);
+  EXPECT_TRUE(st.after.inverted.empty());
+  EXPECT_TRUE(st.after.degenerate.empty());
+  EXPECT_TRUE(find_face_defects(in, m).inverted.empty());
+  // Same faces, same vertices; only vertex 5 moved, to a point of the input.
+  EXPECT_EQ(m.face_vertices, before.face_vertices);
+  ASSERT_EQ(m.num_vertices(), before.num_vertices());
+  for (Index v = 0; v < m.num_vertices(); ++v)
+    if (v != 5) EXPECT_EQ(m.positions[v], before.positions[v]);
+  EXPECT_NE(m.positions[5], before.positions[5]);
+  EXPECT_NEAR(m.positions[5].z(), 0.0, 1e-12);
+  EXPECT_NEAR((pts[5].position(in) + in.origin() - m.positions[5]).norm(), 0.0, 1e-12);
+  // Towards its neighbours' mean (the least move that unfolds the quads).
+  EXPECT_LT((m.positions[5] - Vec3(1.5, 1.5, 0)).norm(), (before.positions[5] - Vec3(1.5, 1.5, 0)).norm() - 0.1);
+  // Without relocation nothing can be done.
+  PolyMesh m2 = before;
+  auto pts2 = tags(m2);
+  std::vector<char> flags2(m2.num_vertices(), 0);
+  o.relocate = false;
+  const RepairFacesStats st2 = repair_faces(in, m2, pts2, flags2, o);
+  EXPECT_EQ(st2.relocations, 0u);
+  EXPECT_FALSE(st2.after.inverted.empty());
+}
+
+TEST(RepairFaces, FeatureFlaggedAndBoundaryVerticesAreNeverMoved) {
+  const TriMesh in = flat_input();
+  RepairFacesOptions o;
+  o.split = false;
+  o.collapse = false;
+  // The only vertex that could fix the fold is `kept`: nothing moves.
+  auto run = [&](PolyMesh m, std::vector<char> flags, std::vector<char>* features, Index kept, bool left = true) {
+    const PolyMesh before = m;
+    auto pts = tags(m);
+    const RepairFacesStats st = repair_faces(in, m, pts, flags, o, features);
+    ASSERT_EQ(m.num_vertices(), before.num_vertices());
+    EXPECT_EQ(m.positions[kept], before.positions[kept]);
+    EXPECT_EQ(pts[kept].element, kept);
+    if (left) EXPECT_FALSE(st.after.inverted.empty());
+  };
+  // The folded interior vertex on a feature chain, or a corner.
+  for (char mark : {char(1), char(2)}) {
+    std::vector<char> features(16, 0);
+    features[5] = mark;
+    run(grid_with_folded_vertex(), std::vector<char>(16, 0), &features, 5);
+  }
+  // The folded vertex flagged (the end of a stopped line).
+  {
+    std::vector<char> flags(16, 0);
+    flags[5] = 1;
+    run(grid_with_folded_vertex(), flags, nullptr, 5);
+  }
+  // A boundary vertex (1, bottom side) placed past its neighbour (2): the
+  // quads beside it fold, but it stays where it is (interior vertices may
+  // move; they cannot unfold it).
+  {
+    PolyMesh m = grid_with_folded_vertex();
+    m.positions[5] = Vec3(1.5, 1.5, 0);
+    m.positions[1] = Vec3(2.8, 1.7, 0);
+    ASSERT_FALSE(find_face_defects(in, m).inverted.empty());
+    run(m, std::vector<char>(16, 0), nullptr, 1, false);
+  }
+}
+
+TEST(RepairFaces, FaceOverASharpRidgeIsInvertedWhenEitherSideFacesAway) {
+  // A steep roof along the x axis: side a faces -y, side b +y, the ridge at
+  // z = 1. A quad above the ridge, tilted towards -y, has its centre's
+  // closest input point on the ridge: both sides are "the closest triangle".
+  // It faces away from side b, so it is inverted whichever one an evaluator
+  // picks (side a is found first by the grid search).
+  const std::vector<Vec3> p = {Vec3(0, 0, 1),    Vec3(1, 0, 1),    Vec3(0, -0.1, 0),
+                               Vec3(1, -0.1, 0), Vec3(0, 0.1, 0), Vec3(1, 0.1, 0)};
+  const TriMesh in = TriMesh::build(p, {{2, 3, 1}, {2, 1, 0}, {5, 4, 0}, {5, 0, 1}});
+  ASSERT_LT(in.face_vector_area(0).y(), 0);
+  ASSERT_GT(in.face_vector_area(2).y(), 0);
+  PolyMesh m;
+  m.positions = {Vec3(0.25, -0.2, 1.94), Vec3(0.75, -0.2, 1.94), Vec3(0.75, 0.2, 2.06), Vec3(0.25, 0.2, 2.06)};
+  m.add_face({0, 1, 2, 3});
+  const FaceDefects d = find_face_defects(in, m);
+  EXPECT_EQ(d.inverted.size(), 1u);
+  // Tilted the other way it faces away from side a only: inverted too.
+  for (Vec3& q : m.positions) q.z() = 4.0 - q.z();
+  EXPECT_EQ(find_face_defects(in, m).inverted.size(), 1u);
+  // Level with the ridge's roof line it faces away from neither.
+  for (Vec3& q : m.positions) q.z() = 2.0;
+  EXPECT_TRUE(find_face_defects(in, m).inverted.empty());
+}

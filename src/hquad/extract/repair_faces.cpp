@@ -45,8 +45,11 @@ class TriangleGrid {
   }
 
   /// The input triangle closest to p (recentred coordinates); `bound` is a
-  /// distance within which some surface point is known to lie.
-  Index closest(const Vec3& p, double bound) const {
+  /// distance within which some surface point is known to lie. With `ties`,
+  /// also every triangle as close as that one up to rounding (several when
+  /// the closest point is a vertex or on an edge).
+  Index closest(const Vec3& p, double bound, std::vector<Index>* ties = nullptr) const {
+    std::vector<std::pair<double, Index>> seen;
     const auto c = cell_of(p);
     Index best = kInvalid;
     double best_d = std::numeric_limits<double>::infinity();
@@ -63,6 +66,7 @@ class TriangleGrid {
               const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &cc = m_.position(t[2]);
               const Vec3 w = closest_point_on_triangle(p, a, b, cc);
               const double d = (w[0] * a + w[1] * b + w[2] * cc - p).norm();
+              if (ties) seen.emplace_back(d, f);
               if (d < best_d) {
                 best_d = d;
                 best = f;
@@ -71,6 +75,12 @@ class TriangleGrid {
           }
       // Every triangle not yet seen is in a cell at least k cells away.
       if (best != kInvalid && best_d <= double(k) * cell_) break;
+    }
+    if (ties) {
+      ties->clear();
+      const double tol = 1e-9 * best_d + 1e-12 * cell_;
+      for (const auto& [d, f] : seen)
+        if (d <= best_d + tol) ties->push_back(f);
     }
     return best;
   }
@@ -142,13 +152,21 @@ class Judge {
       bound = std::min(bound, (pos[f[i]] - c).norm());
     }
     const Vec3 q = c - m_.origin();
-    const Index t = grid_.closest(q, bound);
+    // Where the closest point is a vertex or on an edge of the input, any
+    // triangle there may be taken as "the" closest one (an evaluator picks
+    // one): the face is inverted when any of them faces the other way.
+    std::vector<Index> ties;
+    const Index t = grid_.closest(q, bound, &ties);
     if (t == kInvalid) return false;
-    return normal.dot(m_.face_vector_area(t)) < 0;
+    for (Index u : ties)
+      if (normal.dot(m_.face_vector_area(u)) < 0) return true;
+    return false;
   }
 
   bool bad(const std::vector<Vec3>& pos, const Face& f) const { return degenerate(pos, f) || inverted(pos, f); }
   double diagonal() const { return diag_; }
+  /// The input triangle closest to p (model coordinates), searched within `bound` first.
+  Index closest_triangle(const Vec3& p, double bound) const { return grid_.closest(p - m_.origin(), bound); }
 
  private:
   const TriMesh& m_;
@@ -184,7 +202,7 @@ class Repairer {
  public:
   Repairer(const TriMesh& m, PolyMesh& mesh, std::vector<SurfacePoint>& points, std::vector<char>& flags,
            std::vector<char>* features, const RepairFacesOptions& o)
-      : mesh_(mesh), points_(points), flags_(flags), features_(features), opt_(o), judge_(m, mesh, o) {
+      : m_(m), mesh_(mesh), points_(points), flags_(flags), features_(features), opt_(o), judge_(m, mesh, o) {
     for (std::size_t f = 0; f < mesh.num_faces(); ++f)
       faces_.emplace_back(mesh.face(f), mesh.face(f) + mesh.face_size(f));
   }
@@ -221,7 +239,10 @@ class Repairer {
     int odd = 0;           // change in the number of non-quads
     double cost = 0;       // geometric tie-break: moved distance or diagonal length
     bool split = false;
-    Index i = 0, j = 0;    // split: corner positions; collapse: survivor i, removed j
+    bool relocate = false;
+    Index i = 0, j = 0;    // split: corner positions; collapse: survivor i, removed j; relocation: vertex i
+    SurfacePoint point;    // relocation: the new surface point
+    Vec3 position = Vec3::Zero();  // relocation: its model position
     bool better(const Op& o) const {
       if (!o.valid) return true;
       if (gain != o.gain) return gain > o.gain;
@@ -259,8 +280,15 @@ class Repairer {
       Op best;
       if (opt_.split) consider_splits(f, best);
       if (opt_.collapse) consider_collapses(f, best, touched);
+      if (opt_.relocate) consider_relocations(f, best, touched);
       if (!best.valid || best.gain <= 0) continue;
-      if (best.split) {
+      if (best.relocate) {
+        for (Index g : inc_[best.i])
+          for (Index v : faces_[g]) touched[v] = 1;
+        mesh_.positions[best.i] = best.position;
+        points_[best.i] = best.point;
+        ++st.relocations;
+      } else if (best.split) {
         for (Index v : fv) touched[v] = 1;
         apply_split(f, best.i, best.j);
         ++st.splits;
@@ -369,6 +397,192 @@ class Repairer {
     }
   }
 
+  // Whether v may move: not on the boundary, not on a feature, not flagged
+  // (ends of stopped lines keep their place on the line they stop at).
+  bool movable(Index v) const {
+    if (boundary_[v] || flags_[v]) return false;
+    if (features_ && (*features_)[v] != 0) return false;
+    return true;
+  }
+
+  // The smallest corner angle (radians) of f; corners with a zero edge count as 0.
+  double min_angle(const Face& f) const {
+    const std::size_t n = f.size();
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& p = mesh_.positions[f[i]];
+      const Vec3 a = mesh_.positions[f[(i + n - 1) % n]] - p, b = mesh_.positions[f[(i + 1) % n]] - p;
+      const double c = a.cross(b).norm(), d = a.dot(b);
+      best = std::min(best, c == 0 && d == 0 ? 0.0 : std::atan2(c, d));
+    }
+    return best;
+  }
+
+  // An input triangle holding v's surface point (or, when that point is not
+  // where v is, the triangle closest to v).
+  Index start_face(Index v) const {
+    const SurfacePoint& sp = points_[v];
+    const Vec3 p = mesh_.positions[v] - m_.origin();
+    Index f = kInvalid;
+    bool ok = false;
+    switch (sp.kind) {
+      case SurfacePoint::Kind::Face:
+        ok = sp.element < m_.num_faces();
+        f = sp.element;
+        break;
+      case SurfacePoint::Kind::Edge:
+        ok = sp.element < m_.num_halfedges();
+        f = ok ? TriMesh::face_of(sp.element) : kInvalid;
+        break;
+      case SurfacePoint::Kind::Vertex:
+        ok = sp.element < m_.num_vertices() && m_.vertex_halfedge(sp.element) != kInvalid;
+        f = ok ? TriMesh::face_of(m_.vertex_halfedge(sp.element)) : kInvalid;
+        break;
+    }
+    if (ok && (sp.position(m_) - p).norm() <= 1e-7 * std::max(judge_.diagonal(), 1e-300)) return f;
+    return judge_.closest_triangle(mesh_.positions[v], 0.0);
+  }
+
+  // The point of the input surface closest to q (model coordinates) among
+  // the triangles reached from v's own by a walk that stays within |q - v|
+  // of q (so the far sheet of a thin part is not reached through the air)
+  // and facing the same side as v's triangle.
+  bool project(Index v, const Vec3& q_model, SurfacePoint& sp, Vec3& out) const {
+    const Index start = start_face(v);
+    if (start == kInvalid) return false;
+    const Vec3 q = q_model - m_.origin();
+    const Vec3 p = mesh_.positions[v] - m_.origin();
+    const double r = (q - p).norm() * (1 + 1e-9) + 1e-12 * judge_.diagonal();
+    const Vec3 n0 = m_.face_vector_area(start);
+    std::vector<Index> queue{start};
+    std::unordered_set<Index> seen{start};
+    double best_d = std::numeric_limits<double>::infinity();
+    Index best = kInvalid;
+    Vec3 best_w = Vec3::Zero();
+    constexpr std::size_t kMaxFaces = 20000;
+    for (std::size_t k = 0; k < queue.size() && k < kMaxFaces; ++k) {
+      const Index g = queue[k];
+      const auto& t = m_.triangle(g);
+      const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &c = m_.position(t[2]);
+      const Vec3 w = closest_point_on_triangle(q, a, b, c);
+      const double d = (w[0] * a + w[1] * b + w[2] * c - q).norm();
+      if (d > r && g != start) continue;
+      if (d < best_d && m_.face_vector_area(g).dot(n0) > 0) {
+        best_d = d;
+        best = g;
+        best_w = w;
+      }
+      for (int e = 0; e < 3; ++e) {
+        const Index h = m_.twin(3 * g + Index(e));
+        if (h == kInvalid) continue;
+        const Index nf = TriMesh::face_of(h);
+        if (seen.insert(nf).second) queue.push_back(nf);
+      }
+    }
+    if (best == kInvalid) return false;
+    best_w = best_w.cwiseMax(0.0);
+    best_w /= best_w.sum();
+    sp = SurfacePoint::in_face(best, best_w);
+    out = sp.position(m_) + m_.origin();
+    return true;
+  }
+
+  std::vector<Index> neighbours(Index v) const {
+    std::vector<Index> out;
+    for (Index f : inc_[v]) {
+      const Face& fv = faces_[f];
+      const std::size_t n = fv.size();
+      for (std::size_t i = 0; i < n; ++i)
+        if (fv[i] == v) {
+          out.push_back(fv[(i + 1) % n]);
+          out.push_back(fv[(i + n - 1) % n]);
+        }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  // Moving a corner of the bad face f towards the mean of its neighbours or
+  // towards f's centre (the whole way, half, a quarter), onto the surface.
+  // Kept only when no touched face turns bad and no corner angle falls below
+  // the bound (or below what it was).
+  void consider_relocations(Index f, Op& best, const std::vector<char>& touched) {
+    const Face fv = faces_[f];
+    Vec3 centre = Vec3::Zero();
+    for (Index v : fv) centre += mesh_.positions[v];
+    centre /= double(fv.size());
+    const double min_ang = opt_.min_corner_angle_deg * 3.14159265358979323846 / 180.0;
+    for (Index v : fv) {
+      if (!movable(v)) continue;
+      bool near = false;
+      for (Index g : inc_[v])
+        for (Index w : faces_[g]) near = near || touched[w];
+      if (near) continue;
+      const std::vector<Index> nb = neighbours(v);
+      if (nb.empty()) continue;
+      Vec3 mean = Vec3::Zero();
+      for (Index w : nb) mean += mesh_.positions[w];
+      mean /= double(nb.size());
+      const Vec3 p0 = mesh_.positions[v];
+      const std::vector<Index>& aff = inc_[v];
+      std::vector<char> bad0(aff.size());
+      std::vector<double> ang0(aff.size());
+      std::vector<Index> ring;
+      for (Index g : aff)
+        for (Index w : faces_[g]) ring.insert(ring.end(), inc_[w].begin(), inc_[w].end());
+      std::sort(ring.begin(), ring.end());
+      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+      int before = 0;
+      for (std::size_t k = 0; k < aff.size(); ++k) {
+        bad0[k] = char(bad(faces_[aff[k]]));
+        before += bad0[k];
+        ang0[k] = min_angle(faces_[aff[k]]);
+      }
+      for (const Vec3& target : {mean, centre})
+        for (double t : {1.0, 0.5, 0.25}) {
+          SurfacePoint sp;
+          Vec3 np = Vec3::Zero();
+          if (!project(v, p0 + t * (target - p0), sp, np)) continue;
+          if ((np - p0).norm() <= opt_.degenerate_length * judge_.diagonal()) continue;
+          mesh_.positions[v] = np;
+          int after = 0;
+          bool worse = false;
+          for (std::size_t k = 0; k < aff.size() && !worse; ++k) {
+            const Face& g = faces_[aff[k]];
+            const int b = bad(g);
+            after += b;
+            worse = (b && !bad0[k]) || min_angle(g) < std::min(min_ang, ang0[k]);
+          }
+          // How far the old place (a point of the surface) is from the
+          // output around it (the faces sharing a vertex with v's faces): a
+          // tip or ridge the vertex held up must not be cut off.
+          double deviation = std::numeric_limits<double>::infinity();
+          for (Index gi : ring) {
+            const Face& g = faces_[gi];
+            for (std::size_t i = 1; i + 1 < g.size(); ++i) {
+              const Vec3 &x = mesh_.positions[g[0]], &y = mesh_.positions[g[i]], &z = mesh_.positions[g[i + 1]];
+              const Vec3 w = closest_point_on_triangle(p0, x, y, z);
+              deviation = std::min(deviation, (w[0] * x + w[1] * y + w[2] * z - p0).norm());
+            }
+          }
+          mesh_.positions[v] = p0;
+          worse = worse || !(deviation <= opt_.max_collapse_deviation * judge_.diagonal());
+          if (worse || before - after <= 0) continue;
+          Op op;
+          op.valid = true;
+          op.relocate = true;
+          op.i = v;
+          op.point = sp;
+          op.position = np;
+          op.gain = before - after;
+          op.odd = 0;
+          op.cost = (np - p0).norm();
+          if (op.better(best)) best = op;
+        }
+    }
+  }
+
   // The link condition of collapse_short_edges: the two ends' common
   // neighbours are exactly the third corners of the triangles on the edge,
   // and no face holds both ends apart from along the edge.
@@ -447,6 +661,7 @@ class Repairer {
     if (features_) *features_ = std::move(feat);
   }
 
+  const TriMesh& m_;
   PolyMesh& mesh_;
   std::vector<SurfacePoint>& points_;
   std::vector<char>& flags_;

@@ -5,17 +5,24 @@
 // surface under its centre), a small triangle wound against the surface where
 // two nodes landed out of order, a spike triangle whose two base corners are
 // one point (a vertex of valence two on its tip), and triangles whose corners
-// are collinear. The repair uses only two local operations, both of which keep
-// every output vertex on the input surface (no vertex is moved or created) and
+// are collinear, and polygons whose corners all turn the right way but whose
+// centre is nearer a part of the surface facing the other way (thin or
+// strongly curved parts). The repair uses three local operations, all of which
+// keep every output vertex on the input surface (no vertex is created) and
 // keep the topology (closed 2-manifold, orientation, Euler characteristic,
 // boundary loops):
 //  - splitting a polygon along a diagonal into two consistently oriented parts
 //    (the diagonal must not be an edge already);
 //  - collapsing an edge of a bad face into one of its ends, under the link
 //    condition (as collapse_short_edges; a boundary vertex is never moved
-//    into the interior).
+//    into the interior);
+//  - relocating an interior vertex of a bad face to another point of the
+//    input surface close to it (the closest surface point, found by a local
+//    walk from its current surface point, to a point towards the mean of its
+//    neighbours or the bad face's centre), when no corner angle of a touched
+//    face becomes too small.
 // An operation is kept only when the faces it touches have fewer bad faces
-// afterwards than before.
+// afterwards than before (and, for a relocation, no touched face turns bad).
 #include <vector>
 
 #include "hquad/mesh/poly_mesh.h"
@@ -38,6 +45,14 @@ struct RepairFacesOptions {
   bool split = true;
   /// Allow edge collapses. Default true.
   bool collapse = true;
+  /// Allow moving a vertex of a bad face to another point of the input
+  /// surface near it (towards the mean of its neighbours or the face's
+  /// centre). Boundary vertices, feature vertices and flagged vertices are
+  /// never moved. Default true.
+  bool relocate = true;
+  /// A relocation is refused when it leaves a corner angle of a touched face
+  /// below this (degrees) and below what that corner had. Default 10.
+  double min_corner_angle_deg = 10.0;
   /// A collapse is refused when the removed vertex ends up farther than this
   /// fraction of the bounding-box diagonal from the faces left around it
   /// (so no tip or ridge of the output is cut off). Default 0.002.
@@ -53,6 +68,7 @@ struct RepairFacesStats {
   FaceDefects before, after;
   std::size_t splits = 0;     ///< diagonal splits applied
   std::size_t collapses = 0;  ///< edge collapses applied
+  std::size_t relocations = 0;  ///< vertices moved to another point of the input surface
 };
 
 /// Finds the inverted and degenerate faces of `mesh` (model coordinates)
