@@ -594,6 +594,15 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                 {"constraint_method", chosen.method},
                 {"repairs", repairs_json(l.prepared.repairs)}};
     if (chosen.method == "auto") rep["auto_constraints"] = chosen.report;
+    // Face repair (extract/repair_faces.h): "before" counts are of the
+    // extraction, "after" of the output written.
+    rep["repair"] = {{"splits", r.repair.splits},
+                     {"collapses", r.repair.collapses},
+                     {"relocations", r.repair.relocations},
+                     {"inverted_before", r.repair.before.inverted.size()},
+                     {"degenerate_before", r.repair.before.degenerate.size()},
+                     {"inverted_after", r.repair.after.inverted.size()},
+                     {"degenerate_after", r.repair.after.degenerate.size()}};
     if (a.conforming)
       rep["conforming"] = {{"merged_groups", r.conform.merged_groups},
                            {"split_polygons", r.conform.split_polygons},
