@@ -157,7 +157,8 @@ SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, cons
 // extraction: a result that lost the topology is an internal error, never a
 // file.
 void post_process(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
-                  const FeatureSkeleton* features, RemeshResult& r) {
+                  const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
+                  RemeshResult& r) {
   auto verify = [&](const char* step) {
     const MeshCheck chk = check_mesh(r.mesh);
     const bool ok = chk.manifold() && euler_per_input_component(m, r.mesh, r.vertex_points) == want_chi &&
@@ -209,7 +210,7 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
     std::vector<char> flags = r.straight_vertices;
     std::vector<char> marks;
     if (features) marks = feature_marks(m, *features, points);
-    const RepairFacesStats st = repair_faces(m, mesh, points, flags, o.repair, features ? &marks : nullptr);
+    const RepairFacesStats st = repair_faces(m, mesh, points, flags, o.repair, features ? &marks : nullptr, grid);
     // What is left is of the mesh kept: the repaired one, or the one repaired before.
     r.repair.after = st.before;
     if (st.splits + st.collapses + st.relocations > 0) {
@@ -300,6 +301,12 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     return c;
   }();
 
+  // The input's triangles in a grid for the repair's defect test, built once.
+  std::shared_ptr<const InputTriangleGrid> grid;
+  auto repair_grid = [&] {
+    if (!grid) grid = make_input_triangle_grid(m);
+    return grid;
+  };
   // Per-component refinement: a retry makes only the components whose output
   // was wrong finer, so one awkward part does not densify the whole model.
   std::vector<double> component_scale(m.num_components(), 1.0);
@@ -341,7 +348,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       std::vector<SurfacePoint> unrepaired_points = ex.vertex_points;
       std::vector<char> unrepaired_flags = ex.straight_vertices;
       repaired = repair_faces(m, ex.mesh, ex.vertex_points, ex.straight_vertices, options.repair,
-                              feature_ptr ? &ex.features.vertices : nullptr);
+                              feature_ptr ? &ex.features.vertices : nullptr, repair_grid());
       if (repaired.splits + repaired.collapses + repaired.relocations > 0) {
         const MeshCheck chk0 = chk;
         const std::vector<long> chi0 = got_chi;
@@ -431,7 +438,8 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                         "try a smaller spacing");
   if (options.conforming || options.triangulate || options.join_t_junctions) {
     // Marks from the skeleton protect corners and chain nodes (harmless where the chains were dropped).
-    post_process(m, want_chi, options, options.features && !features.chains.empty() ? &features : nullptr, r);
+    post_process(m, want_chi, options, options.features && !features.chains.empty() ? &features : nullptr,
+                 options.repair_faces ? repair_grid() : nullptr, r);
     timer.done(options.conforming ? "conforming" : options.triangulate ? "triangulate" : "t-junctions",
                std::to_string(r.mesh.num_vertices()) + " vertices, " + std::to_string(r.mesh.num_faces()) + " faces" +
                    (options.conforming ? std::string()

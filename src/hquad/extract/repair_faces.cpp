@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -12,15 +13,11 @@
 
 namespace hquad {
 
-namespace {
-
-using Face = std::vector<Index>;
-
 // Input triangles hashed into a uniform grid by their bounding boxes, for the
 // closest triangle to a face centre.
-class TriangleGrid {
+class InputTriangleGrid {
  public:
-  explicit TriangleGrid(const TriMesh& m) : m_(m) {
+  explicit InputTriangleGrid(const TriMesh& m) : m_(m) {
     double total = 0;
     std::size_t count = 0;
     for (Index f = 0; f < m.num_faces(); ++f)
@@ -54,6 +51,13 @@ class TriangleGrid {
     Index best = kInvalid;
     double best_d = std::numeric_limits<double>::infinity();
     const std::int64_t kmax = std::int64_t(std::ceil(bound / cell_)) + 1;
+    // Distance from p to the nearest side of its own cell.
+    double inner = cell_;
+    for (int i = 0; i < 3; ++i) {
+      const double lo = p[i] - double(c[i]) * cell_;
+      inner = std::min({inner, lo, cell_ - lo});
+    }
+    inner = std::max(inner, 0.0);
     for (std::int64_t k = 0; k <= kmax; ++k) {
       for (std::int64_t x = -k; x <= k; ++x)
         for (std::int64_t y = -k; y <= k; ++y)
@@ -73,8 +77,9 @@ class TriangleGrid {
               }
             }
           }
-      // Every triangle not yet seen is in a cell at least k cells away.
-      if (best != kInvalid && best_d <= double(k) * cell_) break;
+      // Every triangle not yet seen lies outside the box of cells searched,
+      // which reaches k cells beyond p's own cell on every side.
+      if (best != kInvalid && best_d <= inner + double(k) * cell_) break;
     }
     if (ties) {
       ties->clear();
@@ -99,10 +104,20 @@ class TriangleGrid {
   std::unordered_map<std::uint64_t, std::vector<Index>> cells_;
 };
 
+std::shared_ptr<const InputTriangleGrid> make_input_triangle_grid(const TriMesh& m) {
+  return std::make_shared<const InputTriangleGrid>(m);
+}
+
+namespace {
+
+using Face = std::vector<Index>;
+
 // Output geometry and the defect tests (the definitions of find_face_defects).
 class Judge {
  public:
-  Judge(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& o) : m_(m), grid_(m), opt_(o) {
+  Judge(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& o,
+        std::shared_ptr<const InputTriangleGrid> grid = nullptr)
+      : m_(m), grid_(grid ? std::move(grid) : make_input_triangle_grid(m)), opt_(o) {
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     std::vector<char> used(mesh.num_vertices(), 0);
     for (Index v : mesh.face_vertices) used[v] = 1;
@@ -156,7 +171,7 @@ class Judge {
     // triangle there may be taken as "the" closest one (an evaluator picks
     // one): the face is inverted when any of them faces the other way.
     std::vector<Index> ties;
-    const Index t = grid_.closest(q, bound, &ties);
+    const Index t = grid_->closest(q, bound, &ties);
     if (t == kInvalid) return false;
     for (Index u : ties)
       if (normal.dot(m_.face_vector_area(u)) < 0) return true;
@@ -166,11 +181,11 @@ class Judge {
   bool bad(const std::vector<Vec3>& pos, const Face& f) const { return degenerate(pos, f) || inverted(pos, f); }
   double diagonal() const { return diag_; }
   /// The input triangle closest to p (model coordinates), searched within `bound` first.
-  Index closest_triangle(const Vec3& p, double bound) const { return grid_.closest(p - m_.origin(), bound); }
+  Index closest_triangle(const Vec3& p, double bound) const { return grid_->closest(p - m_.origin(), bound); }
 
  private:
   const TriMesh& m_;
-  TriangleGrid grid_;
+  std::shared_ptr<const InputTriangleGrid> grid_;
   RepairFacesOptions opt_;
   double diag_ = 0;
 };
@@ -201,8 +216,9 @@ Face substituted(const Face& f, Index o, Index s) {
 class Repairer {
  public:
   Repairer(const TriMesh& m, PolyMesh& mesh, std::vector<SurfacePoint>& points, std::vector<char>& flags,
-           std::vector<char>* features, const RepairFacesOptions& o)
-      : m_(m), mesh_(mesh), points_(points), flags_(flags), features_(features), opt_(o), judge_(m, mesh, o) {
+           std::vector<char>* features, const RepairFacesOptions& o, std::shared_ptr<const InputTriangleGrid> grid)
+      : m_(m), mesh_(mesh), points_(points), flags_(flags), features_(features), opt_(o),
+        judge_(m, mesh, o, std::move(grid)) {
     for (std::size_t f = 0; f < mesh.num_faces(); ++f)
       faces_.emplace_back(mesh.face(f), mesh.face(f) + mesh.face_size(f));
   }
@@ -676,8 +692,9 @@ class Repairer {
 
 }  // namespace
 
-FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options) {
-  const Judge judge(m, mesh, options);
+FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options,
+                              std::shared_ptr<const InputTriangleGrid> grid) {
+  const Judge judge(m, mesh, options, std::move(grid));
   FaceDefects d;
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
     const Face fv(mesh.face(f), mesh.face(f) + mesh.face_size(f));
@@ -689,10 +706,10 @@ FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const Repa
 
 RepairFacesStats repair_faces(const TriMesh& m, PolyMesh& mesh, std::vector<SurfacePoint>& points,
                               std::vector<char>& flags, const RepairFacesOptions& options,
-                              std::vector<char>* feature_vertices) {
+                              std::vector<char>* feature_vertices, std::shared_ptr<const InputTriangleGrid> grid) {
   if (points.size() != mesh.num_vertices() || flags.size() != mesh.num_vertices() || m.num_faces() == 0) return {};
   if (feature_vertices && feature_vertices->size() != mesh.num_vertices()) feature_vertices = nullptr;
-  return Repairer(m, mesh, points, flags, feature_vertices, options).run();
+  return Repairer(m, mesh, points, flags, feature_vertices, options, std::move(grid)).run();
 }
 
 }  // namespace hquad

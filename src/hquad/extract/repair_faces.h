@@ -23,6 +23,7 @@
 //    face becomes too small.
 // An operation is kept only when the faces it touches have fewer bad faces
 // afterwards than before (and, for a relocation, no touched face turns bad).
+#include <memory>
 #include <vector>
 
 #include "hquad/mesh/poly_mesh.h"
@@ -75,7 +76,14 @@ struct RepairFacesStats {
 /// relative to the input surface `m`. A face is inverted when its Newell
 /// normal has negative dot product with the normal of the input triangle
 /// closest to the mean of its corners.
-FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options = {});
+/// The input's triangles in a uniform grid, for the closest-triangle queries
+/// of the defect test. Building it is O(F) with a large constant: build it
+/// once per input and hand it to every call (null: each call builds its own).
+class InputTriangleGrid;
+std::shared_ptr<const InputTriangleGrid> make_input_triangle_grid(const TriMesh& m);
+
+FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options = {},
+                              std::shared_ptr<const InputTriangleGrid> grid = nullptr);
 
 /// Repairs inverted and degenerate faces in place (see above). `points` and
 /// `flags` (per vertex) follow the vertices; vertices no face uses any more
@@ -84,6 +92,7 @@ FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const Repa
 /// collapsed away and a chain node only into another feature vertex.
 RepairFacesStats repair_faces(const TriMesh& m, PolyMesh& mesh, std::vector<SurfacePoint>& points,
                               std::vector<char>& flags, const RepairFacesOptions& options = {},
-                              std::vector<char>* feature_vertices = nullptr);
+                              std::vector<char>* feature_vertices = nullptr,
+                              std::shared_ptr<const InputTriangleGrid> grid = nullptr);
 
 }  // namespace hquad
