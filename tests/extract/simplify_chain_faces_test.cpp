@@ -162,33 +162,43 @@ TEST(SimplifyChainFaces, WithoutChainsNothingHappens) {
   EXPECT_EQ(g.mesh.face_vertices, before.face_vertices);
 }
 
-TEST(SimplifyChainFaces, StraightBoundaryPointIsDropped) {
-  // A 2x2 grid of unit quads whose bottom boundary has an extra node in the
-  // middle of its first edge (as the extraction leaves where it followed a
-  // boundary): that quad is a pentagon with a straight corner. The boundary
-  // is not listed among the chain edges (the extraction lists chains only),
-  // yet its nodes slide along it like along a chain.
+// A 2x2 grid of unit quads whose bottom boundary has an extra node at
+// (0.5, y) on its first edge, as the extraction leaves where it followed a
+// boundary: that quad is a pentagon. The boundary is not listed among the
+// chain edges (the extraction lists chains only), yet its nodes slide along
+// it like along a chain.
+struct BoundaryCase {
   TriMesh input = shapes::grid(20, 20, 2.0, 2.0).mesh();
-  PolyMesh m;
-  std::vector<SurfacePoint> pts;
-  auto add = [&](double x, double y) {
-    m.positions.push_back(Vec3(x, y, 0) + input.origin());
-    pts.push_back(SurfacePoint::at_vertex(Index(std::lround(y * 10) * 21 + std::lround(x * 10))));
+  PolyMesh mesh;
+  std::vector<SurfacePoint> points;
+  std::vector<char> straight;
+  OutputFeatures features;
+};
+
+BoundaryCase boundary_case(double y) {
+  BoundaryCase c;
+  auto add = [&](double px, double py) {
+    c.mesh.positions.push_back(Vec3(px, py, 0) + c.input.origin());
+    c.points.push_back(SurfacePoint::at_vertex(Index(std::lround(py * 10) * 21 + std::lround(px * 10))));
   };
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) add(i, j);
-  add(0.5, 0);  // 9
-  m.add_face({0, 9, 1, 4, 3});
-  m.add_face({1, 2, 5, 4});
-  m.add_face({3, 4, 7, 6});
-  m.add_face({4, 5, 8, 7});
-  std::vector<char> straight(m.num_vertices(), 0);
-  OutputFeatures f;
-  f.vertices.assign(m.num_vertices(), 0);
-  for (Index v : {0u, 1u, 2u, 9u}) f.vertices[v] = 1;
-  f.vertices[4] = 1;
-  f.chain_edges = {{1, 4}};
-  const ChainSimplifyStats st = simplify_chain_faces(input, nullptr, m, pts, straight, f);
+  add(0.5, y);  // 9
+  c.mesh.add_face({0, 9, 1, 4, 3});
+  c.mesh.add_face({1, 2, 5, 4});
+  c.mesh.add_face({3, 4, 7, 6});
+  c.mesh.add_face({4, 5, 8, 7});
+  c.straight.assign(c.mesh.num_vertices(), 0);
+  c.features.vertices.assign(c.mesh.num_vertices(), 0);
+  for (Index v : {0u, 1u, 2u, 9u, 4u}) c.features.vertices[v] = 1;
+  c.features.chain_edges = {{1, 4}};
+  return c;
+}
+
+TEST(SimplifyChainFaces, StraightBoundaryPointIsDropped) {
+  BoundaryCase c = boundary_case(0.0);
+  PolyMesh& m = c.mesh;
+  const ChainSimplifyStats st = simplify_chain_faces(c.input, nullptr, m, c.points, c.straight, c.features);
   EXPECT_EQ(st.slides, 1u);
   EXPECT_EQ(m.num_faces(), 4u);
   for (std::size_t k = 0; k < m.num_faces(); ++k) EXPECT_EQ(m.face_size(k), 4u);
@@ -200,28 +210,10 @@ TEST(SimplifyChainFaces, StraightBoundaryPointIsDropped) {
 }
 
 TEST(SimplifyChainFaces, BentBoundaryPointIsKept) {
-  // The same, with the extra node off the straight line between its
-  // neighbours by more than the allowed chain deviation: it stays.
-  TriMesh input = shapes::grid(20, 20, 2.0, 2.0).mesh();
-  PolyMesh m;
-  std::vector<SurfacePoint> pts;
-  auto add = [&](double x, double y) {
-    m.positions.push_back(Vec3(x, y, 0) + input.origin());
-    pts.push_back(SurfacePoint::at_vertex(Index(std::lround(y * 10) * 21 + std::lround(x * 10))));
-  };
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) add(i, j);
-  add(0.5, 0.1);  // 9: 0.1 off the bottom line, 3.5% of the diagonal
-  m.add_face({0, 9, 1, 4, 3});
-  m.add_face({1, 2, 5, 4});
-  m.add_face({3, 4, 7, 6});
-  m.add_face({4, 5, 8, 7});
-  std::vector<char> straight(m.num_vertices(), 0);
-  OutputFeatures f;
-  f.vertices.assign(m.num_vertices(), 0);
-  for (Index v : {0u, 1u, 2u, 9u, 4u}) f.vertices[v] = 1;
-  f.chain_edges = {{1, 4}};
-  const ChainSimplifyStats st = simplify_chain_faces(input, nullptr, m, pts, straight, f);
+  // The extra node 0.1 off the bottom line (3.5% of the diagonal, far over
+  // the allowed deviation): it stays.
+  BoundaryCase c = boundary_case(0.1);
+  const ChainSimplifyStats st = simplify_chain_faces(c.input, nullptr, c.mesh, c.points, c.straight, c.features);
   EXPECT_EQ(st.slides, 0u);
-  EXPECT_EQ(m.num_vertices(), 10u);
+  EXPECT_EQ(c.mesh.num_vertices(), 10u);
 }

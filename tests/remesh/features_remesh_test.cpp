@@ -52,6 +52,21 @@ double covered_length(const PolyMesh& out, const Vec3& a, const Vec3& b, double 
   return covered * len;
 }
 
+// Distance from p to the nearest output edge.
+double distance_to_edges(const PolyMesh& out, const Vec3& p) {
+  double best = 1e300;
+  for (std::size_t f = 0; f < out.num_faces(); ++f) {
+    const Index n = out.face_size(f);
+    const Index* fv = out.face(f);
+    for (Index i = 0; i < n; ++i) {
+      const Vec3 a = out.positions[fv[i]], b = out.positions[fv[(i + 1) % n]];
+      const double t = std::clamp((p - a).dot(b - a) / std::max(1e-300, (b - a).squaredNorm()), 0.0, 1.0);
+      best = std::min(best, (a + t * (b - a) - p).norm());
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 TEST(FeatureRemesh, NoisyCubeKeepsItsTwelveEdgesAndEightCorners) {
@@ -128,17 +143,7 @@ TEST(FeatureRemesh, CappedCylinderRimsAreFollowed) {
   const double diag = pm.mesh.bbox_diagonal();
   for (const FeatureChain& ch : sk.chains) {
     for (Index v : ch.vertices) {
-      const Vec3 p = pm.mesh.position(v) + pm.mesh.origin();
-      double best = 1e300;
-      for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) {
-        const Index n = r.mesh.face_size(f);
-        const Index* fv = r.mesh.face(f);
-        for (Index i = 0; i < n; ++i) {
-          const Vec3 a = r.mesh.positions[fv[i]], b = r.mesh.positions[fv[(i + 1) % n]];
-          const double t = std::clamp((p - a).dot(b - a) / std::max(1e-300, (b - a).squaredNorm()), 0.0, 1.0);
-          best = std::min(best, (a + t * (b - a) - p).norm());
-        }
-      }
+      const double best = distance_to_edges(r.mesh, pm.mesh.position(v) + pm.mesh.origin());
       EXPECT_LT(best, 0.002 * diag) << "rim vertex " << v << " is off the output edges";
     }
   }
@@ -163,20 +168,8 @@ TEST(FeatureRemesh, RimsStayFollowedWhenChainNodesAreMerged) {
     expect_valid(pm, r);
     double worst = 0;
     for (const FeatureChain& ch : sk.chains)
-      for (Index v : ch.vertices) {
-        const Vec3 p = pm.mesh.position(v) + pm.mesh.origin();
-        double best = 1e300;
-        for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) {
-          const Index n = r.mesh.face_size(f);
-          const Index* fv = r.mesh.face(f);
-          for (Index i = 0; i < n; ++i) {
-            const Vec3 a = r.mesh.positions[fv[i]], b = r.mesh.positions[fv[(i + 1) % n]];
-            const double t = std::clamp((p - a).dot(b - a) / std::max(1e-300, (b - a).squaredNorm()), 0.0, 1.0);
-            best = std::min(best, (a + t * (b - a) - p).norm());
-          }
-        }
-        worst = std::max(worst, best);
-      }
+      for (Index v : ch.vertices)
+        worst = std::max(worst, distance_to_edges(r.mesh, pm.mesh.position(v) + pm.mesh.origin()));
     EXPECT_LT(worst, 0.0015 * diag) << "spacing " << spacing;
   }
 }

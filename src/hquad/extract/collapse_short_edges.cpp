@@ -4,6 +4,8 @@
 #include <map>
 #include <tuple>
 
+#include "hquad/extract/face_edits.h"
+
 namespace hquad {
 
 namespace {
@@ -11,24 +13,6 @@ namespace {
 using Faces = std::vector<std::vector<Index>>;
 
 std::pair<Index, Index> key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
-
-bool consecutive(const std::vector<Index>& f, Index a, Index b) {
-  const std::size_t n = f.size();
-  for (std::size_t i = 0; i < n; ++i)
-    if ((f[i] == a && f[(i + 1) % n] == b) || (f[i] == b && f[(i + 1) % n] == a)) return true;
-  return false;
-}
-
-// Replaces o by s in f and drops the repeats that leaves.
-void substitute(std::vector<Index>& f, Index o, Index s) {
-  for (Index& v : f)
-    if (v == o) v = s;
-  std::vector<Index> out;
-  for (Index v : f)
-    if (out.empty() || out.back() != v) out.push_back(v);
-  while (out.size() > 1 && out.back() == out.front()) out.pop_back();
-  f = std::move(out);
-}
 
 class Collapser {
  public:
@@ -89,7 +73,7 @@ class Collapser {
         for (Index v : faces_[f]) touched[v] = 1;
       for (Index f : inc[b])
         for (Index v : faces_[f]) touched[v] = 1;
-      for (Index f : inc[o]) substitute(faces_[f], o, s);
+      for (Index f : inc[o]) face_edits::substitute(faces_[f], o, s);
       flags_[s] = flags_[s] || flags_[o];
       if (feat_) rename_feature_vertex(*feat_, o, s);
       ++st.collapsed;
@@ -102,36 +86,13 @@ class Collapser {
                    const std::map<std::pair<Index, Index>, int>& uses, const std::vector<char>& boundary) const {
     // Merging two boundary vertices across the interior would pinch the surface.
     if (boundary[a] && boundary[b] && uses.at(key(a, b)) != 1) return false;
-    std::vector<Index> thirds;
-    for (Index f : inc[a]) {
-      const auto& fv = faces_[f];
-      if (std::find(fv.begin(), fv.end(), b) == fv.end()) continue;
-      if (!consecutive(fv, a, b)) return false;  // the face would touch itself
-      if (fv.size() == 3)
-        for (Index v : fv)
-          if (v != a && v != b) thirds.push_back(v);
-    }
-    auto neighbours = [&](Index v) {
-      std::vector<Index> out;
-      for (Index f : inc[v]) {
-        const auto& fv = faces_[f];
-        const std::size_t n = fv.size();
-        for (std::size_t i = 0; i < n; ++i)
-          if (fv[i] == v) {
-            out.push_back(fv[(i + 1) % n]);
-            out.push_back(fv[(i + n - 1) % n]);
-          }
-      }
-      std::sort(out.begin(), out.end());
-      out.erase(std::unique(out.begin(), out.end()), out.end());
-      return out;
-    };
-    const auto na = neighbours(a), nb = neighbours(b);
-    std::vector<Index> common;
-    std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
-    std::sort(thirds.begin(), thirds.end());
-    thirds.erase(std::unique(thirds.begin(), thirds.end()), thirds.end());
-    return common == thirds;
+    return face_edits::link_condition(faces_at(inc[a]), faces_at(inc[b]), a, b);
+  }
+
+  std::vector<const face_edits::Face*> faces_at(const std::vector<Index>& ids) const {
+    std::vector<const face_edits::Face*> out;
+    for (Index f : ids) out.push_back(&faces_[f]);
+    return out;
   }
 
   void rebuild() {

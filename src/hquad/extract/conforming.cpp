@@ -90,26 +90,6 @@ struct Context {
   bool is_straight(Index v) const { return straight[v] != 0; }
 };
 
-// Input normal at a surface point: area-weighted at a vertex, the mean of the
-// two faces on an edge, the face normal inside a face.
-Vec3 input_normal(const TriMesh& m, const SurfacePoint& p) {
-  Vec3 n = Vec3::Zero();
-  switch (p.kind) {
-    case SurfacePoint::Kind::Vertex:
-      m.for_each_outgoing(p.element, [&](Index h) { n += m.face_vector_area(TriMesh::face_of(h)); });
-      break;
-    case SurfacePoint::Kind::Edge:
-      n = m.face_normal(TriMesh::face_of(p.element));
-      if (!m.is_boundary_halfedge(p.element)) n += m.face_normal(TriMesh::face_of(m.twin(p.element)));
-      break;
-    case SurfacePoint::Kind::Face:
-      n = m.face_normal(p.element);
-      break;
-  }
-  const double len = n.norm();
-  return len > 0 ? Vec3(n / len) : Vec3::Zero();
-}
-
 // Shape of one face (any size) against its own vector-area normal, as the
 // independent evaluator measures it, and its orientation against the input.
 struct FaceShape {
@@ -693,7 +673,7 @@ std::size_t make_strips(const TriMesh& input, Context& c, std::vector<Polygon>& 
       const Index w = Index(c.pos.size());
       const SurfacePoint& sp = points[k];
       c.pos.push_back(sp.position(input));
-      c.normal.push_back(input_normal(input, sp));
+      c.normal.push_back(surface_normal(input, sp));
       c.straight.push_back(0);
       r.vertex_points.push_back(sp);
       r.mesh.positions.push_back(c.pos.back() + input.origin());
@@ -836,12 +816,10 @@ void check_inputs(const TriMesh& input, const PolyMesh& mesh, const std::vector<
   for (const SurfacePoint& p : points) p.validate(input);
 }
 
-}  // namespace
 
-ConformResult make_conforming(const TriMesh& input, const PolyMesh& mesh,
-                              const std::vector<SurfacePoint>& vertex_points,
-                              const std::vector<char>& straight_vertices, const ConformOptions& options) {
-  check_inputs(input, mesh, vertex_points, straight_vertices, options);
+// Positions, normals and straight flags of the vertices, and the options.
+Context make_context(const TriMesh& input, const std::vector<SurfacePoint>& vertex_points,
+                     const std::vector<char>& straight_vertices, const ConformOptions& options) {
   Context c;
   c.options = &options;
   c.straight = straight_vertices.empty() ? std::vector<char>(vertex_points.size(), 0) : straight_vertices;
@@ -851,8 +829,18 @@ ConformResult make_conforming(const TriMesh& input, const PolyMesh& mesh,
   c.normal.reserve(vertex_points.size());
   for (const SurfacePoint& p : vertex_points) {
     c.pos.push_back(p.position(input));
-    c.normal.push_back(input_normal(input, p));
+    c.normal.push_back(surface_normal(input, p));
   }
+  return c;
+}
+
+}  // namespace
+
+ConformResult make_conforming(const TriMesh& input, const PolyMesh& mesh,
+                              const std::vector<SurfacePoint>& vertex_points,
+                              const std::vector<char>& straight_vertices, const ConformOptions& options) {
+  check_inputs(input, mesh, vertex_points, straight_vertices, options);
+  Context c = make_context(input, vertex_points, straight_vertices, options);
 
   const std::size_t nf = mesh.num_faces();
   std::vector<Polygon> faces(nf);
@@ -893,15 +881,7 @@ ConformResult join_t_junctions(const TriMesh& input, const PolyMesh& mesh, const
                                const std::vector<char>& straight_vertices, const ConformOptions& options,
                                std::vector<char>* straight_out) {
   check_inputs(input, mesh, vertex_points, straight_vertices, options);
-  Context c;
-  c.options = &options;
-  c.straight = straight_vertices.empty() ? std::vector<char>(vertex_points.size(), 0) : straight_vertices;
-  c.straight_cos = std::cos(options.straight_angle_deg * kPi / 180.0);
-  c.normal_cos = std::cos(options.max_normal_angle_deg * kPi / 180.0);
-  for (const SurfacePoint& p : vertex_points) {
-    c.pos.push_back(p.position(input));
-    c.normal.push_back(input_normal(input, p));
-  }
+  Context c = make_context(input, vertex_points, straight_vertices, options);
   const std::size_t nf = mesh.num_faces();
   std::vector<Polygon> faces(nf);
   for (std::size_t f = 0; f < nf; ++f) faces[f].assign(mesh.face(f), mesh.face(f) + mesh.face_size(f));
@@ -958,15 +938,7 @@ ConformResult join_t_junctions(const TriMesh& input, const PolyMesh& mesh, const
   }
   r.stats.strips = kept;
   r.stats.added_vertices = r.mesh.positions.size() - vertex_points.size();
-  Context out = c;
-  out.pos.clear();
-  out.normal.clear();
-  for (const SurfacePoint& p : r.vertex_points) {
-    out.pos.push_back(p.position(input));
-    out.normal.push_back(input_normal(input, p));
-  }
-  out.straight = straight_kept;
-  count_output(out, r);
+  count_output(make_context(input, r.vertex_points, straight_kept, options), r);
   if (straight_out) *straight_out = straight_kept;
   return r;
 }

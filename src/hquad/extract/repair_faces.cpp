@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "hquad/extract/face_edits.h"
 #include "hquad/mesh/closest_point.h"
 
 namespace hquad {
@@ -110,7 +111,7 @@ std::shared_ptr<const InputTriangleGrid> make_input_triangle_grid(const TriMesh&
 
 namespace {
 
-using Face = std::vector<Index>;
+using Face = face_edits::Face;
 
 // Output geometry and the defect tests (the definitions of find_face_defects).
 class Judge {
@@ -195,22 +196,10 @@ std::uint64_t edge_key(Index a, Index b) {
   return (std::uint64_t(a) << 32) | std::uint64_t(b);
 }
 
-bool consecutive(const Face& f, Index a, Index b) {
-  const std::size_t n = f.size();
-  for (std::size_t i = 0; i < n; ++i)
-    if ((f[i] == a && f[(i + 1) % n] == b) || (f[i] == b && f[(i + 1) % n] == a)) return true;
-  return false;
-}
-
-// Replaces o by s in f and drops the repeats that leaves.
-Face substituted(const Face& f, Index o, Index s) {
-  Face out;
-  for (Index v : f) {
-    const Index w = v == o ? s : v;
-    if (out.empty() || out.back() != w) out.push_back(w);
-  }
-  while (out.size() > 1 && out.back() == out.front()) out.pop_back();
-  return out;
+// f with o replaced by s (and the repeats that leaves dropped).
+Face substituted(Face f, Index o, Index s) {
+  face_edits::substitute(f, o, s);
+  return f;
 }
 
 class Repairer {
@@ -503,21 +492,13 @@ class Repairer {
     return true;
   }
 
-  std::vector<Index> neighbours(Index v) const {
-    std::vector<Index> out;
-    for (Index f : inc_[v]) {
-      const Face& fv = faces_[f];
-      const std::size_t n = fv.size();
-      for (std::size_t i = 0; i < n; ++i)
-        if (fv[i] == v) {
-          out.push_back(fv[(i + 1) % n]);
-          out.push_back(fv[(i + n - 1) % n]);
-        }
-    }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+  std::vector<const Face*> faces_at(Index v) const {
+    std::vector<const Face*> out;
+    for (Index f : inc_[v]) out.push_back(&faces_[f]);
     return out;
   }
+
+  std::vector<Index> neighbours(Index v) const { return face_edits::neighbours(faces_at(v), v); }
 
   // Moving a corner of the bad face f towards the mean of its neighbours or
   // towards f's centre (the whole way, half, a quarter), onto the surface.
@@ -606,36 +587,7 @@ class Repairer {
     const auto it = uses_.find(edge_key(a, b));
     if (it == uses_.end()) return false;
     if (boundary_[a] && boundary_[b] && it->second != 1) return false;
-    std::vector<Index> thirds;
-    for (Index f : inc_[a]) {
-      const Face& fv = faces_[f];
-      if (std::find(fv.begin(), fv.end(), b) == fv.end()) continue;
-      if (!consecutive(fv, a, b)) return false;
-      if (fv.size() == 3)
-        for (Index v : fv)
-          if (v != a && v != b) thirds.push_back(v);
-    }
-    auto neighbours = [&](Index v) {
-      std::vector<Index> out;
-      for (Index f : inc_[v]) {
-        const Face& fv = faces_[f];
-        const std::size_t n = fv.size();
-        for (std::size_t i = 0; i < n; ++i)
-          if (fv[i] == v) {
-            out.push_back(fv[(i + 1) % n]);
-            out.push_back(fv[(i + n - 1) % n]);
-          }
-      }
-      std::sort(out.begin(), out.end());
-      out.erase(std::unique(out.begin(), out.end()), out.end());
-      return out;
-    };
-    const auto na = neighbours(a), nb = neighbours(b);
-    std::vector<Index> common;
-    std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
-    std::sort(thirds.begin(), thirds.end());
-    thirds.erase(std::unique(thirds.begin(), thirds.end()), thirds.end());
-    return common == thirds;
+    return face_edits::link_condition(faces_at(a), faces_at(b), a, b);
   }
 
   void apply_split(Index f, Index i, Index j) {

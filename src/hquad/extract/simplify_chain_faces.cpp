@@ -6,52 +6,18 @@
 #include <map>
 #include <set>
 
+#include "hquad/extract/face_edits.h"
+
 namespace hquad {
 
 namespace {
 
-using Face = std::vector<Index>;
+using Face = face_edits::Face;
 using Edge = std::pair<Index, Index>;
 
 Edge key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
 
-// Replaces o by s in f and drops the repeats that leaves.
-void substitute(Face& f, Index o, Index s) {
-  for (Index& v : f)
-    if (v == o) v = s;
-  Face out;
-  for (Index v : f)
-    if (out.empty() || out.back() != v) out.push_back(v);
-  while (out.size() > 1 && out.back() == out.front()) out.pop_back();
-  f = std::move(out);
-}
-
 bool has(const Face& f, Index v) { return std::find(f.begin(), f.end(), v) != f.end(); }
-
-bool consecutive(const Face& f, Index a, Index b) {
-  const std::size_t n = f.size();
-  for (std::size_t i = 0; i < n; ++i)
-    if ((f[i] == a && f[(i + 1) % n] == b) || (f[i] == b && f[(i + 1) % n] == a)) return true;
-  return false;
-}
-
-Vec3 surface_normal(const TriMesh& m, const SurfacePoint& p) {
-  Vec3 n = Vec3::Zero();
-  switch (p.kind) {
-    case SurfacePoint::Kind::Vertex:
-      m.for_each_outgoing(p.element, [&](Index h) { n += m.face_normal(TriMesh::face_of(h)); });
-      break;
-    case SurfacePoint::Kind::Edge:
-      n = m.face_normal(TriMesh::face_of(p.element));
-      if (!m.is_boundary_halfedge(p.element)) n += m.face_normal(TriMesh::face_of(m.twin(p.element)));
-      break;
-    case SurfacePoint::Kind::Face:
-      n = m.face_normal(p.element);
-      break;
-  }
-  const double len = n.norm();
-  return len > 0 ? Vec3(n / len) : Vec3::Zero();
-}
 
 // The input curves output chain and boundary nodes lie on (feature chains
 // and boundary loops, as vertex sequences), so dropping a node can be judged
@@ -208,19 +174,9 @@ class Simplifier {
   }
 
   std::vector<Index> neighbours(Index v) const {
-    std::vector<Index> out;
-    for (Index f : inc_[v]) {
-      const Face& fv = faces_[f];
-      const std::size_t n = fv.size();
-      for (std::size_t i = 0; i < n; ++i)
-        if (fv[i] == v) {
-          out.push_back(fv[(i + 1) % n]);
-          out.push_back(fv[(i + n - 1) % n]);
-        }
-    }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
+    std::vector<const Face*> at;
+    for (Index f : inc_[v]) at.push_back(&faces_[f]);
+    return face_edits::neighbours(at, v);
   }
 
   bool is_chain(Index a, Index b) const { return chain_.count(key(a, b)) > 0; }
@@ -278,7 +234,7 @@ class Simplifier {
       t.moved += (m_.positions[o] - m_.positions[s]).norm();
       for (auto& [id, f] : t.faces)
         if (has(f, o)) {
-          substitute(f, o, s);
+          face_edits::substitute(f, o, s);
           if (f.size() < 3) f.clear();
         }
       std::set<Edge> renamed;
@@ -383,36 +339,7 @@ class Simplifier {
     const bool snap = feat_.vertices[o] == 0 && !o_boundary;
     if ((snap || lines > 0) && (m_.positions[o] - m_.positions[s]).norm() > (snap ? opt_.max_move : opt_.max_slide) * sum / count)
       return false;
-    // Link condition: faces holding both hold them as an edge, and the common
-    // neighbours are the third corners of the triangles on the edge.
-    std::vector<Index> thirds;
-    for (const Face* f : at_o) {
-      if (!has(*f, s)) continue;
-      if (!consecutive(*f, o, s)) return false;
-      if (f->size() == 3)
-        for (Index v : *f)
-          if (v != o && v != s) thirds.push_back(v);
-    }
-    auto nbrs = [&](const std::vector<const Face*>& fs, Index v) {
-      std::vector<Index> out;
-      for (const Face* f : fs) {
-        const std::size_t n = f->size();
-        for (std::size_t i = 0; i < n; ++i)
-          if ((*f)[i] == v) {
-            out.push_back((*f)[(i + 1) % n]);
-            out.push_back((*f)[(i + n - 1) % n]);
-          }
-      }
-      std::sort(out.begin(), out.end());
-      out.erase(std::unique(out.begin(), out.end()), out.end());
-      return out;
-    };
-    const auto no = nbrs(at_o, o), ns = nbrs(at_s, s);
-    std::vector<Index> common;
-    std::set_intersection(no.begin(), no.end(), ns.begin(), ns.end(), std::back_inserter(common));
-    std::sort(thirds.begin(), thirds.end());
-    thirds.erase(std::unique(thirds.begin(), thirds.end()), thirds.end());
-    return common == thirds;
+    return face_edits::link_condition(at_o, at_s, o, s);
   }
 
   // Turned like the surface, and corners neither slivers nor (for triangles

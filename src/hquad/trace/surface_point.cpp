@@ -87,4 +87,22 @@ Index component_of(const TriMesh& m, const SurfacePoint& p) {
   return kInvalid;
 }
 
+Vec3 surface_normal(const TriMesh& m, const SurfacePoint& p) {
+  Vec3 n = Vec3::Zero();
+  switch (p.kind) {
+    case SurfacePoint::Kind::Vertex:
+      m.for_each_outgoing(p.element, [&](Index h) { n += m.face_vector_area(TriMesh::face_of(h)); });
+      break;
+    case SurfacePoint::Kind::Edge:
+      n = m.face_normal(TriMesh::face_of(p.element));
+      if (!m.is_boundary_halfedge(p.element)) n += m.face_normal(TriMesh::face_of(m.twin(p.element)));
+      break;
+    case SurfacePoint::Kind::Face:
+      n = m.face_normal(p.element);
+      break;
+  }
+  const double len = n.norm();
+  return len > 0 ? Vec3(n / len) : Vec3::Zero();
+}
+
 }  // namespace hquad

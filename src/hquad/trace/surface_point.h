@@ -32,6 +32,11 @@ struct SurfacePoint {
   void validate(const TriMesh& m) const;
 };
 
+/// Unit normal of the surface at p: the face's at a face point, the mean of
+/// the two faces' at an edge point, the area-weighted mean of the faces
+/// around a vertex; zero where those cancel.
+Vec3 surface_normal(const TriMesh& m, const SurfacePoint& p);
+
 /// The connected component of the mesh that holds p.
 Index component_of(const TriMesh& m, const SurfacePoint& p);
 
