@@ -580,6 +580,7 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                 {"t_junctions", hquad::count_t_junctions(r.mesh)},
                 {"straight_vertices", std::count(r.straight_vertices.begin(), r.straight_vertices.end(), 1)},
                 {"joined_t_junctions", r.joined_t_junctions},
+                {"fold_refinements", r.fold_refinements},
                 {"features",
                  {{"chains", r.feature_chains},
                   {"corners", r.feature_corners},

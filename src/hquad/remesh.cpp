@@ -131,7 +131,8 @@ CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const Verte
 // critical points), capped on small components so each still gets a few
 // rings of lines.
 SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad, double h,
-                         const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale) {
+                         const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale,
+                         const std::vector<double>* local = nullptr) {
   std::vector<Index> critical = seeds.minima;
   critical.insert(critical.end(), seeds.maxima.begin(), seeds.maxima.end());
   critical.insert(critical.end(), seeds.saddles.begin(), seeds.saddles.end());
@@ -147,10 +148,42 @@ SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, cons
     const Index c = m.vertex_component(v);
     if (c == kInvalid) continue;
     const double cap = std::sqrt(area[c] / 24.0);
-    sf.h1[v] = std::min(sf.h1[v], cap) * scale[c];
-    sf.h2[v] = std::min(sf.h2[v], cap) * scale[c];
+    const double l = local && !local->empty() ? (*local)[v] : 1.0;
+    sf.h1[v] = std::min(sf.h1[v], cap) * scale[c] * l;
+    sf.h2[v] = std::min(sf.h2[v], cap) * scale[c] * l;
   }
   return sf;
+}
+
+// Makes the spacing finer around output vertices (by `factor`, within
+// `radius` of each along the input's edges): where faces stayed folded over
+// a part thinner than the net, a finer net there follows it.
+void refine_around(const TriMesh& m, const std::vector<SurfacePoint>& points, const std::vector<Index>& vertices,
+                   double radius, double factor, std::vector<double>& local) {
+  if (local.empty()) local.assign(m.num_vertices(), 1.0);
+  std::vector<double> dist(m.num_vertices(), std::numeric_limits<double>::infinity());
+  std::vector<Index> queue;
+  for (Index v : vertices) {
+    const SurfacePoint& p = points[v];
+    const Index seed = p.kind == SurfacePoint::Kind::Vertex ? p.element
+                       : p.kind == SurfacePoint::Kind::Edge ? m.from(p.element)
+                                                            : m.triangle(p.element)[0];
+    dist[seed] = 0;
+    queue.push_back(seed);
+  }
+  // Breadth first over the input's edges, with distances along them.
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    const Index v = queue[k];
+    m.for_each_neighbour(v, [&](Index w) {
+      const double d = dist[v] + (m.position(w) - m.position(v)).norm();
+      if (d < dist[w] && d <= radius) {
+        dist[w] = d;
+        queue.push_back(w);
+      }
+    });
+  }
+  for (Index v = 0; v < m.num_vertices(); ++v)
+    if (dist[v] <= radius) local[v] = std::max(0.3, local[v] * factor);
 }
 
 // The conforming and triangulating post-processes, each checked like the
@@ -310,12 +343,16 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   // Per-component refinement: a retry makes only the components whose output
   // was wrong finer, so one awkward part does not densify the whole model.
   std::vector<double> component_scale(m.num_components(), 1.0);
+  // Finer spacing where an earlier net left faces folded over thin parts.
+  std::vector<double> local_scale;
+  std::size_t refinements = 0;
   bool have = false;
   double best_err = std::numeric_limits<double>::infinity();
+  std::size_t best_bad = std::numeric_limits<std::size_t>::max();
   int retries = 0;
   for (int attempt = 0; attempt < 16; ++attempt) {
     ++r.attempts;
-    const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale);
+    const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale, &local_scale);
     const VertexData<double>& hv = sf.h1;
     timer.done("spacing");
     const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeded, po);
@@ -416,9 +453,19 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     }
     const double err =
         options.spacing > 0 ? 0.0 : std::abs(count - double(options.target_vertices)) / double(options.target_vertices);
-    if (!have || err < best_err) {
+    // Faces the repair could not turn the right way: fewer of them first,
+    // then the vertex count nearer the target.
+    const std::vector<Index> folded = options.repair_faces ? repaired.after.inverted : std::vector<Index>{};
+    const bool better = !have || folded.size() < best_bad || (folded.size() == best_bad && err < best_err);
+    std::vector<Index> folded_corners;
+    for (Index f : folded)
+      for (Index k = 0; k < ex.mesh.face_size(f); ++k) folded_corners.push_back(ex.mesh.face(f)[k]);
+    std::vector<SurfacePoint> folded_points;
+    if (!folded.empty()) folded_points = ex.vertex_points;
+    if (better) {
       have = true;
       best_err = err;
+      best_bad = folded.size();
       r.mesh = std::move(ex.mesh);
       r.vertex_points = std::move(ex.vertex_points);
       r.straight_vertices = std::move(ex.straight_vertices);
@@ -429,6 +476,13 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       r.spacing = h;
       r.gradient_lines = net.gradient.size();
       r.isolines = net.isolines.size();
+    }
+    if (!folded.empty() && refinements < options.max_fold_refinements) {
+      ++refinements;
+      ++r.fold_refinements;
+      refine_around(m, folded_points, folded_corners, 1.5 * h, 0.7, local_scale);
+      if (err > 0.04) h *= std::sqrt(count / double(options.target_vertices));
+      continue;
     }
     if (err <= 0.04) break;
     h *= std::sqrt(count / double(options.target_vertices));

@@ -56,6 +56,11 @@ struct RemeshOptions {
   /// Default true.
   bool repair_faces = true;
   RepairFacesOptions repair;
+  /// When faces stay folded after the repair (a net coarser than a thin part
+  /// under it), trace again with the spacing 0.7 times finer within 1.5 h of
+  /// them, at most this many times; the output with the fewest folded faces
+  /// (then nearest the target count) is kept. 0 = never. Default 3.
+  std::size_t max_fold_refinements = 3;
   ConformOptions conform;
   /// Without `conforming`: carry stopped flow lines on through the quads
   /// beyond to another stopped line (or the boundary) where they meet end to
@@ -96,6 +101,7 @@ struct RemeshResult {
   RepairFacesStats repair;  ///< of the face repair of the output kept
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
+  std::size_t fold_refinements = 0;         ///< rounds made finer around faces left folded
   std::vector<std::pair<std::string, double>> stage_seconds;
   VertexData<double> u;                     ///< the field on the input mesh
   LaplacianWeights weights_used = LaplacianWeights::Cotan;

@@ -223,10 +223,8 @@ TEST(ConformingRemesh, SharedMeshes) {
     ao.cluster_radius = 5.0 * std::sqrt(1.08 * area / double(o.target_vertices));  // as the CLI does
     const RemeshResult r = remesh(pm, auto_constraints(pm.mesh, ao).constraints, o);
     const ConformResult c = make_conforming(pm.mesh, r.mesh, r.vertex_points, r.straight_vertices);
-    // Long sharp creases cut the net into odd faces along them, which pair
-    // up badly: the 85% is not reached there yet (0.83-0.85 measured,
-    // docs/PERFORMANCE.md), so this guards against a fall below 80%.
-    const bool creases = path.stem() == "fandisk" || path.stem() == "joint" || path.stem() == "plane_holes";
-    expect_conforming(pm, r, c, false, creases ? 0.80 : 0.85);
+    // The 85% quads, crease meshes included (0.86-0.97 measured,
+    // docs/PERFORMANCE.md).
+    expect_conforming(pm, r, c, false, 0.85);
   }
 }

@@ -10,6 +10,7 @@
 #include <functional>
 #include "hquad/io/read_mesh.h"
 #include "hquad/mesh/closest_point.h"
+#include "hquad/extract/repair_faces.h"
 #include "hquad/remesh.h"
 
 namespace fs = std::filesystem;
@@ -142,4 +143,29 @@ TEST(SharedAwkward, RepairedAndRemeshedOrRefused) {
     EXPECT_EQ(r.check.euler_characteristic(), chi);
     EXPECT_EQ(r.check.boundary_loops, pm.mesh.boundary_loops().size());
   }
+}
+
+// The octopus's tentacle tips are thinner than the default net: faces there
+// stay folded over them whatever the repair does, until the spacing is made
+// finer around them.
+TEST(SharedOctopus, FacesFoldedOverThinPartsAreTracedAgainFiner) {
+  const fs::path path = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes" / "octopus.obj";
+  if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
+  const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
+  RemeshOptions o;
+  double area = 0;
+  for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
+  AutoConstraintOptions ao;
+  ao.cluster_radius = 5.0 * std::sqrt(1.08 * area / double(o.target_vertices));  // as the CLI does
+  const VertexConstraints c = auto_constraints(pm.mesh, ao).constraints;
+  RemeshOptions once = o;
+  once.max_fold_refinements = 0;
+  const RemeshResult plain = remesh(pm, c, once);
+  EXPECT_EQ(plain.fold_refinements, 0u);
+  EXPECT_FALSE(find_face_defects(pm.mesh, plain.mesh).inverted.empty()) << "the control should have folded faces";
+  const RemeshResult r = remesh(pm, c, o);
+  EXPECT_GT(r.fold_refinements, 0u);
+  EXPECT_TRUE(find_face_defects(pm.mesh, r.mesh).inverted.empty());
+  EXPECT_TRUE(r.check.manifold() && r.check.closed());
+  EXPECT_NEAR(double(r.mesh.num_vertices()), double(o.target_vertices), 0.1 * double(o.target_vertices));
 }
