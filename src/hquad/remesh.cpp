@@ -455,13 +455,31 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
         options.spacing > 0 ? 0.0 : std::abs(count - double(options.target_vertices)) / double(options.target_vertices);
     // Faces the repair could not turn the right way: fewer of them first,
     // then the vertex count nearer the target.
-    const std::vector<Index> folded = options.repair_faces ? repaired.after.inverted : std::vector<Index>{};
-    const bool better = !have || folded.size() < best_bad || (folded.size() == best_bad && err < best_err);
+    std::vector<Index> folded = options.repair_faces ? repaired.after.inverted : std::vector<Index>{};
     std::vector<Index> folded_corners;
     for (Index f : folded)
       for (Index k = 0; k < ex.mesh.face_size(f); ++k) folded_corners.push_back(ex.mesh.face(f)[k]);
     std::vector<SurfacePoint> folded_points;
     if (!folded.empty()) folded_points = ex.vertex_points;
+    if (folded.empty() && options.conforming && options.repair_faces && options.max_fold_refinements > 0) {
+      // The conforming step's cuts can leave pieces folded over a thin part
+      // too: judge the attempt by what it will become.
+      RemeshResult trial;
+      trial.mesh = ex.mesh;
+      trial.vertex_points = ex.vertex_points;
+      trial.straight_vertices = ex.straight_vertices;
+      try {
+        post_process(m, want_chi, options, options.features && !features.chains.empty() ? &features : nullptr,
+                     repair_grid(), trial);
+        folded = trial.repair.after.inverted;
+        for (Index f : folded)
+          for (Index k = 0; k < trial.mesh.face_size(f); ++k) folded_corners.push_back(trial.mesh.face(f)[k]);
+        if (!folded.empty()) folded_points = trial.vertex_points;
+      } catch (const InternalError&) {
+        // A post-process that fails here fails on the kept attempt too, and is reported there.
+      }
+    }
+    const bool better = !have || folded.size() < best_bad || (folded.size() == best_bad && err < best_err);
     if (better) {
       have = true;
       best_err = err;

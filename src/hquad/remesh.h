@@ -57,9 +57,10 @@ struct RemeshOptions {
   bool repair_faces = true;
   RepairFacesOptions repair;
   /// When faces stay folded after the repair (a net coarser than a thin part
-  /// under it), trace again with the spacing 0.7 times finer within 1.5 h of
-  /// them, at most this many times; the output with the fewest folded faces
-  /// (then nearest the target count) is kept. 0 = never. Default 3.
+  /// under it; with `conforming`, after the conforming step and its repair),
+  /// trace again with the spacing 0.7 times finer within 1.5 h of them, at
+  /// most this many times; the output with the fewest folded faces (then
+  /// nearest the target count) is kept. 0 = never. Default 3.
   std::size_t max_fold_refinements = 3;
   ConformOptions conform;
   /// Without `conforming`: carry stopped flow lines on through the quads

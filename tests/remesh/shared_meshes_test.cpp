@@ -168,4 +168,14 @@ TEST(SharedOctopus, FacesFoldedOverThinPartsAreTracedAgainFiner) {
   EXPECT_TRUE(find_face_defects(pm.mesh, r.mesh).inverted.empty());
   EXPECT_TRUE(r.check.manifold() && r.check.closed());
   EXPECT_NEAR(double(r.mesh.num_vertices()), double(o.target_vertices), 0.1 * double(o.target_vertices));
+  // The same for the conforming output, whose cuts can fold pieces too: an
+  // attempt is judged by its conforming result.
+  RemeshOptions conf = o;
+  conf.conforming = true;
+  RemeshOptions conf_once = conf;
+  conf_once.max_fold_refinements = 0;
+  EXPECT_FALSE(find_face_defects(pm.mesh, remesh(pm, c, conf_once).mesh).inverted.empty());
+  const RemeshResult rc = remesh(pm, c, conf);
+  EXPECT_TRUE(find_face_defects(pm.mesh, rc.mesh).inverted.empty());
+  for (std::size_t f = 0; f < rc.mesh.num_faces(); ++f) ASSERT_LE(rc.mesh.face_size(f), 4u);
 }
