@@ -83,6 +83,50 @@ std::vector<long> euler_per_input_component(const TriMesh& m, const PolyMesh& me
   return chi;
 }
 
+// The output keeps the input's topology: manifold, the Euler characteristic
+// of every input component, the input's boundary loop count. `check` and
+// `chi` (optional) receive what was measured.
+bool keeps_topology(const TriMesh& m, const std::vector<long>& want_chi, const PolyMesh& mesh,
+                    const std::vector<SurfacePoint>& points, MeshCheck* check = nullptr,
+                    std::vector<long>* chi = nullptr) {
+  const MeshCheck chk = check_mesh(mesh);
+  std::vector<long> got = euler_per_input_component(m, mesh, points);
+  const bool ok = chk.manifold() && got == want_chi && chk.boundary_loops == m.boundary_loops().size();
+  if (check) *check = chk;
+  if (chi) *chi = std::move(got);
+  return ok;
+}
+
+// The face repair on a copy of an output that keeps the topology, taken
+// only if the repaired one keeps it too (it always should); when it is not
+// taken, nothing counts as applied and what is left is what was found.
+// `check` follows the mesh kept.
+RepairFacesStats repair_keeping_topology(const TriMesh& m, const std::vector<long>& want_chi,
+                                         const RepairFacesOptions& o,
+                                         const std::shared_ptr<const InputTriangleGrid>& grid, PolyMesh& mesh,
+                                         std::vector<SurfacePoint>& points, std::vector<char>& flags,
+                                         std::vector<char>* feature_vertices, MeshCheck& check) {
+  PolyMesh repaired = mesh;
+  std::vector<SurfacePoint> repaired_points = points;
+  std::vector<char> repaired_flags = flags;
+  std::vector<char> repaired_features = feature_vertices ? *feature_vertices : std::vector<char>{};
+  RepairFacesStats st = repair_faces(m, repaired, repaired_points, repaired_flags, o,
+                                     feature_vertices ? &repaired_features : nullptr, grid);
+  if (st.splits + st.collapses + st.relocations == 0) return st;
+  MeshCheck chk;
+  if (!keeps_topology(m, want_chi, repaired, repaired_points, &chk)) {
+    st.splits = st.collapses = st.relocations = 0;
+    st.after = st.before;
+    return st;
+  }
+  mesh = std::move(repaired);
+  points = std::move(repaired_points);
+  flags = std::move(repaired_flags);
+  if (feature_vertices) *feature_vertices = std::move(repaired_features);
+  check = chk;
+  return st;
+}
+
 // The number of times the neighbours of v, in rotation order and skipping
 // those tied with v, change between above and below.
 int sign_changes(const TriMesh& m, const VertexData<double>& u, Index v) {
@@ -193,11 +237,8 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
                   const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
                   RemeshResult& r) {
   auto verify = [&](const char* step) {
-    const MeshCheck chk = check_mesh(r.mesh);
-    const bool ok = chk.manifold() && euler_per_input_component(m, r.mesh, r.vertex_points) == want_chi &&
-                    chk.boundary_loops == m.boundary_loops().size();
-    if (!ok) throw InternalError(std::string("the ") + step + " step broke the mesh topology");
-    r.check = chk;
+    if (!keeps_topology(m, want_chi, r.mesh, r.vertex_points, &r.check))
+      throw InternalError(std::string("the ") + step + " step broke the mesh topology");
   };
   bool changed = false;
   if (o.conforming) {
@@ -216,9 +257,8 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
     // checks out (it always should), else the mesh stays as extracted.
     std::vector<char> straight;
     ConformResult c = join_t_junctions(m, r.mesh, r.vertex_points, r.straight_vertices, o.conform, &straight);
-    const MeshCheck chk = check_mesh(c.mesh);
-    if (c.stats.strips > 0 && chk.manifold() && euler_per_input_component(m, c.mesh, c.vertex_points) == want_chi &&
-        chk.boundary_loops == m.boundary_loops().size()) {
+    MeshCheck chk;
+    if (c.stats.strips > 0 && keeps_topology(m, want_chi, c.mesh, c.vertex_points, &chk)) {
       r.mesh = std::move(c.mesh);
       r.vertex_points = std::move(c.vertex_points);
       r.straight_vertices = std::move(straight);
@@ -238,28 +278,15 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
   // and collapses keep the mesh conforming), keeping the unrepaired mesh
   // should the topology check disagree.
   if (o.repair_faces && changed) {
-    PolyMesh mesh = r.mesh;
-    std::vector<SurfacePoint> points = r.vertex_points;
-    std::vector<char> flags = r.straight_vertices;
     std::vector<char> marks;
-    if (features) marks = feature_marks(m, *features, points);
-    const RepairFacesStats st = repair_faces(m, mesh, points, flags, o.repair, features ? &marks : nullptr, grid);
+    if (features) marks = feature_marks(m, *features, r.vertex_points);
+    const RepairFacesStats st = repair_keeping_topology(m, want_chi, o.repair, grid, r.mesh, r.vertex_points,
+                                                        r.straight_vertices, features ? &marks : nullptr, r.check);
+    r.repair.splits += st.splits;
+    r.repair.collapses += st.collapses;
+    r.repair.relocations += st.relocations;
     // What is left is of the mesh kept: the repaired one, or the one repaired before.
-    r.repair.after = st.before;
-    if (st.splits + st.collapses + st.relocations > 0) {
-      const MeshCheck chk = check_mesh(mesh);
-      if (chk.manifold() && euler_per_input_component(m, mesh, points) == want_chi &&
-          chk.boundary_loops == m.boundary_loops().size()) {
-        r.mesh = std::move(mesh);
-        r.vertex_points = std::move(points);
-        r.straight_vertices = std::move(flags);
-        r.check = chk;
-        r.repair.splits += st.splits;
-        r.repair.collapses += st.collapses;
-        r.repair.relocations += st.relocations;
-        r.repair.after = st.after;
-      }
-    }
+    r.repair.after = st.after;
   }
 }
 
@@ -325,6 +352,9 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                                " corners, " + std::to_string(r.feature_edges) + " edges");
   }
   const FeatureSkeleton* feature_ptr = options.features && !features.chains.empty() ? &features : nullptr;
+  // The post-processes' marks protect corners and chain nodes, also where
+  // the chains were dropped (harmless there).
+  const FeatureSkeleton* const skeleton = feature_ptr;
 
   PlacementOptions po = options.placement;
   po.tau = options.tau;
@@ -349,6 +379,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   bool have = false;
   double best_err = std::numeric_limits<double>::infinity();
   std::size_t best_bad = std::numeric_limits<std::size_t>::max();
+  bool best_processed = false;  // the kept attempt went through post_process already
   int retries = 0;
   for (int attempt = 0; attempt < 16; ++attempt) {
     ++r.attempts;
@@ -369,39 +400,16 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     if (feature_ptr && options.simplify_chain_faces)
       simplified = simplify_chain_faces(m, feature_ptr, ex.mesh, ex.vertex_points, ex.straight_vertices, ex.features,
                                         options.chain_simplify);
-    MeshCheck chk = check_mesh(ex.mesh);
-    std::vector<long> got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
-    auto topology_ok = [&] {
-      return chk.manifold() && got_chi == want_chi && chk.boundary_loops == m.boundary_loops().size();
-    };
+    MeshCheck chk;
+    std::vector<long> got_chi;
+    const bool topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
     // Faces folded over thin parts, wound against the surface or of no area:
-    // split along diagonals or collapsed away. Only a valid extraction is
-    // repaired (so the repair never changes which net is kept), and the
-    // repair keeps the topology; should the check disagree, the unrepaired
-    // mesh is kept.
+    // split along diagonals, collapsed away or moved. Only a valid extraction
+    // is repaired, so the repair never changes which net is kept.
     RepairFacesStats repaired;
-    if (options.repair_faces && topology_ok()) {
-      PolyMesh unrepaired_mesh = ex.mesh;
-      std::vector<SurfacePoint> unrepaired_points = ex.vertex_points;
-      std::vector<char> unrepaired_flags = ex.straight_vertices;
-      repaired = repair_faces(m, ex.mesh, ex.vertex_points, ex.straight_vertices, options.repair,
-                              feature_ptr ? &ex.features.vertices : nullptr, repair_grid());
-      if (repaired.splits + repaired.collapses + repaired.relocations > 0) {
-        const MeshCheck chk0 = chk;
-        const std::vector<long> chi0 = got_chi;
-        chk = check_mesh(ex.mesh);
-        got_chi = euler_per_input_component(m, ex.mesh, ex.vertex_points);
-        if (!topology_ok()) {
-          ex.mesh = std::move(unrepaired_mesh);
-          ex.vertex_points = std::move(unrepaired_points);
-          ex.straight_vertices = std::move(unrepaired_flags);
-          repaired = RepairFacesStats{};
-          chk = chk0;
-          got_chi = chi0;
-        }
-      }
-    }
-    const bool topo_ok = topology_ok();
+    if (options.repair_faces && topo_ok)
+      repaired = repair_keeping_topology(m, want_chi, options.repair, repair_grid(), ex.mesh, ex.vertex_points,
+                                         ex.straight_vertices, feature_ptr ? &ex.features.vertices : nullptr, chk);
     std::string why;
     if (!topo_ok) {
       const std::vector<long>& got = got_chi;
@@ -453,52 +461,59 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     }
     const double err =
         options.spacing > 0 ? 0.0 : std::abs(count - double(options.target_vertices)) / double(options.target_vertices);
+    // The attempt as it will be output. With --conforming it is
+    // post-processed here, on a copy, since the conforming step's cuts can
+    // leave pieces folded over a thin part too; it is judged by that.
+    RemeshResult cand;
+    cand.mesh = std::move(ex.mesh);
+    cand.vertex_points = std::move(ex.vertex_points);
+    cand.straight_vertices = std::move(ex.straight_vertices);
+    cand.repair = repaired;
+    cand.check = chk;
+    bool processed = false;
+    std::vector<Index> folded = options.repair_faces ? repaired.after.inverted : std::vector<Index>{};
+    if (folded.empty() && options.conforming && options.repair_faces && options.max_fold_refinements > 0) {
+      RemeshResult trial = cand;
+      try {
+        post_process(m, want_chi, options, skeleton, repair_grid(), trial);
+        cand = std::move(trial);
+        processed = true;
+        folded = cand.repair.after.inverted;
+      } catch (const InternalError&) {
+        // It fails on the kept attempt too, and is reported there.
+      }
+      timer.done("conforming", processed ? std::to_string(cand.mesh.num_vertices()) + " vertices, " +
+                                               std::to_string(cand.mesh.num_faces()) + " faces"
+                                         : std::string("failed on this attempt"));
+    }
     // Faces the repair could not turn the right way: fewer of them first,
     // then the vertex count nearer the target.
-    std::vector<Index> folded = options.repair_faces ? repaired.after.inverted : std::vector<Index>{};
     std::vector<Index> folded_corners;
     for (Index f : folded)
-      for (Index k = 0; k < ex.mesh.face_size(f); ++k) folded_corners.push_back(ex.mesh.face(f)[k]);
-    std::vector<SurfacePoint> folded_points;
-    if (!folded.empty()) folded_points = ex.vertex_points;
-    if (folded.empty() && options.conforming && options.repair_faces && options.max_fold_refinements > 0) {
-      // The conforming step's cuts can leave pieces folded over a thin part
-      // too: judge the attempt by what it will become.
-      RemeshResult trial;
-      trial.mesh = ex.mesh;
-      trial.vertex_points = ex.vertex_points;
-      trial.straight_vertices = ex.straight_vertices;
-      try {
-        post_process(m, want_chi, options, options.features && !features.chains.empty() ? &features : nullptr,
-                     repair_grid(), trial);
-        folded = trial.repair.after.inverted;
-        for (Index f : folded)
-          for (Index k = 0; k < trial.mesh.face_size(f); ++k) folded_corners.push_back(trial.mesh.face(f)[k]);
-        if (!folded.empty()) folded_points = trial.vertex_points;
-      } catch (const InternalError&) {
-        // A post-process that fails here fails on the kept attempt too, and is reported there.
-      }
-    }
+      for (Index k = 0; k < cand.mesh.face_size(f); ++k) folded_corners.push_back(cand.mesh.face(f)[k]);
+    const bool refine = !folded.empty() && refinements < options.max_fold_refinements;
+    if (refine) refine_around(m, cand.vertex_points, folded_corners, 1.5 * h, 0.7, local_scale);
     const bool better = !have || folded.size() < best_bad || (folded.size() == best_bad && err < best_err);
     if (better) {
       have = true;
       best_err = err;
       best_bad = folded.size();
-      r.mesh = std::move(ex.mesh);
-      r.vertex_points = std::move(ex.vertex_points);
-      r.straight_vertices = std::move(ex.straight_vertices);
+      r.mesh = std::move(cand.mesh);
+      r.vertex_points = std::move(cand.vertex_points);
+      r.straight_vertices = std::move(cand.straight_vertices);
+      r.repair = cand.repair;
+      r.check = cand.check;
+      r.conform = cand.conform;
+      best_processed = processed;
       r.extraction = ex.stats;
       r.chain_simplify = simplified;
-      r.repair = repaired;
-      r.check = chk;
       r.spacing = h;
       r.gradient_lines = net.gradient.size();
       r.isolines = net.isolines.size();
     }
-    if (!folded.empty() && refinements < options.max_fold_refinements) {
+    if (refine) {
       ++refinements;
       ++r.fold_refinements;
-      refine_around(m, folded_points, folded_corners, 1.5 * h, 0.7, local_scale);
       if (err > 0.04) h *= std::sqrt(count / double(options.target_vertices));
       continue;
     }
@@ -508,10 +523,8 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   if (!have)
     throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
                         "try a smaller spacing");
-  if (options.conforming || options.triangulate || options.join_t_junctions) {
-    // Marks from the skeleton protect corners and chain nodes (harmless where the chains were dropped).
-    post_process(m, want_chi, options, options.features && !features.chains.empty() ? &features : nullptr,
-                 options.repair_faces ? repair_grid() : nullptr, r);
+  if ((options.conforming || options.triangulate || options.join_t_junctions) && !best_processed) {
+    post_process(m, want_chi, options, skeleton, options.repair_faces ? repair_grid() : nullptr, r);
     timer.done(options.conforming ? "conforming" : options.triangulate ? "triangulate" : "t-junctions",
                std::to_string(r.mesh.num_vertices()) + " vertices, " + std::to_string(r.mesh.num_faces()) + " faces" +
                    (options.conforming ? std::string()
