@@ -96,26 +96,8 @@ class Collapser {
   }
 
   void rebuild() {
-    std::vector<Index> id(m_.num_vertices(), kInvalid);
-    PolyMesh out;
-    std::vector<SurfacePoint> pts;
-    std::vector<char> fl;
-    for (auto& f : faces_) {
-      for (Index& v : f) {
-        if (id[v] == kInvalid) {
-          id[v] = Index(out.positions.size());
-          out.positions.push_back(m_.positions[v]);
-          pts.push_back(points_[v]);
-          fl.push_back(flags_[v]);
-        }
-        v = id[v];
-      }
-      out.add_face(f);
-    }
-    if (feat_) renumber_features(*feat_, id, out.positions.size());
-    m_ = std::move(out);
-    points_ = std::move(pts);
-    flags_ = std::move(fl);
+    const std::vector<Index> id = face_edits::rebuild_mesh(faces_, m_, points_, flags_);
+    if (feat_) renumber_features(*feat_, id, m_.num_vertices());
   }
 
   PolyMesh& m_;

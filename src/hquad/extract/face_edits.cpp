@@ -54,4 +54,36 @@ bool link_condition(const std::vector<const Face*>& at_a, const std::vector<cons
   return common == thirds;
 }
 
+std::vector<Index> rebuild_mesh(std::vector<Face>& faces, PolyMesh& mesh, std::vector<SurfacePoint>& points,
+                                std::vector<char>& flags) {
+  std::vector<Index> id(mesh.num_vertices(), kInvalid);
+  PolyMesh out;
+  std::vector<SurfacePoint> pts;
+  std::vector<char> fl;
+  for (Face& f : faces) {
+    if (f.empty()) continue;
+    for (Index& v : f) {
+      if (id[v] == kInvalid) {
+        id[v] = Index(out.positions.size());
+        out.positions.push_back(mesh.positions[v]);
+        pts.push_back(points[v]);
+        fl.push_back(flags[v]);
+      }
+      v = id[v];
+    }
+    out.add_face(f);
+  }
+  mesh = std::move(out);
+  points = std::move(pts);
+  flags = std::move(fl);
+  return id;
+}
+
+std::vector<char> renumbered(const std::vector<char>& values, const std::vector<Index>& id, std::size_t count) {
+  std::vector<char> out(count, 0);
+  for (std::size_t v = 0; v < values.size() && v < id.size(); ++v)
+    if (id[v] != kInvalid) out[id[v]] = values[v];
+  return out;
+}
+
 }  // namespace hquad::face_edits

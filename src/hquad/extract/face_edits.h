@@ -5,6 +5,8 @@
 // collapse keeps the mesh manifold whichever pass makes it.
 #include <vector>
 
+#include "hquad/mesh/poly_mesh.h"
+#include "hquad/trace/surface_point.h"
 #include "hquad/types.h"
 
 namespace hquad::face_edits {
@@ -27,5 +29,16 @@ std::vector<Index> neighbours(const std::vector<const Face*>& faces, Index v);
 /// the common neighbours of a and b are exactly the third corners of the
 /// triangles on the edge.
 bool link_condition(const std::vector<const Face*>& at_a, const std::vector<const Face*>& at_b, Index a, Index b);
+
+/// Replaces `mesh` by the mesh of `faces` (empty ones skipped, corners
+/// renumbered in place) with only the vertices they use, in order of first
+/// use; `points` and `flags` follow. Returns each old vertex's new index
+/// (kInvalid where no face uses it), for other per-vertex data to follow.
+std::vector<Index> rebuild_mesh(std::vector<Face>& faces, PolyMesh& mesh, std::vector<SurfacePoint>& points,
+                                std::vector<char>& flags);
+
+/// `values` per old vertex, renumbered by `id` (as rebuild_mesh returns) to
+/// `count` vertices.
+std::vector<char> renumbered(const std::vector<char>& values, const std::vector<Index>& id, std::size_t count);
 
 }  // namespace hquad::face_edits

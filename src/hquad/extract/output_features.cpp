@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "hquad/extract/face_edits.h"
+
 namespace hquad {
 
 std::vector<char> feature_marks(const TriMesh& mesh, const FeatureSkeleton& skeleton,
@@ -38,10 +40,7 @@ void rename_feature_vertex(OutputFeatures& f, Index from, Index to) {
 }
 
 void renumber_features(OutputFeatures& f, const std::vector<Index>& id, std::size_t new_count) {
-  std::vector<char> v(new_count, 0);
-  for (std::size_t i = 0; i < f.vertices.size() && i < id.size(); ++i)
-    if (id[i] != kInvalid) v[id[i]] = f.vertices[i];
-  f.vertices = std::move(v);
+  f.vertices = face_edits::renumbered(f.vertices, id, new_count);
   std::vector<std::array<Index, 2>> edges;
   for (const auto& e : f.chain_edges)
     if (e[0] < id.size() && e[1] < id.size() && id[e[0]] != kInvalid && id[e[1]] != kInvalid)

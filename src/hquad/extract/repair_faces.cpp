@@ -606,27 +606,8 @@ class Repairer {
   }
 
   void rebuild() {
-    std::vector<Index> id(mesh_.num_vertices(), kInvalid);
-    PolyMesh out;
-    std::vector<SurfacePoint> pts;
-    std::vector<char> fl, feat;
-    for (Face& f : faces_) {
-      for (Index& v : f) {
-        if (id[v] == kInvalid) {
-          id[v] = Index(out.positions.size());
-          out.positions.push_back(mesh_.positions[v]);
-          pts.push_back(points_[v]);
-          fl.push_back(flags_[v]);
-          if (features_) feat.push_back((*features_)[v]);
-        }
-        v = id[v];
-      }
-      out.add_face(f);
-    }
-    mesh_ = std::move(out);
-    points_ = std::move(pts);
-    flags_ = std::move(fl);
-    if (features_) *features_ = std::move(feat);
+    const std::vector<Index> id = face_edits::rebuild_mesh(faces_, mesh_, points_, flags_);
+    if (features_) *features_ = face_edits::renumbered(*features_, id, mesh_.num_vertices());
   }
 
   const TriMesh& m_;

@@ -398,29 +398,10 @@ class Simplifier {
   }
 
   void rebuild() {
-    std::vector<Index> id(m_.num_vertices(), kInvalid);
-    PolyMesh out;
-    std::vector<SurfacePoint> pts;
-    std::vector<char> st;
-    for (Face& f : faces_) {
-      if (f.empty()) continue;
-      for (Index& v : f) {
-        if (id[v] == kInvalid) {
-          id[v] = Index(out.positions.size());
-          out.positions.push_back(m_.positions[v]);
-          pts.push_back(points_[v]);
-          st.push_back(straight_[v]);
-        }
-        v = id[v];
-      }
-      out.add_face(f);
-    }
+    const std::vector<Index> id = face_edits::rebuild_mesh(faces_, m_, points_, straight_);
     feat_.chain_edges.clear();
     for (const Edge& e : chain_) feat_.chain_edges.push_back({e.first, e.second});
-    renumber_features(feat_, id, out.positions.size());
-    m_ = std::move(out);
-    points_ = std::move(pts);
-    straight_ = std::move(st);
+    renumber_features(feat_, id, m_.num_vertices());
   }
 
   const TriMesh& in_;
