@@ -11,6 +11,7 @@
 
 #include "hquad/errors.h"
 #include "hquad/mesh/union_find.h"
+#include "hquad/trace/proximity_grid.h"
 
 namespace hquad {
 
@@ -820,14 +821,9 @@ class GraphBuilder {
     const auto& cv = feat_->chains[c].vertices;
     const Index n = Index(cv.size());
     if (feat_->chains[c].closed && p1 <= p0) p1 += n;
-    const Vec3 d = x1 - x0;
-    const double len2 = d.squaredNorm();
     double worst = 0;
-    for (Index j = Index(std::floor(p0)) + 1; double(j) < p1; ++j) {
-      const Vec3 p = m_.position(cv[j % n]);
-      const double t = len2 > 0 ? std::clamp((p - x0).dot(d) / len2, 0.0, 1.0) : 0.0;
-      worst = std::max(worst, (x0 + t * d - p).norm());
-    }
+    for (Index j = Index(std::floor(p0)) + 1; double(j) < p1; ++j)
+      worst = std::max(worst, point_segment_distance(m_.position(cv[j % n]), x0, x1));
     return worst;
   }
 
@@ -840,14 +836,10 @@ class GraphBuilder {
     const Index n = Index(cv.size());
     const Index j0 = Index(std::floor(p0)) + 1, j1 = Index(std::ceil(p1)) - 1;
     if (j1 < j0 || depth > 40) return;
-    const Vec3 d = x1 - x0;
-    const double len2 = d.squaredNorm();
     Index best = kInvalid;
     double best_dist = tol;
     for (Index j = j0; j <= j1; ++j) {
-      const Vec3 p = m_.position(cv[j % n]);
-      const double s = len2 > 0 ? std::clamp((p - x0).dot(d) / len2, 0.0, 1.0) : 0.0;
-      const double dist = (x0 + s * d - p).norm();
+      const double dist = point_segment_distance(m_.position(cv[j % n]), x0, x1);
       if (dist > best_dist) {
         best_dist = dist;
         best = j;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "hquad/extract/face_edits.h"
+#include "hquad/trace/proximity_grid.h"
 
 namespace hquad {
 
@@ -93,13 +94,9 @@ class InputCurves {
       if (lo > hi) std::swap(lo, hi);
       if (!(px > lo && px < hi)) return std::numeric_limits<double>::infinity();
     }
-    const Vec3 ab = b - a;
     double worst = 0;
-    for (double i = std::floor(lo) + 1; i < hi; i += 1) {
-      const Vec3 q = m_.position(cv.vertices[std::size_t(std::fmod(i, n))]);
-      const double t = ab.squaredNorm() > 0 ? std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-      worst = std::max(worst, (a + t * ab - q).norm());
-    }
+    for (double i = std::floor(lo) + 1; i < hi; i += 1)
+      worst = std::max(worst, point_segment_distance(m_.position(cv.vertices[std::size_t(std::fmod(i, n))]), a, b));
     return worst;
   }
 
