@@ -11,6 +11,7 @@
 #include "hquad/field/gradient.h"
 #include "hquad/mesh/edge_paths.h"
 #include "hquad/mesh/features.h"
+#include "hquad/mesh/ring_signs.h"
 #include "hquad/spacing/curvature.h"
 #include "hquad/spacing/spacing_field.h"
 #include <memory>
@@ -127,19 +128,6 @@ RepairFacesStats repair_keeping_topology(const TriMesh& m, const std::vector<lon
   return st;
 }
 
-// The number of times the neighbours of v, in rotation order and skipping
-// those tied with v, change between above and below.
-int sign_changes(const TriMesh& m, const VertexData<double>& u, Index v) {
-  std::vector<int> signs;
-  m.for_each_neighbour(v, [&](Index w) {
-    if (u[w] != u[v]) signs.push_back(u[w] > u[v] ? 1 : -1);
-  });
-  int changes = 0;
-  for (std::size_t i = 0; i + 1 < signs.size(); ++i) changes += signs[i] != signs[i + 1];
-  if (!m.is_boundary_vertex(v) && signs.size() > 1) changes += signs.back() != signs.front();
-  return changes;
-}
-
 CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const VertexData<double>& u) {
   CriticalSeeds s;
   for (const CriticalSet& set : cp.sets) {
@@ -159,7 +147,7 @@ CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const Verte
       Index best = set.vertices.front();
       int best_score = -1;
       for (Index v : set.vertices) {
-        const int score = 2 * sign_changes(m, u, v) + (m.is_boundary_vertex(v) ? 0 : 1);
+        const int score = 2 * ring_signs(m, u, v).changes + (m.is_boundary_vertex(v) ? 0 : 1);
         if (score > best_score) {
           best_score = score;
           best = v;

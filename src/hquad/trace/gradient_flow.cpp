@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hquad/errors.h"
+#include "hquad/mesh/ring_signs.h"
 
 namespace hquad {
 
@@ -32,27 +33,6 @@ FaceFrame face_frame(const TriMesh& m, Index f) {
   }
   fr.ok = true;
   return fr;
-}
-
-// Vertex v is a saddle of the piecewise-linear field: no neighbour ties with
-// it and its neighbours, in rotation order, change between above and below at
-// least 4 times round an interior vertex (index 1 - changes / 2 < 0), or form
-// at least 3 runs along a boundary vertex's open fan (its doubled ring has 4).
-// This is the classification of critical_points.h for a one-vertex set.
-bool is_saddle_vertex(const TriMesh& m, const VertexData<double>& u, Index v) {
-  int changes = 0, first = 0, last = 0;
-  bool tie = false;
-  m.for_each_neighbour(v, [&](Index w) {
-    if (u[w] == u[v]) tie = true;
-    const int s = u[w] > u[v] ? 1 : -1;
-    if (first == 0) first = s;
-    else if (s != last) ++changes;
-    last = s;
-  });
-  if (tie || first == 0) return false;
-  if (m.is_boundary_vertex(v)) return changes >= 2;
-  if (last != first) ++changes;  // close the ring
-  return changes >= 4;
 }
 
 // Where the straight move a -> b (length seg, inside `face`) first fails
