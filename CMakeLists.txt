@@ -54,13 +54,17 @@ hquad_add_module(spacing hquad_field TBB::tbb)
 hquad_add_module(trace hquad_mesh TBB::tbb)
 hquad_add_module(extract hquad_trace)
 
-file(GLOB _top_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/hquad/*.cpp)
+# hquad_core: the pipeline (remesh.cpp) and the API layer front ends call
+# (src/hquad/api/, umbrella header hquad/hquad.h).
+file(GLOB _top_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/hquad/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/hquad/api/*.cpp)
 add_library(hquad_core STATIC ${_top_src})
 target_include_directories(hquad_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hquad_core PUBLIC hquad_extract hquad_trace hquad_spacing hquad_field hquad_io hquad_mesh nlohmann_json::nlohmann_json)
 add_library(hquad::hquad ALIAS hquad_core)
 
-add_executable(hquad_cli apps/hquad/main.cpp)
+file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/hquad/*.cpp)
+add_executable(hquad_cli ${_cli_src})
 set_target_properties(hquad_cli PROPERTIES OUTPUT_NAME hquad RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(hquad_cli PRIVATE hquad::hquad nlohmann_json::nlohmann_json TBB::tbb)
 if(TARGET CLI11::CLI11)

@@ -1,0 +1,65 @@
+#include "hquad/api/field.h"
+
+#include "hquad/errors.h"
+#include "hquad/io/read_mesh.h"
+#include "hquad/io/write_mesh.h"
+#include "hquad/remesh.h"
+
+namespace hquad::api {
+
+const char* weights_name(LaplacianWeights weights) {
+  return weights == LaplacianWeights::Cotan ? "cotan" : "mean-value";
+}
+
+LaplacianWeights parse_weights(const std::string& w) {
+  if (w == "cotan") return LaplacianWeights::Cotan;
+  if (w == "mean-value") return LaplacianWeights::MeanValue;
+  throw OptionError("--weights must be cotan or mean-value, not '" + w + "'");
+}
+
+FieldResult compute_field(const LoadedMesh& mesh, const ChosenConstraints& constraints, const FieldOptions& options,
+                          const Progress& progress) {
+  const TriMesh& m = mesh.prepared.mesh;
+  FieldResult r;
+  StageClock clock;
+  if (options.mean_value_fallback) {
+    // The same solve remesh makes, so a field shown here is the field remesh traces.
+    RemeshOptions ro;
+    ro.weights = options.weights;
+    ro.mean_value_fallback = true;
+    RemeshField rf = solve_remesh_field(mesh.prepared, constraints.vertex, ro);
+    r.u = std::move(rf.u);
+    r.weights_used = rf.weights_used;
+    r.spurious_extrema = rf.spurious_extrema;
+  } else {
+    HarmonicOptions ho;
+    ho.weights = options.weights;
+    r.u = solve_harmonic(m, constraints.vertex, ho);
+    r.weights_used = options.weights;
+  }
+  r.solve_seconds = clock.lap();
+  progress.report_stage("solve", r.solve_seconds, std::string(weights_name(r.weights_used)) + " weights");
+  if (options.gradient) {
+    r.gradient = compute_gradient(m, r.u);
+    progress.report_stage("gradient", clock.lap());
+  }
+  r.critical = classify_critical_points(m, r.u);
+  const CriticalCounts& t = r.critical.total;
+  progress.report_stage("classify", clock.lap(),
+                        std::to_string(t.minima) + " minima, " + std::to_string(t.maxima) + " maxima, " +
+                            std::to_string(t.saddles) + " saddles" +
+                            (r.critical.morse_ok ? "" : " (Morse check FAILED)"));
+  return r;
+}
+
+std::string field_file_contents(const std::string& path, const LoadedMesh& mesh, const VertexData<double>& u) {
+  const MeshFormat format = format_from_path(path);
+  if (format == MeshFormat::Stl)
+    throw InputError("'" + path + "': writing STL is not supported (it cannot hold polygons); use .obj, .off or .ply");
+  WriteOptions wo;
+  wo.vertex_scalar = &u;
+  wo.scalar_name = "u";
+  return write_mesh_to_string(to_poly_mesh(mesh.prepared.mesh), format, wo);
+}
+
+}  // namespace hquad::api

@@ -1,0 +1,51 @@
+#pragma once
+// The whole of `hquad field`: the harmonic field under chosen constraints
+// (paper section 4), optionally its gradient, and its critical points with
+// the Morse check; optionally the cotan -> mean-value fallback remesh uses.
+#include <optional>
+#include <string>
+
+#include "hquad/api/constraints.h"
+#include "hquad/api/progress.h"
+#include "hquad/field/critical_points.h"
+#include "hquad/field/gradient.h"
+#include "hquad/field/harmonic.h"
+
+namespace hquad::api {
+
+struct FieldOptions {
+  /// Laplacian weights (`--weights`). Default cotan.
+  LaplacianWeights weights = LaplacianWeights::Cotan;
+  /// With cotan weights, solve again with mean-value weights when the field
+  /// has extrema at unconstrained vertices (what remesh does). Default false:
+  /// `hquad field` reports the field of the weights asked for.
+  bool mean_value_fallback = false;
+  /// Also compute g1 = grad u and g2 = n x g1 per face. Default false.
+  bool gradient = false;
+};
+
+struct FieldResult {
+  VertexData<double> u;  ///< per prepared-mesh vertex
+  LaplacianWeights weights_used = LaplacianWeights::Cotan;
+  Index spurious_extrema = 0;  ///< unconstrained extrema of the cotan field (with the fallback only)
+  CriticalPoints critical;     ///< of u, with the Morse check (critical.morse_ok)
+  std::optional<GradientField> gradient;  ///< when FieldOptions::gradient
+  double solve_seconds = 0;
+};
+
+/// "cotan" or "mean-value".
+const char* weights_name(LaplacianWeights weights);
+/// Parses "cotan" / "mean-value"; throws OptionError otherwise.
+LaplacianWeights parse_weights(const std::string& text);
+
+/// Solves and classifies. Progress stages "solve", ["gradient",] "classify".
+/// Throws ConstraintError / SolverError from the solve.
+FieldResult compute_field(const LoadedMesh& mesh, const ChosenConstraints& constraints, const FieldOptions& options = {},
+                          const Progress& progress = {});
+
+/// The prepared mesh with u as PLY vertex property 'u' (the file `--field`
+/// reads back), serialised for `path`'s format. Throws InputError for an
+/// extension that cannot be written.
+std::string field_file_contents(const std::string& path, const LoadedMesh& mesh, const VertexData<double>& u);
+
+}  // namespace hquad::api

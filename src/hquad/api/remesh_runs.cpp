@@ -1,0 +1,125 @@
+#include "hquad/api/remesh_runs.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "hquad/api/outputs.h"
+#include "hquad/api/report.h"
+#include "hquad/errors.h"
+#include "hquad/io/read_mesh.h"
+#include "hquad/io/staged_output.h"
+#include "hquad/io/write_mesh.h"
+
+namespace hquad::api {
+namespace {
+
+std::string label_of(const RunValue& v) {
+  if (!v.label.empty()) return v.label;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v.value);
+  return buf;
+}
+
+void stage(StagedOutput& out, const std::string& path, std::string_view content) {
+  try {
+    out.add(path, content);
+  } catch (const IoError& e) {
+    throw OutputError(e.what());
+  }
+}
+
+}  // namespace
+
+std::vector<PlannedRun> plan_runs(const RemeshRequest& request) {
+  std::vector<PlannedRun> runs;
+  std::vector<RunValue> values = request.values;
+  const bool by_spacing = request.vary == RunParameter::Spacing;
+  if (values.empty())
+    values.push_back({by_spacing ? request.options.spacing : double(request.options.target_vertices), ""});
+  for (const RunValue& v : values) {
+    PlannedRun r;
+    r.label = label_of(v);
+    r.options = request.options;
+    if (by_spacing) {
+      if (!(v.value > 0) || !std::isfinite(v.value))
+        throw OptionError("--spacing takes positive numbers, not '" + r.label + "'");
+      r.options.spacing = v.value;
+    } else {
+      if (!(v.value >= 4 && v.value <= 100000000) || v.value != std::floor(v.value))
+        throw OptionError("--target-vertices must be whole numbers between 4 and 100000000, not '" + r.label + "'");
+      r.options.target_vertices = std::size_t(v.value);
+    }
+    runs.push_back(std::move(r));
+  }
+  if (runs.size() > 1 && request.output.find("{}") == std::string::npos)
+    throw OptionError("several values of --spacing/--target-vertices need a {} in OUT for the value");
+  const bool report_per_run = runs.size() == 1 || request.report.find("{}") != std::string::npos;
+  for (PlannedRun& r : runs) {
+    r.output = fill_placeholder(request.output, r.label);
+    check_mesh_output_path(r.output);
+    if (!request.report.empty()) {
+      const std::string report = fill_placeholder(request.report, r.label);
+      check_output_path(report);
+      if (report_per_run) r.report = report;
+    }
+  }
+  const ConstraintRequest& c = request.constraints;
+  if (!request.field_file.empty() && (!c.spec_name.empty() || !c.spec.empty() || c.auto_mode || c.diameter ||
+                                      !c.auto_seed.empty()))
+    throw OptionError("--field gives the field; constraints options cannot change it");
+  return runs;
+}
+
+RemeshRunsResult remesh_runs(const LoadedMesh& mesh, const RemeshRequest& request,
+                             const std::vector<PlannedRun>& plan, const Progress& progress) {
+  HQUAD_ASSERT(!plan.empty(), "remesh_runs needs at least one planned run");
+  RemeshRunsResult out;
+  const PreparedMesh& pm = mesh.prepared;
+  RemeshOptions base = request.options;
+  base.progress = progress.stage;
+  if (!request.field_file.empty()) {
+    StageClock clock;
+    out.field.u = read_field_for(request.field_file, pm);
+    out.field.seconds = clock.lap();
+    progress.report_stage("field", out.field.seconds, "read from " + request.field_file);
+    out.constraints.method = ConstraintMethod::FieldFile;
+  } else {
+    // The default cluster radius is 5 h, with h estimated from the area for a
+    // target count (the spacing the first run will start from).
+    double area = 0;
+    for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
+    const RemeshOptions& o0 = plan.front().options;
+    const double h_estimate = o0.spacing > 0 ? o0.spacing : std::sqrt(1.08 * area / double(o0.target_vertices));
+    out.constraints = choose_constraints(request.constraints, mesh, 5.0 * h_estimate, progress);
+    out.field = solve_remesh_field(pm, out.constraints.vertex, base);
+  }
+
+  StagedOutput files;
+  for (const PlannedRun& run : plan) {
+    RemeshOptions o = run.options;
+    o.progress = progress.stage;
+    RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
+    if (rec.result.features_dropped)
+      progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");
+    StageClock clock;
+    stage(files, run.output, write_mesh_to_string(rec.result.mesh, format_from_path(run.output)));
+    rec.write_seconds = clock.lap();
+    progress.report_stage("write", rec.write_seconds, run.output);
+    out.runs.push_back(std::move(rec));
+  }
+  if (!request.report.empty()) {
+    for (std::size_t k = 0; k < out.runs.size(); ++k)
+      if (!out.runs[k].run.report.empty())
+        stage(files, out.runs[k].run.report, remesh_report(mesh, request, out, k).dump(2) + "\n");
+    if (out.runs.size() > 1 && request.report.find("{}") == std::string::npos)
+      stage(files, request.report, remesh_reports(mesh, request, out).dump(2) + "\n");
+  }
+  try {
+    files.commit();
+  } catch (const IoError& e) {
+    throw OutputError(e.what());
+  }
+  return out;
+}
+
+}  // namespace hquad::api

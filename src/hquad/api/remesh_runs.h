@@ -1,0 +1,87 @@
+#pragma once
+// Remesh, once or for a list of spacings or target vertex counts from one
+// field solve, writing every output (and report) or none: all runs are
+// computed first, their files staged, and renamed into place together at
+// the end, so a failure on a later value leaves no output of an earlier one
+// and an existing OUT survives a failed run.
+#include <string>
+#include <vector>
+
+#include "hquad/api/constraints.h"
+#include "hquad/api/load.h"
+#include "hquad/api/progress.h"
+#include "hquad/remesh.h"
+
+namespace hquad::api {
+
+/// Which option a list of values varies.
+enum class RunParameter { Spacing, TargetVertices };
+
+/// One value of the list and its label, the text that replaces "{}" in the
+/// output and report paths ("0.01", "2000"). An empty label is made from
+/// the value.
+struct RunValue {
+  double value = 0;
+  std::string label;
+};
+
+/// Everything one `hquad remesh` does.
+struct RemeshRequest {
+  /// Output mesh path (.obj, .off, .ply). With several values it needs a
+  /// "{}", replaced by each value's label.
+  std::string output;
+  /// JSON report path; empty = none. With several values: with "{}" one
+  /// report per run, without it one {"runs": [...]}.
+  std::string report;
+  /// Options of every run; `spacing` / `target_vertices` are set per value.
+  RemeshOptions options;
+  /// What `values` gives. Spacing: the report's options.spacing is the
+  /// value and target_vertices null; TargetVertices: the other way round.
+  RunParameter vary = RunParameter::TargetVertices;
+  /// One run per value; empty = one run with `options` as they are.
+  std::vector<RunValue> values;
+  /// How constraints are chosen (ignored with field_file).
+  ConstraintRequest constraints;
+  /// A field written by `hquad field -o` for this mesh, used instead of
+  /// solving; empty = solve.
+  std::string field_file;
+  /// The weld the mesh was loaded with (the report gives it).
+  double weld = LoadOptions().weld;
+};
+
+/// One run of a request, as planned before any work.
+struct PlannedRun {
+  std::string label;
+  std::string output;  ///< path with the label filled in
+  std::string report;  ///< its own report path, empty when none (or when it goes to the combined report)
+  RemeshOptions options;
+};
+
+/// Checks the request and expands it into runs, before the mesh is read:
+/// values (positive spacings; whole target counts in [4, 1e8]), the "{}"
+/// a list needs, every output and report path (writable, a mesh extension),
+/// and constraints options next to a field file. Throws OptionError or
+/// OutputError.
+std::vector<PlannedRun> plan_runs(const RemeshRequest& request);
+
+struct RemeshRunRecord {
+  PlannedRun run;
+  RemeshResult result;
+  double write_seconds = 0;  ///< serialising and staging the output mesh
+};
+
+struct RemeshRunsResult {
+  ChosenConstraints constraints;  ///< method FieldFile with a field file
+  RemeshField field;              ///< the one field every run used
+  std::vector<RemeshRunRecord> runs;
+};
+
+/// Computes every planned run on `mesh`, then writes every output and report
+/// at once (nothing is written if any run fails). Progress: the
+/// constraints' note and stage, "field", each run's stages and "write".
+/// Throws what plan_runs, choose_constraints, read_field_for and remesh
+/// throw, and OutputError when a file cannot be written.
+RemeshRunsResult remesh_runs(const LoadedMesh& mesh, const RemeshRequest& request,
+                             const std::vector<PlannedRun>& plan, const Progress& progress = {});
+
+}  // namespace hquad::api

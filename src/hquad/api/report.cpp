@@ -1,0 +1,237 @@
+#include "hquad/api/report.h"
+
+#include <algorithm>
+
+namespace hquad::api {
+namespace {
+
+// One row per reported count: JSON key, member, and the phrase of the
+// progress line's summary (nullptr: not summarised). Rows are in summary
+// order; JSON objects sort their keys anyway.
+struct RepairRow {
+  const char* key;
+  Index RepairReport::*count;
+  const char* phrase;
+};
+const RepairRow kRepairRows[] = {
+    {"welded", &RepairReport::welded, "vertices welded"},
+    {"degenerate_faces", &RepairReport::degenerate_faces, "degenerate faces removed"},
+    {"edge_splits", &RepairReport::edge_splits, "edges split to close zero-area gaps"},
+    {"unreferenced", &RepairReport::unreferenced, "unreferenced vertices dropped"},
+    {"flipped", &RepairReport::flipped, "faces flipped"},
+    {"split_vertices", &RepairReport::split_vertices, "pinched vertices split"},
+    {"triangulated_polygons", &RepairReport::triangulated_polygons, "polygons triangulated"},
+};
+
+// The conforming step's object (extract/conforming.h).
+struct ConformRow {
+  const char* key;
+  Json (*value)(const ConformStats&);
+};
+const ConformRow kConformRows[] = {
+    {"merged_groups", [](const ConformStats& c) { return Json(c.merged_groups); }},
+    {"split_polygons", [](const ConformStats& c) { return Json(c.split_polygons); }},
+    {"added_vertices", [](const ConformStats& c) { return Json(c.added_vertices); }},
+    {"triangles", [](const ConformStats& c) { return Json(c.triangles_out); }},
+    {"quads", [](const ConformStats& c) { return Json(c.quads_out); }},
+    {"quad_fraction", [](const ConformStats& c) { return Json(c.quad_fraction()); }},
+    {"fallback_faces", [](const ConformStats& c) { return Json(c.fallback_faces); }},
+};
+
+// The face repair's object: "before" counts are of the extraction, "after"
+// of the output written (extract/repair_faces.h).
+struct FaceRepairRow {
+  const char* key;
+  Json (*value)(const RepairFacesStats&);
+};
+const FaceRepairRow kFaceRepairRows[] = {
+    {"splits", [](const RepairFacesStats& r) { return Json(r.splits); }},
+    {"collapses", [](const RepairFacesStats& r) { return Json(r.collapses); }},
+    {"relocations", [](const RepairFacesStats& r) { return Json(r.relocations); }},
+    {"inverted_before", [](const RepairFacesStats& r) { return Json(r.before.inverted.size()); }},
+    {"degenerate_before", [](const RepairFacesStats& r) { return Json(r.before.degenerate.size()); }},
+    {"inverted_after", [](const RepairFacesStats& r) { return Json(r.after.inverted.size()); }},
+    {"degenerate_after", [](const RepairFacesStats& r) { return Json(r.after.degenerate.size()); }},
+};
+
+Json faces_by_size_report(const MeshCheck& c) {
+  Json j = Json::object();
+  for (std::size_t k = 0; k < c.faces_by_size.size(); ++k)
+    if (c.faces_by_size[k]) j[std::to_string(k)] = c.faces_by_size[k];
+  return j;
+}
+
+Json features_report(const RemeshResult& r) {
+  return {{"chains", r.feature_chains},
+          {"corners", r.feature_corners},
+          {"edges", r.feature_edges},
+          {"output_feature_vertices", r.extraction.feature_nodes},
+          {"dropped", r.features_dropped},
+          {"snapped_vertices", r.chain_simplify.snaps},
+          {"slid_chain_nodes", r.chain_simplify.slides},
+          {"faces_removed", r.chain_simplify.faces_removed},
+          {"quads_gained", r.chain_simplify.quads_gained}};
+}
+
+Json path_or_null(const std::string& path) { return path.empty() ? Json(nullptr) : Json(path); }
+
+void add_constraint_method(Json& j, const ChosenConstraints& c) {
+  j["constraint_method"] = method_name(c.method);
+  if (c.method == ConstraintMethod::Auto) j["auto_constraints"] = auto_constraints_report(c.automatic);
+}
+
+}  // namespace
+
+std::string repairs_summary(const RepairReport& r) {
+  std::string s;
+  for (const RepairRow& row : kRepairRows) {
+    const Index n = r.*row.count;
+    if (n == 0 || !row.phrase) continue;
+    s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + row.phrase;
+  }
+  return s.empty() ? "no repairs needed" : s;
+}
+
+Json repairs_report(const RepairReport& r) {
+  Json j = Json::object();
+  for (const RepairRow& row : kRepairRows) j[row.key] = r.*row.count;
+  return j;
+}
+
+Json mesh_report(const LoadedMesh& l) {
+  const TriMesh& m = l.prepared.mesh;
+  long chi = 0, genus = 0;
+  Json comps = Json::array();
+  for (const auto& c : m.components()) {
+    chi += c.euler_characteristic;
+    genus += c.genus;
+    comps.push_back({{"vertices", c.vertices},
+                     {"faces", c.faces},
+                     {"edges", c.edges},
+                     {"boundary_loops", c.boundary_loops},
+                     {"euler_characteristic", c.euler_characteristic},
+                     {"genus", c.genus}});
+  }
+  double area = 0;
+  for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
+  return {{"file", l.source},
+          {"input_vertices", l.input.num_vertices()},
+          {"input_faces", l.input.num_faces()},
+          {"vertices", m.num_vertices()},
+          {"faces", m.num_faces()},
+          {"edges", m.num_edges()},
+          {"components", m.num_components()},
+          {"boundary_loops", m.boundary_loops().size()},
+          {"euler_characteristic", chi},
+          {"genus", genus},
+          {"surface_area", area},
+          {"bbox_diagonal", m.bbox_diagonal()},
+          {"repairs", repairs_report(l.prepared.repairs)},
+          {"per_component", comps}};
+}
+
+Json auto_constraints_report(const AutoConstraintSummary& s) {
+  Json seeds = Json::array(), maxima = Json::array();
+  for (Index v : s.seeds) seeds.push_back(v);
+  for (const auto& [v, value] : s.maxima) maxima.push_back({{"vertex", v}, {"value", value}});
+  return {{"seeds", seeds}, {"maxima", maxima}, {"raw_maxima", s.raw_maxima}, {"cluster_radius", s.cluster_radius}};
+}
+
+Json field_report(const LoadedMesh& mesh, const ChosenConstraints& constraints, const FieldOptions& options,
+                  const FieldResult& field, const std::string& output) {
+  Json j = mesh_report(mesh);
+  j["weights"] = weights_name(options.weights);
+  if (options.mean_value_fallback) {
+    j["weights_used"] = weights_name(field.weights_used);
+    j["spurious_cotan_extrema"] = field.spurious_extrema;
+  }
+  j["constrained_vertices"] = constraints.vertex.vertices.size();
+  add_constraint_method(j, constraints);
+  const CriticalCounts& t = field.critical.total;
+  j["minima"] = t.minima;
+  j["maxima"] = t.maxima;
+  j["saddles"] = t.saddles;
+  j["boundary_minima"] = t.boundary_minima;
+  j["boundary_maxima"] = t.boundary_maxima;
+  j["boundary_saddles"] = t.boundary_saddles;
+  j["morse_ok"] = field.critical.morse_ok;
+  j["solve_seconds"] = field.solve_seconds;
+  if (!output.empty()) j["output"] = output;
+  return j;
+}
+
+Json constraints_report(const std::string& output, const ChosenConstraints& constraints, std::size_t points) {
+  Json j = {{"output", output}, {"points", points}};
+  add_constraint_method(j, constraints);
+  return j;
+}
+
+Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const RemeshRunsResult& result,
+                   std::size_t k) {
+  const RemeshRunRecord& rec = result.runs.at(k);
+  const RemeshResult& r = rec.result;
+  const RemeshOptions& o = rec.run.options;
+  const bool by_spacing = request.vary == RunParameter::Spacing;
+  Json stages = Json::object();
+  stages["field"] = result.field.seconds;
+  for (const auto& [name, sec] : r.stage_seconds) stages[name] = sec;
+  stages["write"] = rec.write_seconds;
+  Json rep = {{"input", mesh.source},
+              {"output", rec.run.output},
+              {"options",
+               {{"spacing", by_spacing ? Json(o.spacing) : Json(nullptr)},
+                {"target_vertices", by_spacing ? Json(nullptr) : Json(o.target_vertices)},
+                {"alpha", o.alpha},
+                {"tau", o.tau},
+                {"features", o.features},
+                {"feature_angle", o.feature_angle_deg},
+                {"conforming", o.conforming},
+                {"triangulate", o.triangulate},
+                {"keep_t_junctions", !o.join_t_junctions},
+                {"weights", weights_name(o.weights)},
+                {"weld", request.weld},
+                {"constraints", path_or_null(request.constraints.spec_name)},
+                {"field", path_or_null(request.field_file)}}},
+              {"stages", stages},
+              {"vertices", r.mesh.num_vertices()},
+              {"faces", r.mesh.num_faces()},
+              {"faces_by_size", faces_by_size_report(r.check)},
+              {"minima", r.critical.minima},
+              {"maxima", r.critical.maxima},
+              {"saddles", r.critical.saddles},
+              {"spacing", r.spacing},
+              {"euler_characteristic", r.check.euler_characteristic()},
+              {"closed", r.check.closed()},
+              {"manifold", r.check.manifold()},
+              {"boundary_loops", r.check.boundary_loops},
+              {"t_junctions", count_t_junctions(r.mesh)},
+              {"straight_vertices", std::count(r.straight_vertices.begin(), r.straight_vertices.end(), 1)},
+              {"joined_t_junctions", r.joined_t_junctions},
+              {"fold_refinements", r.fold_refinements},
+              {"features", features_report(r)},
+              {"gradient_lines", r.gradient_lines},
+              {"isolines", r.isolines},
+              {"attempts", r.attempts},
+              {"weights_used", weights_name(result.field.weights_used)},
+              {"spurious_cotan_extrema", result.field.spurious_extrema},
+              {"repairs", repairs_report(mesh.prepared.repairs)}};
+  add_constraint_method(rep, result.constraints);
+  Json repair = Json::object();
+  for (const FaceRepairRow& row : kFaceRepairRows) repair[row.key] = row.value(r.repair);
+  rep["repair"] = repair;
+  if (o.conforming) {
+    Json c = Json::object();
+    for (const ConformRow& row : kConformRows) c[row.key] = row.value(r.conform);
+    rep["conforming"] = c;
+  }
+  return rep;
+}
+
+Json remesh_reports(const LoadedMesh& mesh, const RemeshRequest& request, const RemeshRunsResult& result) {
+  if (result.runs.size() == 1) return remesh_report(mesh, request, result, 0);
+  Json all = Json::array();
+  for (std::size_t k = 0; k < result.runs.size(); ++k) all.push_back(remesh_report(mesh, request, result, k));
+  return {{"runs", all}};
+}
+
+}  // namespace hquad::api
