@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -404,4 +405,73 @@ TEST_F(Cli, KeepTJunctionsAndTheNewReportKeys) {
   EXPECT_EQ(j["euler_characteristic"], 2);
   // Each joined strip turns two straight vertices (or one, at the boundary) into corners.
   EXPECT_GT(j["straight_vertices"].get<long>(), straight);
+}
+
+// README: a usage error prints one line. Every one of them is
+// "hquad: error: MESSAGE (run 'hquad --help' for usage)" and exits 1,
+// whether CLI11 or hquad's own list parsing found it.
+TEST_F(Cli, UsageErrorsPrintOneLine) {
+  const fs::path in = write_mesh_file("ico.obj", shapes::icosphere(1).poly());
+  const std::string out = (dir_ / "o.obj").string();
+  const std::string suffix = " (run 'hquad --help' for usage)\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", ""},
+      {"info", ""},
+      {"frobnicate", ""},
+      {"info " + in.string() + " --no-such-option", ""},
+      {"--threads 5000 info " + in.string(), ""},
+      {"remesh " + in.string() + " " + out + " --alpha abc", ""},
+      {"remesh " + in.string() + " " + out + " --spacing abc", "hquad: error: --spacing: 'abc' is not a number"},
+      {"remesh " + in.string() + " " + out + " --spacing 0.1,,0.2", "hquad: error: --spacing: '' is not a number"},
+      {"remesh " + in.string() + " " + out + " --target-vertices 5k",
+       "hquad: error: --target-vertices: '5k' is not a number"},
+  };
+  for (const auto& [args, line] : cases) {
+    const CmdResult r = run(args);
+    EXPECT_EQ(r.code, 1) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("hquad: error: ", 0), 0u) << args << ": " << r.err;
+    ASSERT_GE(r.err.size(), suffix.size());
+    EXPECT_EQ(r.err.substr(r.err.size() - suffix.size()), suffix) << args << ": " << r.err;
+    if (!line.empty()) {
+      EXPECT_EQ(r.err, line + suffix) << args;
+    }
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+// README: progress lines go to stderr, one per stage, and -q silences them;
+// --json of info and field silences them too (stdout is the JSON).
+TEST_F(Cli, QuietSilencesProgress) {
+  const fs::path in = write_mesh_file("torus.obj", shapes::torus(40, 16).poly());
+  CmdResult r = run("remesh " + in.string() + " " + (dir_ / "a.obj").string() + " --target-vertices 300");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines_in(r.err);
+  std::vector<std::string> stages;
+  for (std::string line; std::getline(lines_in, line);) {
+    ASSERT_EQ(line.rfind("hquad: ", 0), 0u) << line;
+    EXPECT_EQ(line.find("error:"), std::string::npos) << line;
+    std::istringstream words(line.substr(7));
+    std::string stage;
+    words >> stage;
+    stages.push_back(stage);
+  }
+  for (const char* stage : {"read", "prepare", "automatic", "constraints", "field", "tracing", "write"})
+    EXPECT_NE(std::find(stages.begin(), stages.end(), stage), stages.end()) << stage << " in\n" << r.err;
+  r = run("remesh " + in.string() + " " + (dir_ / "b.obj").string() + " --target-vertices 300 -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(slurp(dir_ / "a.obj"), slurp(dir_ / "b.obj"));
+  r = run("remesh " + in.string() + " " + (dir_ / "c.obj").string() + " --target-vertices 300 --quiet --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  for (const std::string& cmd : {"info " + in.string() + " -q", "info " + in.string() + " --json",
+                                 "field " + in.string() + " --json", "field " + in.string() + " -q",
+                                 "constraints " + in.string() + " -o " + (dir_ / "c.json").string() + " -q"}) {
+    r = run(cmd);
+    EXPECT_EQ(r.code, 0) << cmd << ": " << r.err;
+    EXPECT_EQ(r.err, "") << cmd;
+  }
+  r = run("info " + in.string());
+  EXPECT_NE(r.err.find("hquad: read"), std::string::npos) << r.err;
 }
