@@ -76,7 +76,8 @@ Subcommand add_remesh(CLI::App& app) {
                   "Constraint file (JSON; see README). Without it: automatic constraints (--auto)");
   CLI::Option* spacing_opt = rem->add_option(
       "--spacing", a.spacing,
-      "Isotropic spacing h in model units; a list H1,H2,... writes one output per value ({} in OUT)");
+      "Isotropic spacing h in model units; a list H1,H2,... writes one output per value ({} in OUT), "
+      "every one or, if a value fails, none");
   CLI::Option* target_opt =
       rem->add_option("--target-vertices", a.target_vertices,
                       "Choose h so the output has about N vertices (default 5000); a list N1,N2,... as for --spacing");

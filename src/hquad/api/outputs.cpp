@@ -13,6 +13,8 @@ void check_output_path(const std::string& path) {
   const std::filesystem::path p(path);
   const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
   std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw OutputError("cannot write '" + path + "': '" + dir.string() + "' is a file, not a folder");
   if (!std::filesystem::is_directory(dir, ec))
     throw OutputError("cannot write '" + path + "': the folder '" + dir.string() + "' does not exist");
   if (::access(dir.c_str(), W_OK) != 0)
