@@ -48,14 +48,13 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                                  : parse_number_list(a.target_vertices, "--target-vertices");
   request.field_file = a.field;
   request.weld = a.common.weld;
-  // Constraint options are checked against --field before the file is read.
-  request.constraints.auto_mode = a.autoc.auto_mode;
-  request.constraints.diameter = a.autoc.diameter;
-  request.constraints.auto_seed = a.autoc.seed;
-  request.constraints.cluster_radius = a.autoc.cluster_radius;
+  // The constraint options (and the file's name) are checked against --field
+  // with every output path before any work; the file is read next, before
+  // the mesh, so a typo there fails fast.
+  request.constraints = constraint_request(a.autoc, "");
   request.constraints.spec_name = a.constraints;
-  const std::vector<api::PlannedRun> plan = api::plan_runs(request);  // every output path checked before any work
-  request.constraints = constraint_request(a.autoc, a.constraints);
+  const std::vector<api::PlannedRun> plan = api::plan_runs(request);
+  api::read_constraint_file(request.constraints, a.constraints);
   api::LoadOptions lo;
   lo.weld = a.common.weld;
   const api::LoadedMesh l = api::load_mesh(a.common.input, lo, progress);
