@@ -561,6 +561,15 @@ TEST_F(Robustness, SpacingLargerThanModel) {
   }
 }
 
+TEST_F(Robustness, BadFeatureAngle) {
+  write("t.obj", obj_of(shapes::torus(24, 12)));
+  for (const char* deg : {"200", "-1", "180"}) {
+    SCOPED_TRACE(deg);
+    fails("remesh " + in("t.obj") + " " + out("o.obj") + " --feature-angle " + deg, 3,
+          err("feature angle must be in [0, 180) degrees (got " + std::to_string(std::stod(deg)) + ")"));
+  }
+}
+
 TEST_F(Robustness, BadTargetVertices) {
   write("t.obj", obj_of(shapes::torus(24, 12)));
   for (const char* n : {"0", "1000000000", "-5"}) {
