@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "hquad/extract/face_edits.h"
+#include "hquad/extract/feature_edits.h"
 
 namespace hquad {
 

@@ -28,12 +28,4 @@ std::vector<char> feature_marks(const TriMesh& mesh, const FeatureSkeleton& skel
 /// Sorts the chain edges, each as (low, high), without loops and repeats.
 void tidy_features(OutputFeatures& f);
 
-/// Renames vertex `from` to `to` in `f` (after a collapse) and drops the chain
-/// edges that leaves as loops or repeats.
-void rename_feature_vertex(OutputFeatures& f, Index from, Index to);
-
-/// Renumbers after vertices were removed: `id[v]` is the new index of v, or
-/// kInvalid; edges with a removed end are dropped.
-void renumber_features(OutputFeatures& f, const std::vector<Index>& id, std::size_t new_count);
-
 }  // namespace hquad

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "hquad/extract/face_edits.h"
+#include "hquad/extract/feature_edits.h"
 #include "hquad/trace/proximity_grid.h"
 
 namespace hquad {
