@@ -53,11 +53,12 @@ hquad_add_module(field hquad_mesh SuiteSparse::SuiteSparse TBB::tbb)
 hquad_add_module(spacing hquad_field TBB::tbb)
 hquad_add_module(trace hquad_mesh TBB::tbb)
 hquad_add_module(extract hquad_trace)
+hquad_add_module(postprocess hquad_extract)
 
 file(GLOB _top_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/hquad/*.cpp)
 add_library(hquad_core STATIC ${_top_src})
 target_include_directories(hquad_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(hquad_core PUBLIC hquad_extract hquad_trace hquad_spacing hquad_field hquad_io hquad_mesh nlohmann_json::nlohmann_json)
+target_link_libraries(hquad_core PUBLIC hquad_postprocess hquad_extract hquad_trace hquad_spacing hquad_field hquad_io hquad_mesh nlohmann_json::nlohmann_json)
 add_library(hquad::hquad ALIAS hquad_core)
 
 add_executable(hquad_cli apps/hquad/main.cpp)

@@ -9,7 +9,7 @@ endif()
 
 set(HQUAD_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 # Instrument the library itself for coverage and the sanitizers.
-foreach(lib hquad_mesh hquad_io hquad_field hquad_spacing hquad_trace hquad_extract hquad_core)
+foreach(lib hquad_mesh hquad_io hquad_field hquad_spacing hquad_trace hquad_extract hquad_postprocess hquad_core)
   if(TARGET ${lib})
     target_compile_options(${lib} PRIVATE ${HQUAD_FUZZ_FLAGS})
   endif()

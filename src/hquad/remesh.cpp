@@ -6,8 +6,8 @@
 #include <limits>
 
 #include "hquad/errors.h"
-#include "hquad/extract/collapse_short_edges.h"
-#include "hquad/extract/repair_faces.h"
+#include "hquad/postprocess/collapse_short_edges.h"
+#include "hquad/postprocess/repair_faces.h"
 #include "hquad/field/gradient.h"
 #include "hquad/mesh/edge_paths.h"
 #include "hquad/mesh/features.h"

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "hquad/extract/check_mesh.h"
-#include "hquad/extract/conforming.h"
+#include "hquad/postprocess/check_mesh.h"
+#include "hquad/postprocess/conforming.h"
 #include "hquad/extract/flow_graph.h"
-#include "hquad/extract/repair_faces.h"
-#include "hquad/extract/simplify_chain_faces.h"
+#include "hquad/postprocess/repair_faces.h"
+#include "hquad/postprocess/simplify_chain_faces.h"
 #include "hquad/field/critical_points.h"
 #include "hquad/field/harmonic.h"
 #include "hquad/mesh/prepare.h"
@@ -52,7 +52,7 @@ struct RemeshOptions {
   /// T-junctions resolved, polygons beyond four sides cut. Default false.
   bool conforming = false;
   /// Split or collapse output faces that are inverted relative to the input
-  /// surface or degenerate, right after extraction (extract/repair_faces.h).
+  /// surface or degenerate, right after extraction (postprocess/repair_faces.h).
   /// Default true.
   bool repair_faces = true;
   RepairFacesOptions repair;
@@ -75,7 +75,7 @@ struct RemeshOptions {
   ExtractOptions extraction;
   /// Triangles and pentagons left where feature chains cut the net are made
   /// quads by moving net vertices onto the chains and dropping chain and
-  /// boundary nodes where those stay straight (extract/simplify_chain_faces.h;
+  /// boundary nodes where those stay straight (postprocess/simplify_chain_faces.h;
   /// with features only). Default true.
   bool simplify_chain_faces = true;
   ChainSimplifyOptions chain_simplify;

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "hquad/extract/conforming.h"
+#include "hquad/postprocess/conforming.h"
 #include "hquad/field/auto_constraints.h"
 #include "hquad/field/resolve_constraints.h"
 #include "hquad/io/read_mesh.h"

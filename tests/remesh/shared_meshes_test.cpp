@@ -10,7 +10,7 @@
 #include <functional>
 #include "hquad/io/read_mesh.h"
 #include "hquad/mesh/closest_point.h"
-#include "hquad/extract/repair_faces.h"
+#include "hquad/postprocess/repair_faces.h"
 #include "hquad/remesh.h"
 
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-#include "hquad/extract/simplify_chain_faces.h"
+#include "hquad/postprocess/simplify_chain_faces.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <map>
 
-#include "hquad/extract/check_mesh.h"
+#include "hquad/postprocess/check_mesh.h"
 #include "shapes.h"
 
 using namespace hquad;

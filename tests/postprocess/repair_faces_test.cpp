@@ -1,8 +1,8 @@
-#include "hquad/extract/repair_faces.h"
+#include "hquad/postprocess/repair_faces.h"
 
 #include <gtest/gtest.h>
 
-#include "hquad/extract/check_mesh.h"
+#include "hquad/postprocess/check_mesh.h"
 #include "../shapes.h"
 
 using namespace hquad;

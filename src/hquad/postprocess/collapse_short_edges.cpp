@@ -1,11 +1,11 @@
-#include "hquad/extract/collapse_short_edges.h"
+#include "hquad/postprocess/collapse_short_edges.h"
 
 #include <algorithm>
 #include <map>
 #include <tuple>
 
-#include "hquad/extract/face_edits.h"
-#include "hquad/extract/feature_edits.h"
+#include "hquad/postprocess/face_edits.h"
+#include "hquad/postprocess/feature_edits.h"
 
 namespace hquad {
 

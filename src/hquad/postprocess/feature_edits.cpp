@@ -1,8 +1,8 @@
-#include "hquad/extract/feature_edits.h"
+#include "hquad/postprocess/feature_edits.h"
 
 #include <algorithm>
 
-#include "hquad/extract/face_edits.h"
+#include "hquad/postprocess/face_edits.h"
 
 namespace hquad {
 

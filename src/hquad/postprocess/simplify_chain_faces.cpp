@@ -1,4 +1,4 @@
-#include "hquad/extract/simplify_chain_faces.h"
+#include "hquad/postprocess/simplify_chain_faces.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <map>
 #include <set>
 
-#include "hquad/extract/face_edits.h"
-#include "hquad/extract/feature_edits.h"
+#include "hquad/postprocess/face_edits.h"
+#include "hquad/postprocess/feature_edits.h"
 #include "hquad/trace/proximity_grid.h"
 
 namespace hquad {

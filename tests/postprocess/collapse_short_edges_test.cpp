@@ -1,8 +1,8 @@
-#include "hquad/extract/collapse_short_edges.h"
+#include "hquad/postprocess/collapse_short_edges.h"
 
 #include <gtest/gtest.h>
 
-#include "hquad/extract/check_mesh.h"
+#include "hquad/postprocess/check_mesh.h"
 
 using namespace hquad;
 

@@ -1,4 +1,4 @@
-#include "hquad/extract/check_mesh.h"
+#include "hquad/postprocess/check_mesh.h"
 
 #include "hquad/mesh/union_find.h"
 

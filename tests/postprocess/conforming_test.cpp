@@ -1,4 +1,4 @@
-#include "hquad/extract/conforming.h"
+#include "hquad/postprocess/conforming.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "hquad/errors.h"
-#include "hquad/extract/check_mesh.h"
+#include "hquad/postprocess/check_mesh.h"
 #include "hquad/mesh/closest_point.h"
 #include "shapes.h"
 

@@ -1,4 +1,4 @@
-#include "hquad/extract/conforming.h"
+#include "hquad/postprocess/conforming.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "hquad/extract/face_edits.h"
+#include "hquad/postprocess/face_edits.h"
 
 #include <algorithm>
 #include <iterator>

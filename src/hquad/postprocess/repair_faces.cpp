@@ -1,4 +1,4 @@
-#include "hquad/extract/repair_faces.h"
+#include "hquad/postprocess/repair_faces.h"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "hquad/extract/face_edits.h"
+#include "hquad/postprocess/face_edits.h"
 #include "hquad/mesh/closest_point.h"
 
 namespace hquad {
