@@ -23,7 +23,7 @@ const RepairRow kRepairRows[] = {
     {"triangulated_polygons", &RepairReport::triangulated_polygons, "polygons triangulated"},
 };
 
-// The conforming step's object (extract/conforming.h).
+// The conforming step's object (postprocess/conforming.h).
 struct ConformRow {
   const char* key;
   Json (*value)(const ConformStats&);
@@ -39,7 +39,7 @@ const ConformRow kConformRows[] = {
 };
 
 // The face repair's object: "before" counts are of the extraction, "after"
-// of the output written (extract/repair_faces.h).
+// of the output written (postprocess/repair_faces.h).
 struct FaceRepairRow {
   const char* key;
   Json (*value)(const RepairFacesStats&);
