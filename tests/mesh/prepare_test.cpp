@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+
 #include "hquad/errors.h"
 #include "shapes.h"
 
@@ -160,18 +163,150 @@ TEST(Prepare, SplitsBowtie) {
   EXPECT_EQ(pm.mesh.boundary_loops().size(), 2u);
 }
 
-TEST(Prepare, RejectsNonManifoldEdge) {
+TEST(Prepare, StrictModeRejectsNonManifoldEdge) {
   PolyMesh p;
   p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
   p.add_face({0, 1, 2});
   p.add_face({1, 0, 3});
   p.add_face({0, 1, 4});
+  PrepareOptions strict;
+  strict.strict = true;
   try {
-    prepare_mesh(p);
+    prepare_mesh(p, strict);
     FAIL();
   } catch (const TopologyError& e) {
     EXPECT_NE(std::string(e.what()).find("non-manifold edge between vertices 0 and 1"), std::string::npos)
         << e.what();
+  }
+  // The default cuts it: the two faces that continue each other flat form one sheet.
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.non_manifold_edges_split, 1u);
+  EXPECT_EQ(pm.mesh.num_components(), 2u);
+  EXPECT_EQ(pm.mesh.num_vertices(), 7u);
+}
+
+namespace {
+
+// The components of `pm` as (faces, vertices, Euler characteristic,
+// boundary loops), sorted, for comparisons that do not depend on numbering.
+std::vector<std::array<int, 4>> component_summary(const PreparedMesh& pm) {
+  std::vector<std::array<int, 4>> out;
+  for (const auto& c : pm.mesh.components())
+    out.push_back({int(c.faces), int(c.vertices), int(c.euler_characteristic), int(c.boundary_loops)});
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Appends `p` to `to` with vertex i of `p` renamed `rename[i]` where given.
+void append(PolyMesh& to, const PolyMesh& p, const Vec3& shift, const std::vector<std::pair<Index, Index>>& rename) {
+  std::vector<Index> id(p.positions.size());
+  for (Index v = 0; v < p.positions.size(); ++v) {
+    id[v] = Index(to.positions.size());
+    for (const auto& [from, into] : rename)
+      if (from == v) id[v] = into;
+    if (id[v] == to.positions.size()) to.positions.push_back(p.positions[v] + shift);
+  }
+  for (Index f = 0; f < p.num_faces(); ++f) {
+    std::vector<Index> c;
+    for (Index i = 0; i < p.face_size(f); ++i) c.push_back(id[p.face(f)[i]]);
+    to.add_face(c);
+  }
+}
+
+}  // namespace
+
+TEST(Prepare, CutsTJunctionOfThreeSheets) {
+  // Edge a-b with two flat sheets (y < 0 and y > 0, normals +z) and a stem
+  // hanging below (z < 0): the flat continuation is one sheet, the stem another.
+  PolyMesh p;
+  p.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, -1, 0}, {0, -1, 0}, {1, 0, -1}, {0, 0, -1}};
+  p.add_face({0, 1, 2});
+  p.add_face({0, 2, 3});
+  p.add_face({1, 0, 5});
+  p.add_face({1, 5, 4});
+  p.add_face({0, 1, 6});
+  p.add_face({0, 6, 7});
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.non_manifold_edges_split, 1u);
+  EXPECT_EQ(pm.repairs.flipped, 0u);
+  EXPECT_EQ(pm.mesh.num_vertices(), 10u);
+  const std::vector<std::array<int, 4>> want = {{2, 4, 1, 1}, {4, 6, 1, 1}};
+  EXPECT_EQ(component_summary(pm), want);
+  // The stem's vertices are the ones apart from the flat sheet.
+  const Index stem_tip = pm.input_to_mesh[6], flat = pm.input_to_mesh[2];
+  EXPECT_NE(pm.mesh.vertex_component(stem_tip), pm.mesh.vertex_component(flat));
+  // Whichever way the stem is wound.
+  PolyMesh q = p;
+  q.face_vertices.clear();
+  q.face_start = {0};
+  for (Index f = 0; f < 4; ++f) q.add_face({p.face(f)[0], p.face(f)[1], p.face(f)[2]});
+  q.add_face({1, 0, 7});
+  q.add_face({1, 7, 6});
+  EXPECT_EQ(component_summary(prepare_mesh(q)), want);
+}
+
+TEST(Prepare, CutsTwoSolidsTouchingAlongAnEdge) {
+  // Cube [0,1]^3 and cube [-1,0]x[-1,0]x[0,1] share the edge x = y = 0.
+  PolyMesh p;
+  append(p, cube_quads(), Vec3::Zero(), {});
+  append(p, cube_quads(), Vec3(-1, -1, 0), {{3, 0}, {7, 4}});
+  ASSERT_EQ(p.positions.size(), 14u);
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.non_manifold_edges_split, 1u);
+  EXPECT_EQ(pm.repairs.split_vertices, 2u);
+  EXPECT_EQ(pm.repairs.flipped, 0u);
+  EXPECT_EQ(pm.mesh.num_vertices(), 16u);
+  const std::vector<std::array<int, 4>> want = {{12, 8, 2, 0}, {12, 8, 2, 0}};
+  EXPECT_EQ(component_summary(pm), want);
+  // Also with the solids in the other two quadrants around the edge.
+  PolyMesh r;
+  append(r, cube_quads(), Vec3(-1, 0, 0), {});
+  append(r, cube_quads(), Vec3(0, -1, 0), {{2, 1}, {6, 5}});
+  const PreparedMesh pr = prepare_mesh(r);
+  EXPECT_EQ(pr.repairs.non_manifold_edges_split, 1u);
+  EXPECT_EQ(component_summary(pr), want);
+}
+
+TEST(Prepare, CutsSheetGluedToASolid) {
+  // A fin along the cube's edge x = y = 0, pointing away from the cube.
+  PolyMesh p;
+  append(p, cube_quads(), Vec3::Zero(), {});
+  p.positions.emplace_back(-1, -1, 0);
+  p.positions.emplace_back(-1, -1, 1);
+  p.add_face({0, 4, 9, 8});
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.non_manifold_edges_split, 1u);
+  const std::vector<std::array<int, 4>> want = {{2, 4, 1, 1}, {12, 8, 2, 0}};
+  EXPECT_EQ(component_summary(pm), want);
+  PrepareOptions strict;
+  strict.strict = true;
+  EXPECT_THROW(prepare_mesh(p, strict), TopologyError);
+}
+
+TEST(Prepare, NonManifoldEdgeOnAMoebiusStripStillRefused) {
+  PolyMesh p;
+  const int n = 12;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n, w = 0.3 * std::cos(a / 2), h = 0.3 * std::sin(a / 2);
+    p.positions.emplace_back((1 + w) * std::cos(a), (1 + w) * std::sin(a), h);
+    p.positions.emplace_back((1 - w) * std::cos(a), (1 - w) * std::sin(a), -h);
+  }
+  for (int i = 0; i < n; ++i) {
+    const Index a = 2 * i, b = 2 * i + 1;
+    Index c = 2 * ((i + 1) % n), d = c + 1;
+    if (i == n - 1) std::swap(c, d);
+    p.add_face({a, c, b});
+    p.add_face({b, c, d});
+  }
+  // A fin on the strip's first edge a-c makes that edge non-manifold; the cut
+  // takes the fin off, and the band left is still one-sided.
+  p.positions.emplace_back(1.5, 0.5, 1.0);
+  p.add_face({0, 2, Index(p.positions.size() - 1)});
+  try {
+    prepare_mesh(p);
+    FAIL();
+  } catch (const TopologyError& e) {
+    EXPECT_NE(std::string(e.what()).find("not orientable"), std::string::npos) << e.what();
   }
 }
 

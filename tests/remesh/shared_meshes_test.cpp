@@ -113,8 +113,15 @@ TEST(SharedGenusOne, TwoLoopsOnTheKnotGiveNoSingularVertex) {
 TEST(SharedAwkward, RepairedAndRemeshedOrRefused) {
   const fs::path dir = fs::path(HQUAD_SHARED_DIR) / "data" / "awkward";
   if (!fs::exists(dir)) GTEST_SKIP() << "no " << dir;
-  // 47 non-manifold edges: a repair would be a guess.
-  EXPECT_THROW(prepare_mesh(read_mesh((dir / "beetle.obj").string())), TopologyError);
+  // 47 non-manifold edges: cut into manifold sheets by default, refused in strict mode.
+  {
+    const PolyMesh beetle = read_mesh((dir / "beetle.obj").string());
+    const PreparedMesh pm = prepare_mesh(beetle);
+    EXPECT_EQ(pm.repairs.non_manifold_edges_split, 47u);
+    PrepareOptions strict;
+    strict.strict = true;
+    EXPECT_THROW(prepare_mesh(beetle, strict), TopologyError);
+  }
   struct Case {
     const char* name;
     std::function<void(const PreparedMesh&)> check;

@@ -304,10 +304,14 @@ TEST_F(Robustness, FaceWithFewerThanThreeVertices) {
 
 // ---------------------------------------------------------------- topology
 
-TEST_F(Robustness, NonManifoldEdgeIsRefused) {
+TEST_F(Robustness, NonManifoldEdgeIsCut) {
+  // Three faces on one edge: the two that continue each other flat stay one
+  // sheet, the third becomes a component of its own (strict mode refuses:
+  // PrepareOptions::strict, tests/mesh/prepare_test.cpp).
   write("nm.obj", "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
-  fails("info " + in("nm.obj"), 2, {"non-manifold"});
-  fails("remesh " + in("nm.obj") + " " + out("o.obj"), 2, {"non-manifold"});
+  const json j = succeeds("info " + in("nm.obj"));
+  EXPECT_EQ(j.value("components", -1), 2);
+  EXPECT_EQ(j.value("vertices", -1), 7);
 }
 
 TEST_F(Robustness, BowtieVertexIsSplit) {

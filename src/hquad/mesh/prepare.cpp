@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "hquad/errors.h"
+#include "hquad/mesh/pair_halfedges.h"
 #include "hquad/mesh/triangulate_polygon.h"
 
 namespace hquad {
@@ -84,55 +85,6 @@ void weld_vertices(const std::vector<Vec3>& pos, const std::vector<char>& refere
   }
 }
 
-// Pairs each halfedge 3t+i (corner i to i+1 of triangle t) with the other
-// halfedge of the same undirected edge, in either direction; kInvalid on a
-// boundary. Throws TopologyError when more than two faces share an edge.
-std::vector<Index> pair_halfedges(Index nv, const std::vector<Triangle>& tris) {
-  const Index nh = Index(3 * tris.size());
-  auto lo_hi = [&](Index h, Index& lo, Index& hi) {
-    const Index a = tris[h / 3][h % 3], b = tris[h / 3][(h % 3 + 1) % 3];
-    lo = std::min(a, b);
-    hi = std::max(a, b);
-  };
-  std::vector<Index> start(nv + 1, 0);
-  for (Index h = 0; h < nh; ++h) {
-    Index lo, hi;
-    lo_hi(h, lo, hi);
-    ++start[lo + 1];
-  }
-  for (Index v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<Index> bucket(nh);
-  {
-    std::vector<Index> fill(start.begin(), start.end() - 1);
-    for (Index h = 0; h < nh; ++h) {
-      Index lo, hi;
-      lo_hi(h, lo, hi);
-      bucket[fill[lo]++] = h;
-    }
-  }
-  std::vector<Index> partner(nh, kInvalid);
-  for (Index v = 0; v < nv; ++v) {
-    for (Index k = start[v]; k < start[v + 1]; ++k) {
-      const Index h = bucket[k];
-      Index lo, hi;
-      lo_hi(h, lo, hi);
-      Index count = 0, other = kInvalid;
-      for (Index j = start[v]; j < start[v + 1]; ++j) {
-        Index lo2, hi2;
-        lo_hi(bucket[j], lo2, hi2);
-        if (hi2 != hi) continue;
-        ++count;
-        if (bucket[j] != h) other = bucket[j];
-      }
-      if (count > 2)
-        throw TopologyError("non-manifold edge between " + vertex_pair(lo, hi) + ": " + std::to_string(count) +
-                            " faces share it");
-      partner[h] = other;
-    }
-  }
-  return partner;
-}
-
 double twice_area(const std::vector<Vec3>& pos, const Triangle& t) {
   return (pos[t[1]] - pos[t[0]]).cross(pos[t[2]] - pos[t[0]]).norm();
 }
@@ -144,13 +96,16 @@ bool is_collinear(const std::vector<Vec3>& pos, const Triangle& t) {
 }
 
 // Orients every component consistently; in each, the orientation covering
-// more area wins so a few wrongly wound faces are the ones flipped.
+// more area wins so a few wrongly wound faces are the ones flipped. Marks
+// the flipped faces in `flipped_faces`.
 Index orient_components(const std::vector<Vec3>& pos, std::vector<Triangle>& tris,
-                        const std::vector<Index>& source_face, const std::vector<Index>& partner) {
+                        const std::vector<Index>& source_face, const std::vector<Index>& partner,
+                        std::vector<char>& flipped_faces) {
   const Index nf = Index(tris.size());
   std::vector<signed char> flip(nf, -1);
   std::vector<Index> stack, members;
   Index flipped = 0;
+  flipped_faces.assign(nf, 0);
   for (Index seed = 0; seed < nf; ++seed) {
     if (flip[seed] != -1) continue;
     members.clear();
@@ -184,6 +139,7 @@ Index orient_components(const std::vector<Vec3>& pos, std::vector<Triangle>& tri
       if (flip[t]) {
         std::swap(tris[t][1], tris[t][2]);
         ++flipped;
+        flipped_faces[t] = 1;
       }
     }
   }
@@ -269,10 +225,54 @@ void repair_collinear_faces(const std::vector<Vec3>& pos, std::vector<Triangle>&
   source_face.resize(w);
 }
 
-// Gives each extra fan of a pinched vertex its own copy of the vertex.
-Index split_pinched_vertices(std::vector<Vec3>& pos, std::vector<Triangle>& tris, std::vector<Index>& origin_of) {
+// The pairing of halfedges after the faces marked in `flipped_faces` had
+// corners 1 and 2 swapped: halfedge 3t+i of such a face is now 3t+(2-i).
+std::vector<Index> after_flips(const std::vector<Index>& partner, const std::vector<char>& flipped_faces) {
+  auto moved = [&](Index h) { return h == kInvalid || !flipped_faces[h / 3] ? h : h - h % 3 + (2 - h % 3); };
+  std::vector<Index> out(partner.size(), kInvalid);
+  for (Index h = 0; h < partner.size(); ++h) out[moved(h)] = moved(partner[h]);
+  return out;
+}
+
+// On each edge `pairing` cut, keeps the first sheet (a pair of faces, or a
+// lone face) on the edge's two vertices and gives every other sheet its own
+// copies of them. Returns the number of copies made.
+Index detach_extra_sheets(std::vector<Vec3>& pos, std::vector<Triangle>& tris, std::vector<Index>& origin_of,
+                          const HalfedgePairing& pairing) {
+  Index copies = 0;
+  for (const std::vector<Index>& group : pairing.cut_edges) {
+    const Index a = tris[group[0] / 3][group[0] % 3], b = tris[group[0] / 3][(group[0] % 3 + 1) % 3];
+    Index keep = group[0];
+    for (Index h : group)
+      if (pairing.partner[h] != kInvalid) {
+        keep = h;
+        break;
+      }
+    std::vector<char> done(group.size(), 0);
+    for (std::size_t k = 0; k < group.size(); ++k) {
+      const Index h = group[k];
+      if (done[k] || h == keep || pairing.partner[keep] == h) continue;
+      const Index copy_a = Index(pos.size()), copy_b = copy_a + 1;
+      pos.push_back(pos[a]);
+      pos.push_back(pos[b]);
+      origin_of.push_back(origin_of[a]);
+      origin_of.push_back(origin_of[b]);
+      copies += 2;
+      for (std::size_t j = k; j < group.size(); ++j) {
+        if (group[j] != h && group[j] != pairing.partner[h]) continue;
+        done[j] = 1;
+        for (Index& v : tris[group[j] / 3]) v = v == a ? copy_a : v == b ? copy_b : v;
+      }
+    }
+  }
+  return copies;
+}
+
+// Gives each extra fan of a pinched vertex its own copy of the vertex; fans
+// are walked across the halfedge pairs `twin` (consistently oriented).
+Index split_pinched_vertices(std::vector<Vec3>& pos, std::vector<Triangle>& tris, std::vector<Index>& origin_of,
+                             const std::vector<Index>& twin) {
   const Index nv = Index(pos.size());
-  const std::vector<Index> twin = pair_halfedges(nv, tris);
   const Index nh = Index(3 * tris.size());
   auto from = [&](Index h) { return tris[h / 3][h % 3]; };
   auto next = [](Index h) { return h - h % 3 + (h % 3 + 1) % 3; };
@@ -389,13 +389,34 @@ PreparedMesh prepare_mesh(const PolyMesh& input, const PrepareOptions& options) 
   }
   if (tris.empty()) throw InputError("no usable face is left after removing degenerate faces");
 
-  rep.flipped = orient_components(pos, tris, source_face, pair_halfedges(nv_in, tris));
+  const HalfedgePairing pairing = pair_halfedges(pos, tris, !options.strict);
+  rep.non_manifold_edges_split = pairing.non_manifold_edges;
+  std::vector<char> flipped_faces;
+  rep.flipped = orient_components(pos, tris, source_face, pairing.partner, flipped_faces);
+  std::vector<Index> origin_of(nv_in);
+  std::iota(origin_of.begin(), origin_of.end(), 0);
+  // A cut edge's sheets still share its two vertices; splitting them as
+  // pinched vertices across the cut pairing gives each sheet its own copy, so
+  // the faces are manifold by index before the zero-area repair looks them up.
+  if (pairing.non_manifold_edges > 0) {
+    rep.split_vertices = split_pinched_vertices(pos, tris, origin_of, after_flips(pairing.partner, flipped_faces));
+    // A sheet that comes back to a cut edge through its own fans (a pocket
+    // glued on along a triangle's edges) still shares the edge's vertices;
+    // each further sheet there gets its own copies of them. Every round
+    // leaves fewer such edges; what a few rounds cannot undo is refused below.
+    for (int round = 0; round < 8; ++round) {
+      const HalfedgePairing again = pair_halfedges(pos, tris, true);
+      if (again.non_manifold_edges == 0) break;
+      rep.split_vertices += detach_extra_sheets(pos, tris, origin_of, again);
+    }
+  }
   repair_collinear_faces(pos, tris, source_face, rep);
   if (tris.empty()) throw InputError("no usable face is left after removing zero-area faces");
 
-  std::vector<Index> origin_of(nv_in);
-  std::iota(origin_of.begin(), origin_of.end(), 0);
-  rep.split_vertices = split_pinched_vertices(pos, tris, origin_of);
+  // Where a cut sheet comes back to the same edge through its own fans, the
+  // edge stays shared by more than two faces: refused here, naming input vertices.
+  rep.split_vertices +=
+      split_pinched_vertices(pos, tris, origin_of, pair_halfedges(pos, tris, false, origin_of).partner);
 
   // Compact: keep used vertices in their input order, then the split copies.
   std::vector<Index> new_id(pos.size(), kInvalid);

@@ -15,6 +15,10 @@ struct PrepareOptions {
   /// merged (STL files are triangle soups and depend on it). 0 disables
   /// welding. Default 1e-7.
   double weld_tolerance = 1e-7;
+  /// Refuse an edge shared by more than two faces (TopologyError) instead of
+  /// cutting it into manifold sheets. Default false: cut and report
+  /// `non_manifold_edges_split`.
+  bool strict = false;
 };
 
 /// What preparation changed, as counts.
@@ -26,6 +30,7 @@ struct RepairReport {
   Index split_vertices = 0;    ///< copies made to split non-manifold (pinched) vertices
   Index triangulated_polygons = 0;  ///< input polygons with more than 3 corners
   Index edge_splits = 0;       ///< neighbour edges split to close the gap a zero-area face left
+  Index non_manifold_edges_split = 0;  ///< edges of more than two faces cut into manifold sheets
 };
 
 struct PreparedMesh {
@@ -41,12 +46,14 @@ struct PreparedMesh {
 /// Prepares `input` (any polygons; indices already range-checked or checked
 /// here): recentres, welds, triangulates polygons, removes degenerate faces
 /// (closing the gap a zero-area face leaves by splitting its neighbour),
-/// drops unreferenced vertices, orients each component consistently (keeping
-/// the orientation of the larger part, by area), splits non-manifold
-/// vertices, and builds the TriMesh.
+/// drops unreferenced vertices, cuts edges shared by more than two faces into
+/// manifold sheets (pair_halfedges; unless `options.strict`), orients each
+/// component consistently (keeping the orientation of the larger part, by
+/// area), splits non-manifold vertices, and builds the TriMesh.
 /// Throws InputError (empty mesh, non-finite coordinate, bad index, nothing
-/// left after repair) or TopologyError (non-manifold edge, non-orientable
-/// component) naming the input vertex or edge; OptionError on a bad tolerance.
+/// left after repair) or TopologyError (non-manifold edge in strict mode or
+/// one the cut cannot separate, non-orientable component) naming the input
+/// vertex or edge; OptionError on a bad tolerance.
 PreparedMesh prepare_mesh(const PolyMesh& input, const PrepareOptions& options = {});
 
 }  // namespace hquad
