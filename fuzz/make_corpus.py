@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """Writes the seed corpora fuzz/corpus/<harness>/ (small generated files; run
-from anywhere: python3 fuzz/make_corpus.py). Re-running gives the same files."""
+from anywhere: python3 fuzz/make_corpus.py). Re-running gives the same files.
+fuzz/corpus/fuzz_pipeline/slow_repair* are not generated: they are findings of
+longer fuzzing (shared/data/fuzz-findings), kept as seeds and replayed by
+tests/robustness/fuzz_findings_test.cpp."""
 import os
 import struct
 

@@ -42,11 +42,13 @@ for f in $fuzzers; do
   mkdir -p "build-fuzz/corpus/$f"
   # A fixed seed and run count make CI repeatable (a finding fails every run, not
   # one run in ten); HQUAD_FUZZ_SECONDS caps the time per harness.
+  # The pipeline harness runs longer: its slow inputs (fuzz/corpus/fuzz_pipeline/slow_*)
+  # were found only past a few hundred runs.
   case "$f" in
-    fuzz_pipeline) runs=40 ;;
-    *) runs=200000 ;;
+    fuzz_pipeline) runs=400 seconds=300 ;;
+    *) runs=200000 seconds=30 ;;
   esac
-  "build-fuzz/fuzz/$f" -seed=1 -runs="${HQUAD_FUZZ_RUNS:-$runs}" -max_total_time="${HQUAD_FUZZ_SECONDS:-30}" \
+  "build-fuzz/fuzz/$f" -seed=1 -runs="${HQUAD_FUZZ_RUNS:-$runs}" -max_total_time="${HQUAD_FUZZ_SECONDS:-$seconds}" \
     -timeout=25 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$f-" \
     "build-fuzz/corpus/$f" "fuzz/corpus/$f" 2>"build-fuzz/$f.log" || {

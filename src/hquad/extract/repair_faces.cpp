@@ -210,19 +210,23 @@ class Repairer {
         judge_(m, mesh, o, std::move(grid)) {
     for (std::size_t f = 0; f < mesh.num_faces(); ++f)
       faces_.emplace_back(mesh.face(f), mesh.face(f) + mesh.face_size(f));
+    budget_ = std::size_t(std::max(0.0, o.work_per_face) * double(faces_.size() + m.num_faces()));
   }
 
   RepairFacesStats run() {
     RepairFacesStats st;
+    st.work_budget = budget_;
     st.before = defects();
     if (st.before.inverted.empty() && st.before.degenerate.empty()) {
       st.after = st.before;
       return st;
     }
-    for (int pass = 0; pass < opt_.max_passes; ++pass)
+    for (int pass = 0; pass < opt_.max_passes && !spent(); ++pass)
       if (!one_pass(st)) break;
     if (st.splits + st.collapses > 0) rebuild();
     st.after = defects();
+    st.work = work_;
+    st.budget_spent = spent();
     return st;
   }
 
@@ -236,7 +240,11 @@ class Repairer {
     return d;
   }
 
-  int bad(const Face& f) const { return judge_.bad(mesh_.positions, f) ? 1 : 0; }
+  int bad(const Face& f) const {
+    ++work_;
+    return judge_.bad(mesh_.positions, f) ? 1 : 0;
+  }
+  bool spent() const { return work_ > budget_; }
 
   struct Op {
     bool valid = false;
@@ -277,6 +285,7 @@ class Repairer {
     std::vector<char> touched(nv, 0);
     bool changed = false;
     for (Index f : bads) {
+      if (spent()) break;  // the rest stays as it is; every operation applied so far is complete
       const Face& fv = faces_[f];
       if (fv.size() < 3) continue;
       bool skip = false;
@@ -382,6 +391,7 @@ class Repairer {
             after += bad(h);
             odd += int(h.size() != 4);
             for (std::size_t i = 1; i + 1 < h.size(); ++i) {
+              ++work_;
               const Vec3 &x = mesh_.positions[h[0]], &y = mesh_.positions[h[i]], &z = mesh_.positions[h[i + 1]];
               const Vec3 w = closest_point_on_triangle(po, x, y, z);
               deviation = std::min(deviation, (w[0] * x + w[1] * y + w[2] * z - po).norm());
@@ -466,6 +476,7 @@ class Repairer {
     Vec3 best_w = Vec3::Zero();
     constexpr std::size_t kMaxFaces = 20000;
     for (std::size_t k = 0; k < queue.size() && k < kMaxFaces; ++k) {
+      ++work_;
       const Index g = queue[k];
       const auto& t = m_.triangle(g);
       const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &c = m_.position(t[2]);
@@ -558,6 +569,7 @@ class Repairer {
           for (Index gi : ring) {
             const Face& g = faces_[gi];
             for (std::size_t i = 1; i + 1 < g.size(); ++i) {
+              ++work_;
               const Vec3 &x = mesh_.positions[g[0]], &y = mesh_.positions[g[i]], &z = mesh_.positions[g[i + 1]];
               const Vec3 w = closest_point_on_triangle(p0, x, y, z);
               deviation = std::min(deviation, (w[0] * x + w[1] * y + w[2] * z - p0).norm());
@@ -621,6 +633,8 @@ class Repairer {
   std::vector<std::vector<Index>> inc_;
   std::unordered_map<std::uint64_t, int> uses_;
   std::vector<char> boundary_;
+  std::size_t budget_ = 0;
+  mutable std::size_t work_ = 0;  // counted in const queries too (bad, project)
 };
 
 }  // namespace
@@ -642,7 +656,9 @@ RepairFacesStats repair_faces(const TriMesh& m, PolyMesh& mesh, std::vector<Surf
                               std::vector<char>* feature_vertices, std::shared_ptr<const InputTriangleGrid> grid) {
   if (points.size() != mesh.num_vertices() || flags.size() != mesh.num_vertices() || m.num_faces() == 0) return {};
   if (feature_vertices && feature_vertices->size() != mesh.num_vertices()) feature_vertices = nullptr;
-  return Repairer(m, mesh, points, flags, feature_vertices, options, std::move(grid)).run();
+  RepairFacesStats st = Repairer(m, mesh, points, flags, feature_vertices, options, std::move(grid)).run();
+  if (options.on_repaired) options.on_repaired(st);
+  return st;
 }
 
 }  // namespace hquad

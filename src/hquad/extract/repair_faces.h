@@ -23,6 +23,7 @@
 //    face becomes too small.
 // An operation is kept only when the faces it touches have fewer bad faces
 // afterwards than before (and, for a relocation, no touched face turns bad).
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -31,6 +32,8 @@
 #include "hquad/trace/surface_point.h"
 
 namespace hquad {
+
+struct RepairFacesStats;
 
 struct RepairFacesOptions {
   /// An edge shorter than this fraction of the output's bounding-box diagonal
@@ -58,6 +61,19 @@ struct RepairFacesOptions {
   /// fraction of the bounding-box diagonal from the faces left around it
   /// (so no tip or ridge of the output is cut off). Default 0.002.
   double max_collapse_deviation = 0.002;
+  /// Work budget per face of the output and of the input surface, in units
+  /// of one face looked at (a candidate face judged, a surface triangle
+  /// visited by a relocation's walk, a triangle the deviation test measures).
+  /// When it is spent the repair stops at the face it is on, keeping what it
+  /// applied: a count, not a clock, so the result stays deterministic. The
+  /// shared meshes use at most 1.6 per face; a net folded all over a few
+  /// input cells (fuzz findings) used 3000 per face, for 8 passes without
+  /// gain. Default 200.
+  double work_per_face = 200.0;
+  /// Called with the statistics of every repair run with these options (the
+  /// remesher runs several: one per attempt and after the post-processes);
+  /// for tests and diagnostics. Default none.
+  std::function<void(const RepairFacesStats&)> on_repaired;
 };
 
 struct FaceDefects {
@@ -70,6 +86,9 @@ struct RepairFacesStats {
   std::size_t splits = 0;     ///< diagonal splits applied
   std::size_t collapses = 0;  ///< edge collapses applied
   std::size_t relocations = 0;  ///< vertices moved to another point of the input surface
+  std::size_t work = 0;         ///< units of work done (see RepairFacesOptions::work_per_face)
+  std::size_t work_budget = 0;  ///< work allowed: work_per_face x (output faces + input faces)
+  bool budget_spent = false;    ///< true when the repair stopped on its budget
 };
 
 /// Finds the inverted and degenerate faces of `mesh` (model coordinates)
