@@ -283,6 +283,53 @@ TEST(Prepare, CutsSheetGluedToASolid) {
   EXPECT_THROW(prepare_mesh(p, strict), TopologyError);
 }
 
+TEST(Prepare, CutsPocketGluedOnATriangleKeepingTheSurfaceClosed) {
+  // A closed cube of triangles and a cup of three faces over its triangle
+  // 0-2-3 (apex below the bottom face): the three edges of that triangle have
+  // three faces each. Wound as a spike of the cube, the cup replaces the
+  // triangle (left over as a face of its own); wound the other way it is a
+  // pocket of its own and the cube keeps its triangle. Either way the
+  // surface stays closed.
+  PolyMesh cube;
+  const PolyMesh q = cube_quads();
+  cube.positions = q.positions;
+  for (Index f = 0; f < q.num_faces(); ++f) {
+    const Index* c = q.face(f);
+    cube.add_face({c[0], c[1], c[2]});
+    cube.add_face({c[0], c[2], c[3]});
+  }
+  cube.positions.emplace_back(0.3, 0.6, -0.5);
+  for (bool spike : {true, false}) {
+    PolyMesh p = cube;
+    const Index d = 8;
+    for (const auto& e : std::vector<std::array<Index, 2>>{{0, 2}, {2, 3}, {3, 0}})
+      spike ? p.add_face({e[0], e[1], d}) : p.add_face({e[1], e[0], d});
+    const PreparedMesh pm = prepare_mesh(p);
+    EXPECT_EQ(pm.repairs.non_manifold_edges_split, 3u);
+    const std::vector<std::array<int, 4>> want =
+        spike ? std::vector<std::array<int, 4>>{{1, 3, 1, 1}, {14, 9, 2, 0}}
+              : std::vector<std::array<int, 4>>{{3, 4, 1, 1}, {12, 8, 2, 0}};
+    EXPECT_EQ(component_summary(pm), want) << (spike ? "spike" : "pocket");
+  }
+}
+
+TEST(Prepare, CutsBookOfManyPages) {
+  // 70 triangles on one edge, wound alternately (past the exact pairing's
+  // limit, so neighbours are paired greedily): 35 sheets of two pages.
+  PolyMesh p;
+  p.positions = {{0, 0, 0}, {0, 0, 1}};
+  for (int k = 0; k < 70; ++k) {
+    const double a = 2 * M_PI * k / 70;
+    p.positions.emplace_back(std::cos(a), std::sin(a), 0.5);
+    const Index c = Index(p.positions.size() - 1);
+    k % 2 ? p.add_face({0, 1, c}) : p.add_face({1, 0, c});
+  }
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.non_manifold_edges_split, 1u);
+  const std::vector<std::array<int, 4>> want(35, std::array<int, 4>{2, 4, 1, 1});
+  EXPECT_EQ(component_summary(pm), want);
+}
+
 TEST(Prepare, NonManifoldEdgeOnAMoebiusStripStillRefused) {
   PolyMesh p;
   const int n = 12;

@@ -25,12 +25,15 @@ struct HalfedgePairing {
 /// mapped through `vertex_name`; otherwise its faces are sorted by angle
 /// around the edge and consecutive ones are paired where one runs the edge
 /// one way and the other the other way (so each pair can be oriented as one
-/// sheet). Among the candidate pairs the one enclosing the wedge both faces
-/// turn their backs to is taken first (two solids touching along an edge stay
-/// two closed solids), then the one nearest a flat continuation; a face left
-/// over keeps the edge as a boundary. The faces of one pair meet only each
-/// other there, so splitting pinched vertices afterwards gives every sheet its
-/// own copy of the edge.
+/// sheet), choosing the non-crossing set of pairs that leaves the fewest
+/// faces of the sheets around it with a boundary there (a pocket or a fin
+/// loses its face, not the large surface it is glued to; sheets counted as
+/// the faces joined across manifold edges), then encloses the fewest other
+/// faces in the wedges its pairs turn their backs to (two solids touching
+/// along an edge stay two closed solids), then is nearest flat
+/// continuations. The faces of one pair meet only each other there, so
+/// splitting pinched vertices afterwards gives every sheet its own copy of
+/// the edge.
 /// `vertex_name[v]` is the input vertex shown in messages (may be empty: v).
 HalfedgePairing pair_halfedges(const std::vector<Vec3>& pos, const std::vector<Triangle>& tris,
                                bool cut_non_manifold, const std::vector<Index>& vertex_name = {});
