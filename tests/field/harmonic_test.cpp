@@ -241,3 +241,96 @@ TEST(Harmonic, BadConstraintsThrowNamingTheProblem) {
   bad.tolerance = 0.0;
   EXPECT_THROW(solve_harmonic(m, {{0, 15, 16, 17}, {0.0, 1.0, 2.0, 3.0}}, bad), OptionError);
 }
+
+namespace {
+
+// A raw scan in small: one large sphere plus `pieces` tiny parts (fans of a
+// few triangles, needle strips `sliver` wide, and slivers whose apex is
+// `sliver` off their base),
+// each with its own two constrained vertices; the sphere's poles constrained.
+struct ScanLike {
+  TriMesh mesh;
+  VertexConstraints c;
+};
+
+ScanLike scan_like(int pieces, double sliver) {
+  shapes::Shape s = shapes::uv_sphere(40, 60);
+  const Index sphere_vertices = Index(s.positions.size());
+  std::vector<Index> piece_start;
+  for (int k = 0; k < pieces; ++k) {
+    const Vec3 o(3.0 + 0.01 * k, 0.5 * std::sin(k), 0.5 * std::cos(k));
+    const Index b = Index(s.positions.size());
+    piece_start.push_back(b);
+    if (k % 3 == 2) {  // a needle strip of 2 x 12 vertices, zigzag obtuse triangles
+      for (int i = 0; i < 12; ++i) {
+        s.positions.push_back(o + Vec3(0.001 * i, 0.0, 0.0));
+        s.positions.push_back(o + Vec3(0.001 * i + 0.0007, sliver, 0.0));
+      }
+      for (Index i = 0; i + 1 < 12; ++i) {
+        s.triangles.push_back({b + 2 * i, b + 2 * i + 2, b + 2 * i + 1});
+        s.triangles.push_back({b + 2 * i + 1, b + 2 * i + 2, b + 2 * i + 3});
+      }
+    } else if (k % 2 == 0) {  // a fan of four triangles around a free centre
+      s.positions.push_back(o);
+      for (int i = 0; i < 4; ++i) {
+        const double a = M_PI / 2 * i + 0.1 * k;
+        s.positions.push_back(o + 0.003 * Vec3(std::cos(a), std::sin(a), 0.0));
+      }
+      for (Index i = 0; i < 4; ++i) s.triangles.push_back({b, b + 1 + i, b + 1 + (i + 1) % 4});
+    } else {  // two slivers sharing a base, apexes nearly on it
+      s.positions.push_back(o);
+      s.positions.push_back(o + Vec3(0.004, 0.0, 0.0));
+      s.positions.push_back(o + Vec3(0.001, sliver, 0.0));
+      s.positions.push_back(o + Vec3(0.003, -sliver, 1e-3 * sliver));
+      s.triangles.push_back({b, b + 1, b + 2});
+      s.triangles.push_back({b + 1, b, b + 3});
+    }
+  }
+  ScanLike out{s.mesh(), {}};
+  // Poles of the sphere, then two corners of every piece.
+  Index lo = 0, hi = 0;
+  for (Index v = 0; v < sphere_vertices; ++v) {
+    if (out.mesh.position(v).z() < out.mesh.position(lo).z()) lo = v;
+    if (out.mesh.position(v).z() > out.mesh.position(hi).z()) hi = v;
+  }
+  out.c = {{lo, hi}, {0.0, 1.0}};
+  for (int k = 0; k < pieces; ++k) {
+    const Index v = piece_start[k];
+    const bool strip = k % 3 == 2;
+    out.c.vertices.push_back(v + 1);
+    out.c.values.push_back(0.0);
+    out.c.vertices.push_back(strip ? v + 22 : v + 2);
+    out.c.values.push_back(1.0);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Harmonic, IterativeSolveThatDoesNotConvergeFallsBackByComponent) {
+  const ScanLike s = scan_like(120, 1e-7);
+  HarmonicOptions o = with(LaplacianWeights::Cotan);
+  o.iterative_threshold = 1000;  // the sphere (2300 free vertices) goes to the multigrid, the pieces do not
+  const VertexData<double> direct = solve_harmonic(s.mesh, s.c, with(LaplacianWeights::Cotan, HarmonicSolverKind::Direct));
+  // Too few iterations for the whole system: that solve stops unconverged.
+  o.max_iterations = 3;
+  o.direct_fallback = false;
+  EXPECT_THROW(HarmonicSolver(s.mesh, s.c.vertices, o).solve(s.c.values), SolverError);
+  o.direct_fallback = true;
+  HarmonicSolver solver(s.mesh, s.c.vertices, o);
+  const VertexData<double> u = solver.solve(s.c.values);
+  // The 120 pieces together directly; the sphere iterated alone, then (3
+  // iterations are too few for it too) factorised.
+  EXPECT_EQ(solver.fallback_direct_components(), 121u);
+  for (Index v = 0; v < s.mesh.num_vertices(); ++v) ASSERT_NEAR(u[v], direct[v], 1e-9) << v;
+  // The parts are kept: a second solve reuses them.
+  const VertexData<double> again = solver.solve(s.c.values);
+  for (Index v = 0; v < s.mesh.num_vertices(); ++v) ASSERT_EQ(again[v], u[v]);
+  // With enough iterations for the sphere alone, only the pieces go direct.
+  HarmonicOptions enough = o;
+  enough.max_iterations = 500;
+  HarmonicSolver converging(s.mesh, s.c.vertices, enough);
+  const VertexData<double> w = converging.solve(s.c.values);
+  EXPECT_EQ(converging.fallback_direct_components(), 0u);
+  for (Index v = 0; v < s.mesh.num_vertices(); ++v) ASSERT_NEAR(w[v], direct[v], 1e-6) << v;
+}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -60,6 +61,21 @@ void check_options(const HarmonicOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// One block of the reduced system, solved on its own after the iterative
+// solve of the whole system failed: components are not coupled, so the
+// system splits into one block per component.
+struct FallbackPart {
+  std::vector<Index> slots;      // its free slots (rows of the whole reduced system), ascending
+  Eigen::SparseMatrix<double> A;  // its block, kept for a direct retry
+  std::unique_ptr<SparseSolver> solver;
+  bool direct = false;
+  Index components = 0;
+};
+
+}  // namespace
+
 struct HarmonicSolver::Impl {
   Index num_entries = 0;              // length of the constructor's list
   std::vector<Index> constrained;     // distinct constrained vertices, ascending
@@ -69,8 +85,96 @@ struct HarmonicSolver::Impl {
   Eigen::SparseMatrix<double> A_fc;   // L restricted to free rows, constrained columns
   SparseSolver solver;
   SetupTimes times;
+  // Empty until the iterative solve (or its setup) fails; then every solve
+  // goes through these parts.
+  std::vector<FallbackPart> parts;
   explicit Impl(const SparseSolverOptions& o) : solver(o) {}
 };
+
+namespace {
+
+SparseSolverOptions direct_options(const HarmonicOptions& o) {
+  SparseSolverOptions so;
+  so.method = o.weights == LaplacianWeights::Cotan ? SparseSolverMethod::Cholesky : SparseSolverMethod::LU;
+  so.ordering = o.ordering;
+  return so;
+}
+
+void make_direct(FallbackPart& part, const HarmonicOptions& o) {
+  part.solver = std::make_unique<SparseSolver>(direct_options(o));
+  part.solver->compute(part.A);
+  part.direct = true;
+}
+
+// Splits the reduced system by component: every component under the
+// iterative threshold into one direct block (cheap, and immune to what makes
+// many tiny, badly shaped pieces stall a multigrid), each larger component
+// into a block of its own, iterated alone and factorised where that fails.
+std::vector<FallbackPart> make_fallback_parts(const TriMesh& mesh, const HarmonicOptions& o,
+                                              const std::vector<Index>& free_vertices,
+                                              const std::vector<Index>& constrained, const SparseSolverOptions& iterative) {
+  const Index nc = mesh.num_components();
+  std::vector<Index> free_count(nc, 0);
+  for (Index v : free_vertices) ++free_count[mesh.vertex_component(v)];
+  std::vector<Index> part_of(nc, kInvalid);
+  std::vector<FallbackPart> parts(1);  // part 0: the small components
+  for (Index c = 0; c < nc; ++c) {
+    if (free_count[c] == 0) continue;
+    if (free_count[c] < o.iterative_threshold) {
+      part_of[c] = 0;
+      ++parts[0].components;
+    } else {
+      part_of[c] = Index(parts.size());
+      parts.emplace_back();
+      parts.back().components = 1;
+    }
+  }
+  const Index nv = mesh.num_vertices();
+  VertexData<Index> cons_index(nv, kInvalid);
+  for (Index s = 0; s < constrained.size(); ++s) cons_index[constrained[s]] = s;
+  for (Index f = 0; f < free_vertices.size(); ++f) parts[part_of[mesh.vertex_component(free_vertices[f])]].slots.push_back(f);
+  LaplacianOptions lo;
+  lo.weights = o.weights;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    FallbackPart& part = parts[p];
+    if (part.slots.empty()) continue;
+    VertexData<Index> local(nv, kInvalid);
+    for (Index k = 0; k < part.slots.size(); ++k) local[free_vertices[part.slots[k]]] = k;
+    part.A = laplacian_blocks(mesh, local, cons_index, lo).free_free;
+    if (p == 0) {
+      make_direct(part, o);
+      continue;
+    }
+    try {
+      part.solver = std::make_unique<SparseSolver>(iterative);
+      part.solver->compute(part.A);
+    } catch (const SolverError&) {
+      make_direct(part, o);
+    }
+  }
+  return parts;
+}
+
+Eigen::VectorXd solve_parts(std::vector<FallbackPart>& parts, const Eigen::VectorXd& b, const HarmonicOptions& o) {
+  Eigen::VectorXd x(b.size());
+  for (FallbackPart& part : parts) {
+    if (part.slots.empty()) continue;
+    Eigen::VectorXd bp(Eigen::Index(part.slots.size()));
+    for (Index k = 0; k < part.slots.size(); ++k) bp[k] = b[part.slots[k]];
+    Eigen::VectorXd xp;
+    try {
+      xp = part.solver->solve(bp);
+    } catch (const SolverError&) {
+      if (part.direct) throw;
+      make_direct(part, o);  // a large component that does not converge alone either
+      xp = part.solver->solve(bp);
+    }
+    for (Index k = 0; k < part.slots.size(); ++k) x[part.slots[k]] = xp[k];
+  }
+  return x;
+}
+
+}  // namespace
 
 HarmonicSolver::HarmonicSolver(const TriMesh& mesh, std::vector<Index> constrained_vertices,
                                const HarmonicOptions& options)
@@ -144,7 +248,12 @@ HarmonicSolver::HarmonicSolver(const TriMesh& mesh, std::vector<Index> constrain
     m.solver.analyze(blocks.free_free);
     m.times.analysis = seconds_since(t0);
     t0 = Clock::now();
-    m.solver.factorize(std::move(blocks.free_free));  // the multigrid takes it over without a copy
+    try {
+      m.solver.factorize(std::move(blocks.free_free));  // the multigrid takes it over without a copy
+    } catch (const SolverError&) {
+      if (!iterative || !options.direct_fallback) throw;
+      m.parts = make_fallback_parts(mesh, options, m.free_vertices, m.constrained, so);
+    }
     m.times.factorization = seconds_since(t0);
   }
 }
@@ -157,13 +266,19 @@ Index HarmonicSolver::num_constrained() const { return Index(impl_->constrained.
 Index HarmonicSolver::num_free() const { return Index(impl_->free_vertices.size()); }
 const SparseSolver& HarmonicSolver::linear_solver() const { return impl_->solver; }
 const HarmonicSolver::SetupTimes& HarmonicSolver::setup_times() const { return impl_->times; }
+Index HarmonicSolver::fallback_direct_components() const {
+  Index n = 0;
+  for (const FallbackPart& p : impl_->parts)
+    if (p.direct) n += p.components;
+  return n;
+}
 
 VertexData<double> HarmonicSolver::solve(const std::vector<double>& values) const {
   return solve(values, VertexData<double>());
 }
 
 VertexData<double> HarmonicSolver::solve(const std::vector<double>& values, const VertexData<double>& rhs) const {
-  const Impl& m = *impl_;
+  Impl& m = *impl_;  // the fallback solvers are made on first need
   const Index nv = mesh_->num_vertices();
   if (values.size() != m.num_entries)
     throw ConstraintError("harmonic field: got " + std::to_string(values.size()) + " constraint values for " +
@@ -193,7 +308,18 @@ VertexData<double> HarmonicSolver::solve(const std::vector<double>& values, cons
   Eigen::VectorXd b = -(m.A_fc * c);
   if (!rhs.empty())
     for (Index f = 0; f < nf; ++f) b[f] += rhs[m.free_vertices[f]];
-  const Eigen::VectorXd x = m.solver.solve(b);
+  Eigen::VectorXd x;
+  if (m.parts.empty()) {
+    try {
+      x = m.solver.solve(b);
+    } catch (const SolverError&) {
+      const SparseSolverMethod method = m.solver.options().method;
+      const bool iterative = method == SparseSolverMethod::AmgCg || method == SparseSolverMethod::AmgBicgstab;
+      if (!iterative || !options_.direct_fallback) throw;
+      m.parts = make_fallback_parts(*mesh_, options_, m.free_vertices, m.constrained, m.solver.options());
+    }
+  }
+  if (!m.parts.empty()) x = solve_parts(m.parts, b, options_);
   for (Index f = 0; f < nf; ++f) u[m.free_vertices[f]] = x[f];
   return u;
 }

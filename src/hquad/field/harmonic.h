@@ -46,8 +46,15 @@ struct HarmonicOptions {
   /// within about 1e-12 of the constraint range of the direct solution on
   /// 100k-1M vertex meshes (about 20 multigrid-CG iterations).
   double tolerance = 1e-12;
-  /// Iterative solver throws SolverError after this many iterations. Default 500.
+  /// The iterative solver stops after this many iterations. Default 500.
   int max_iterations = 500;
+  /// When the iterative solve does not converge (or its multigrid setup
+  /// fails), solve again by component instead of throwing SolverError: all
+  /// components under `iterative_threshold` free vertices together by the
+  /// direct method, each larger one iterated alone and factorised where that
+  /// fails too (raw scans of many tiny, badly shaped pieces). Solves that
+  /// converge are unchanged. Default true.
+  bool direct_fallback = true;
   /// CHOLMOD fill-reducing ordering for the direct cotan solve. Default: Amd.
   CholeskyOrdering ordering = CholeskyOrdering::Amd;
 };
@@ -98,6 +105,9 @@ class HarmonicSolver {
     double factorization = 0.0;
   };
   const SetupTimes& setup_times() const;
+  /// Components solved by the direct method because the iterative solve did
+  /// not converge (HarmonicOptions::direct_fallback); 0 when it converged.
+  Index fallback_direct_components() const;
 
  private:
   struct Impl;
