@@ -20,8 +20,17 @@ void add_common(CLI::App* cmd, CommonArgs& a) {
   cmd->add_option("--weld", a.weld,
                   "Merge vertices closer than this fraction of the bounding-box diagonal (0 = off)")
       ->capture_default_str();
+  cmd->add_flag("--strict", a.strict,
+                "Refuse non-manifold edges (exit 2) instead of cutting them into manifold sheets");
   cmd->add_flag("--json", a.json, "Print one JSON object on stdout instead of text");
   cmd->add_flag("-q,--quiet", a.quiet, "No progress output on stderr");
+}
+
+hquad::api::LoadOptions load_options(const CommonArgs& a) {
+  hquad::api::LoadOptions lo;
+  lo.weld = a.weld;
+  lo.strict = a.strict;
+  return lo;
 }
 
 void add_auto(CLI::App* cmd, AutoArgs& a) {

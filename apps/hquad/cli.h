@@ -29,6 +29,7 @@ struct UsageError : std::runtime_error {
 struct CommonArgs {
   std::string input;
   double weld = 1e-7;
+  bool strict = false;
   bool json = false;
   bool quiet = false;
 };
@@ -42,6 +43,9 @@ struct AutoArgs {
 };
 
 void add_common(CLI::App* cmd, CommonArgs& a);
+
+/// The load options of these common options.
+hquad::api::LoadOptions load_options(const CommonArgs& a);
 void add_auto(CLI::App* cmd, AutoArgs& a);
 
 /// The constraint request of these options and constraint file (may be

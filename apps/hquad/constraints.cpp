@@ -18,8 +18,7 @@ int run_constraints(const ConstraintsArgs& a) {
   namespace api = hquad::api;
   const api::Progress progress = stderr_progress(a.common.quiet || a.common.json);
   api::check_output_path(a.output);
-  api::LoadOptions lo;
-  lo.weld = a.common.weld;
+  const api::LoadOptions lo = load_options(a.common);
   const api::LoadedMesh l = api::load_mesh(a.common.input, lo, progress);
   const api::ChosenConstraints chosen =
       api::choose_constraints(constraint_request(a.autoc, ""), l, api::field_cluster_radius(l.prepared), progress);

@@ -24,8 +24,7 @@ int run_field(const FieldArgs& a) {
   // The constraints are read before the mesh so a typo there fails fast.
   const api::ConstraintRequest request = constraint_request(a.autoc, a.constraints);
   if (!a.output.empty()) api::check_mesh_output_path(a.output);
-  api::LoadOptions lo;
-  lo.weld = a.common.weld;
+  const api::LoadOptions lo = load_options(a.common);
   const api::LoadedMesh l = api::load_mesh(a.common.input, lo, progress);
   const api::ChosenConstraints chosen =
       api::choose_constraints(request, l, api::field_cluster_radius(l.prepared), progress);

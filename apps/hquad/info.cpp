@@ -8,8 +8,7 @@ namespace hquad_cli {
 namespace {
 
 int run_info(const CommonArgs& a) {
-  hquad::api::LoadOptions lo;
-  lo.weld = a.weld;
+  const hquad::api::LoadOptions lo = load_options(a);
   const hquad::api::LoadedMesh l = hquad::api::load_mesh(a.input, lo, stderr_progress(a.quiet || a.json));
   const hquad::api::Json j = hquad::api::mesh_report(l);
   if (a.json) {

@@ -55,8 +55,7 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   request.constraints.spec_name = a.constraints;
   const std::vector<api::PlannedRun> plan = api::plan_runs(request);
   api::read_constraint_file(request.constraints, a.constraints);
-  api::LoadOptions lo;
-  lo.weld = a.common.weld;
+  const api::LoadOptions lo = load_options(a.common);
   const api::LoadedMesh l = api::load_mesh(a.common.input, lo, progress);
   const api::RemeshRunsResult result = api::remesh_runs(l, request, plan, progress);
   if (a.common.json) std::cout << api::remesh_reports(l, request, result).dump(2) << "\n";

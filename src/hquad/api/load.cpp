@@ -19,6 +19,7 @@ LoadedMesh prepare(std::string source, PolyMesh input, const LoadOptions& option
                             std::to_string(l.input.num_faces()) + " faces");
   PrepareOptions po;
   po.weld_tolerance = options.weld;
+  po.strict = options.strict;
   l.prepared = prepare_mesh(l.input, po);
   progress.report_stage("prepare", clock.lap(), repairs_summary(l.prepared.repairs));
   return l;

@@ -13,6 +13,9 @@ struct LoadOptions {
   /// Vertices closer than this fraction of the bounding-box diagonal are
   /// merged; 0 turns welding off. Default 1e-7 (`--weld`).
   double weld = 1e-7;
+  /// Refuse non-manifold edges (TopologyError) instead of cutting them into
+  /// manifold sheets. Default off (`--strict`).
+  bool strict = false;
 };
 
 struct LoadedMesh {

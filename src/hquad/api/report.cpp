@@ -19,6 +19,7 @@ const RepairRow kRepairRows[] = {
     {"edge_splits", &RepairReport::edge_splits, "edges split to close zero-area gaps"},
     {"unreferenced", &RepairReport::unreferenced, "unreferenced vertices dropped"},
     {"flipped", &RepairReport::flipped, "faces flipped"},
+    {"non_manifold_edges_split", &RepairReport::non_manifold_edges_split, "non-manifold edges cut"},
     {"split_vertices", &RepairReport::split_vertices, "pinched vertices split"},
     {"triangulated_polygons", &RepairReport::triangulated_polygons, "polygons triangulated"},
 };
