@@ -114,17 +114,19 @@ TEST_F(Api, RepairReportHasEveryCountOnce) {
   r.split_vertices = 5;
   r.triangulated_polygons = 6;
   r.edge_splits = 7;
+  r.non_manifold_edges_split = 8;
   const api::Json j = api::repairs_report(r);
   EXPECT_EQ(j, api::Json({{"welded", 1},
                           {"degenerate_faces", 2},
                           {"unreferenced", 3},
+                          {"non_manifold_edges_split", 8},
                           {"flipped", 4},
                           {"split_vertices", 5},
                           {"triangulated_polygons", 6},
                           {"edge_splits", 7}}));
   EXPECT_EQ(api::repairs_summary(r),
             "1 vertices welded, 2 degenerate faces removed, 7 edges split to close zero-area gaps, 3 unreferenced "
-            "vertices dropped, 4 faces flipped, 5 pinched vertices split, 6 polygons triangulated");
+            "vertices dropped, 4 faces flipped, 8 non-manifold edges cut, 5 pinched vertices split, 6 polygons triangulated");
   EXPECT_EQ(api::repairs_summary(RepairReport{}), "no repairs needed");
 }
 

@@ -149,7 +149,8 @@ TEST_F(Cli, BadInputFilesExitTwoWithOneLine) {
   };
   for (const auto& [name, content] : cases) {
     const fs::path in = write(name, content);
-    const CmdResult r = run("info " + in.string());
+    // A non-manifold edge is cut into sheets by default; --strict refuses it.
+    const CmdResult r = run("info " + in.string() + (name == "nonmanifold.obj" ? " --strict" : ""));
     EXPECT_EQ(r.code, 2) << name << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1u) << name << ": " << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << name;
