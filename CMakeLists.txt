@@ -49,7 +49,7 @@ endfunction()
 
 hquad_add_module(mesh TBB::tbb)
 hquad_add_module(io hquad_mesh nlohmann_json::nlohmann_json)
-hquad_add_module(field hquad_mesh SuiteSparse::SuiteSparse TBB::tbb)
+hquad_add_module(field hquad_mesh SuiteSparse::SuiteSparse TBB::tbb ${CMAKE_DL_LIBS})
 hquad_add_module(spacing hquad_field TBB::tbb)
 hquad_add_module(trace hquad_mesh TBB::tbb)
 hquad_add_module(extract hquad_trace)

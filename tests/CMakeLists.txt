@@ -6,6 +6,22 @@ add_library(hquad_test_shapes STATIC shapes.cpp)
 target_include_directories(hquad_test_shapes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hquad_test_shapes PUBLIC hquad_mesh)
 
+# The shared real meshes live beside the repository, outside it
+# (../shared/data); tests on them go through tests/shared_data.h, which skips
+# loudly where the data is absent and fails in CI. CI always has the data, so
+# its absence there stops the configuration already.
+set(HQUAD_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Directory holding data/meshes and data/awkward")
+set(_hquad_ci "$ENV{CI}")
+if(NOT EXISTS "${HQUAD_SHARED_DIR}/data/meshes")
+  if(_hquad_ci AND NOT _hquad_ci STREQUAL "0" AND NOT _hquad_ci STREQUAL "false")
+    message(FATAL_ERROR "CI=${_hquad_ci} but the shared data ${HQUAD_SHARED_DIR}/data/meshes is missing: "
+                        "the tests on the shared real meshes cannot run")
+  else()
+    message(WARNING "No shared data at ${HQUAD_SHARED_DIR}/data/meshes: the tests on the shared real meshes "
+                    "will be skipped (set HQUAD_SHARED_DIR to where it is)")
+  endif()
+endif()
+
 # One test program per module directory: tests/<module>/*_test.cpp.
 function(hquad_add_tests module)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
@@ -15,7 +31,7 @@ function(hquad_add_tests module)
   add_executable(hquad_${module}_tests ${_src})
   target_link_libraries(hquad_${module}_tests PRIVATE hquad_test_shapes ${ARGN} GTest::gtest GTest::gtest_main)
   target_compile_definitions(hquad_${module}_tests PRIVATE
-    HQUAD_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    HQUAD_SHARED_DIR="${HQUAD_SHARED_DIR}"
     HQUAD_CLI_PATH="$<TARGET_FILE:hquad_cli>"
     HQUAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(hquad_${module}_tests DISCOVERY_TIMEOUT 60)
@@ -31,7 +47,8 @@ hquad_add_tests(remesh hquad_core)
 hquad_add_tests(cli hquad_core)
 hquad_add_tests(robustness hquad_core)
 if(TARGET hquad_cli)
-  foreach(t hquad_cli_tests hquad_robustness_tests)
+  # These run the built binary (the remesh tests: determinism_test.cpp).
+  foreach(t hquad_cli_tests hquad_robustness_tests hquad_remesh_tests)
     if(TARGET ${t})
       add_dependencies(${t} hquad_cli)
     endif()

@@ -5,10 +5,14 @@
 #include <functional>
 #include <string>
 
+#include <dlfcn.h>
 #include <tbb/global_control.h>
+
+#include <vector>
 
 #include "hquad/errors.h"
 #include "hquad/field/laplacian.h"
+#include "hquad/field/serial_blas.h"
 #include "shapes.h"
 
 using namespace hquad;
@@ -149,21 +153,84 @@ TEST(SparseSolver, FailuresThrowNamingTheProblem) {
 }
 
 TEST(SparseSolver, ResultsDoNotDependOnTheThreadCount) {
-  // Fixed-chunk reductions: the multigrid solve is bit-identical run to run.
-  const TriMesh m = shapes::perturbed(shapes::torus(80, 40), 0.1, 3).mesh();
+  // Fixed-chunk reductions: the multigrid solve is bit-identical for any
+  // thread count. 35,200 rows: five reduction chunks of 8192 and eighteen row
+  // grains of 2048 (sparse_solver.cpp), so the work really splits.
+  const TriMesh m = shapes::perturbed(shapes::torus(320, 110), 0.1, 3).mesh();
   const Eigen::SparseMatrix<double> A = shifted_laplacian(m, LaplacianWeights::Cotan, 1e-4);
-  SparseSolverOptions o;
-  o.method = SparseSolverMethod::AmgCg;
+  ASSERT_GE(A.rows(), 4 * 8192);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 1.0);
-  SparseSolver s1(o);
-  s1.compute(A);
-  const Eigen::VectorXd x1 = s1.solve(b);
-  Eigen::VectorXd x2;
-  {
-    const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
-    SparseSolver s2(o);
-    s2.compute(A);
-    x2 = s2.solve(b);
+  for (SparseSolverMethod method : {SparseSolverMethod::AmgCg, SparseSolverMethod::AmgBicgstab}) {
+    SparseSolverOptions o;
+    o.method = method;
+    std::vector<Eigen::VectorXd> x;
+    for (int threads : {1, 2, 4}) {
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      SparseSolver s(o);
+      s.compute(A);
+      x.push_back(s.solve(b));
+      EXPECT_GE(s.multigrid_levels(), 3);
+    }
+    EXPECT_EQ(x[0], x[1]) << "1 against 2 threads";
+    EXPECT_EQ(x[0], x[2]) << "1 against 4 threads";
   }
-  EXPECT_EQ(x1, x2);
+}
+
+namespace {
+
+// The BLAS thread count as a user (or the CPU count) sets it, through
+// OpenBLAS's own call; null where another BLAS is loaded.
+using SetThreads = void (*)(int);
+SetThreads openblas_setter() {
+  return reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+}
+
+}  // namespace
+
+TEST(SparseSolver, DirectSolvesDoNotDependOnTheBlasThreadCount) {
+  // CHOLMOD's supernodes and UMFPACK's fronts go to the BLAS, which splits a
+  // product by its own thread count (from the CPUs, not from TBB): the sum
+  // order, and so the last bits, followed the CPU count. 5,312 rows: fronts
+  // large enough for OpenBLAS to thread.
+  const SetThreads set = openblas_setter();
+  if (!set) GTEST_SKIP() << "the loaded BLAS is not OpenBLAS; nothing to vary";
+  const TriMesh m = shapes::uv_sphere(60, 90).mesh();
+  struct Case {
+    SparseSolverMethod method;
+    LaplacianWeights weights;
+  };
+  for (const Case& c : {Case{SparseSolverMethod::Cholesky, LaplacianWeights::Cotan},
+                        Case{SparseSolverMethod::LU, LaplacianWeights::MeanValue}}) {
+    const Eigen::SparseMatrix<double> A = shifted_laplacian(m, c.weights, 1e-6);
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+    std::vector<Eigen::MatrixXd> X;
+    for (int threads : {1, 4, 2}) {
+      set(threads);
+      SparseSolverOptions o;
+      o.method = c.method;
+      SparseSolver s(o);
+      s.compute(A);
+      X.push_back(s.solve(B));
+      EXPECT_EQ(blas_thread_count(), threads) << "the BLAS thread count is restored after the solver";
+    }
+    EXPECT_TRUE(X[0] == X[1]) << "1 against 4 BLAS threads";
+    EXPECT_TRUE(X[0] == X[2]) << "1 against 2 BLAS threads";
+  }
+}
+
+TEST(SparseSolver, SerialBlasNestsAndRestores) {
+  const SetThreads set = openblas_setter();
+  if (!set) GTEST_SKIP() << "the loaded BLAS is not OpenBLAS";
+  set(3);
+  {
+    const SerialBlas outer;
+    EXPECT_EQ(blas_thread_count(), 1);
+    {
+      const SerialBlas inner;
+      EXPECT_EQ(blas_thread_count(), 1);
+    }
+    EXPECT_EQ(blas_thread_count(), 1) << "the outer guard still holds";
+  }
+  EXPECT_EQ(blas_thread_count(), 3);
+  set(2);
 }

@@ -17,6 +17,7 @@
 #include <tbb/parallel_for.h>
 
 #include "hquad/errors.h"
+#include "hquad/field/serial_blas.h"
 
 namespace hquad {
 
@@ -127,6 +128,7 @@ class CholmodBackend final : public DirectBackend {
   void factorize(const Eigen::SparseMatrix<double>& A) override {
     HQUAD_ASSERT(L_ && A.rows() == n_, "CHOLMOD factorize before analyze");
     cholmod_sparse s = view(A);
+    const SerialBlas serial_blas;  // a threaded BLAS would split by the CPU count
     const int ok = cholmod_factorize(&s, L_, &cm_);
     if (!ok || cm_.status < CHOLMOD_OK)
       throw SolverError("CHOLMOD numeric factorisation failed: " + cholmod_status_name(cm_.status));
@@ -145,6 +147,7 @@ class CholmodBackend final : public DirectBackend {
     b.x = X;
     b.xtype = CHOLMOD_REAL;
     b.dtype = CHOLMOD_DOUBLE;
+    const SerialBlas serial_blas;
     cholmod_dense* x = cholmod_solve(CHOLMOD_A, L_, &b, &cm_);
     if (!x || cm_.status < CHOLMOD_OK) {
       if (x) cholmod_free_dense(&x, &cm_);
@@ -210,6 +213,7 @@ class UmfpackBackend final : public DirectBackend {
       std::copy_n(A.valuePtr(), A.nonZeros(), A_.valuePtr());
     else
       A_ = A;
+    const SerialBlas serial_blas;  // a threaded BLAS would split by the CPU count
     const int status = umfpack_di_numeric(A_.outerIndexPtr(), A_.innerIndexPtr(), A_.valuePtr(), symbolic_,
                                           &numeric_, control_, info_);
     if (status != UMFPACK_OK) {
@@ -221,6 +225,7 @@ class UmfpackBackend final : public DirectBackend {
   void solve(double* X, Eigen::Index n, Eigen::Index k) override {
     HQUAD_ASSERT(numeric_ && n == A_.rows(), "UMFPACK solve before factorize");
     std::vector<double> b(static_cast<std::size_t>(n));
+    const SerialBlas serial_blas;
     for (Eigen::Index c = 0; c < k; ++c) {
       double* x = X + c * n;
       std::copy_n(x, n, b.data());
