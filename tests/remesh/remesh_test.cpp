@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "hquad/field/resolve_constraints.h"
 #include "hquad/mesh/closest_point.h"
 #include "remesh_checks.h"
@@ -126,10 +129,11 @@ TEST(Remesh, TwoLoopsOnATorusGiveNoSingularVertex) {
   EXPECT_EQ(r.check.euler_characteristic(), 0);
 }
 
-TEST(Remesh, MeanValueWeightsAvoidTheExtremaCotanCreates) {
-  // A sphere with strongly perturbed vertices: many obtuse triangles, so
-  // cotan weights go negative and make extrema at unconstrained vertices.
-  // A sheared, squashed grid: every triangle has an angle far above 90 degrees.
+namespace {
+
+// A sheared, squashed grid: every triangle has an angle far above 90 degrees,
+// so cotan weights go negative and make extrema at unconstrained vertices.
+shapes::Shape obtuse_grid() {
   auto s = shapes::grid(30, 30, 1.0, 1.0, false);
   for (std::size_t v = 0; v < s.positions.size(); ++v) {
     const std::size_t row = v / 31;
@@ -137,23 +141,128 @@ TEST(Remesh, MeanValueWeightsAvoidTheExtremaCotanCreates) {
     s.positions[v].y() *= 0.15;
     s.positions[v].z() = 0.05 * std::sin(7 * s.positions[v].x());
   }
+  return s;
+}
+
+Index extrema(const CriticalCounts& c) { return c.minima + c.maxima + c.boundary_minima + c.boundary_maxima; }
+
+double max_difference(const VertexData<double>& a, const VertexData<double>& b) {
+  double d = 0;
+  for (std::size_t v = 0; v < a.size(); ++v) d = std::max(d, std::abs(a[v] - b[v]));
+  return d;
+}
+
+}  // namespace
+
+TEST(Remesh, MeanValueWeightsAvoidTheExtremaCotanCreates) {
+  const shapes::Shape s = obtuse_grid();
   const TriMesh m = s.mesh();
   const VertexConstraints c = points({{0, 0.0}, {Index(s.positions.size() - 1), 1.0}});
   HarmonicOptions cot;
-  const CriticalPoints a = classify_critical_points(m, solve_harmonic(m, c, cot));
+  const VertexData<double> u_cot = solve_harmonic(m, c, cot);
+  const CriticalPoints a = classify_critical_points(m, u_cot);
   HarmonicOptions mv;
   mv.weights = LaplacianWeights::MeanValue;
-  const CriticalPoints b = classify_critical_points(m, solve_harmonic(m, c, mv));
-  EXPECT_GT(a.total.minima + a.total.maxima + a.total.boundary_minima + a.total.boundary_maxima, 2u)
-      << "the test mesh should make cotan create extrema";
+  const VertexData<double> u_mv = solve_harmonic(m, c, mv);
+  const CriticalPoints b = classify_critical_points(m, u_mv);
+  EXPECT_GT(extrema(a.total), 2u) << "the test mesh should make cotan create extrema";
   EXPECT_EQ(b.total.minima + b.total.boundary_minima, 1u);
   EXPECT_EQ(b.total.maxima + b.total.boundary_maxima, 1u);
-  // And the whole pipeline runs with mean-value weights.
+  ASSERT_GT(max_difference(u_cot, u_mv), 1e-3) << "the two weights should give visibly different fields";
+  // The whole pipeline with mean-value weights: its field is the mean-value
+  // one (not the cotan one), and so has only the two constrained extrema.
   RemeshOptions o;
   o.weights = LaplacianWeights::MeanValue;
   o.target_vertices = 400;
   const PreparedMesh pm = prepare_mesh(s.poly());
   const RemeshResult r = remesh(pm, c, o);
   expect_valid(pm, r);
-  EXPECT_TRUE(r.weights_used == LaplacianWeights::MeanValue);
+  EXPECT_LT(max_difference(r.u, u_mv), 1e-9);
+  EXPECT_EQ(extrema(r.critical), 2u);
+  EXPECT_EQ(r.spurious_extrema, 0u) << "no cotan field was solved";
+}
+
+// With the default (cotan) weights the same mesh gives extrema at
+// unconstrained vertices; remesh() sees them and solves again with
+// mean-value weights (README: "remesh solves again with mean-value weights").
+TEST(Remesh, CotanFallsBackToMeanValueWhereItMakesExtrema) {
+  const shapes::Shape s = obtuse_grid();
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  const VertexConstraints c = points({{0, 0.0}, {Index(s.positions.size() - 1), 1.0}});
+  HarmonicOptions mv;
+  mv.weights = LaplacianWeights::MeanValue;
+  const VertexData<double> u_mv = solve_harmonic(pm.mesh, c, mv);
+  RemeshOptions o;
+  o.target_vertices = 400;
+  ASSERT_EQ(o.weights, LaplacianWeights::Cotan);
+  const RemeshResult r = remesh(pm, c, o);
+  expect_valid(pm, r);
+  EXPECT_GT(r.spurious_extrema, 0u);
+  EXPECT_EQ(r.weights_used, LaplacianWeights::MeanValue);
+  EXPECT_LT(max_difference(r.u, u_mv), 1e-9) << "the field kept is the mean-value one";
+  EXPECT_EQ(extrema(r.critical), 2u);
+  // Control: without the fallback the cotan field and its extra extrema stay.
+  RemeshOptions keep = o;
+  keep.mean_value_fallback = false;
+  const RemeshResult k = remesh(pm, c, keep);
+  EXPECT_EQ(k.weights_used, LaplacianWeights::Cotan);
+  EXPECT_GT(extrema(k.critical), 2u);
+  // And on a well-shaped mesh cotan stays.
+  const auto sphere = shapes::uv_sphere(30, 40);
+  const PreparedMesh ps = prepare_mesh(sphere.poly());
+  const RemeshResult g = remesh(ps, points({{0, 0.0}, {Index(sphere.positions.size() - 1), 1.0}}), o);
+  EXPECT_EQ(g.spurious_extrema, 0u);
+  EXPECT_EQ(g.weights_used, LaplacianWeights::Cotan);
+}
+
+// Constraint vertex indices are the input file's; preparation welds
+// duplicates and drops unreferenced vertices, so its indices differ. A
+// constraint must land on the vertex at the file vertex's position.
+TEST(Remesh, ConstraintIndicesAreMappedThroughPreparation) {
+  const shapes::Shape s = shapes::uv_sphere(24, 32);
+  // The file: three unreferenced vertices first, then every triangle with its
+  // own three copies of its corners (a soup, as STL files are).
+  PolyMesh file;
+  file.positions = {Vec3(9, 9, 9), Vec3(-9, 9, 9), Vec3(9, -9, 9)};
+  for (const Triangle& t : s.triangles) {
+    const Index base = Index(file.positions.size());
+    for (Index k : t) file.positions.push_back(s.positions[k]);
+    file.add_face({base, base + 1, base + 2});
+  }
+  const PreparedMesh pm = prepare_mesh(file);
+  ASSERT_EQ(pm.mesh.num_vertices(), s.positions.size());
+  EXPECT_EQ(pm.repairs.unreferenced, 3u);
+  // The south pole (z = -1) and a vertex on the equator, by file index: the
+  // last copy of each in the file, far from its mesh index.
+  auto last_copy = [&](Index shape_vertex) {
+    std::size_t k = file.positions.size();
+    while (file.positions[--k] != s.positions[shape_vertex]) {
+    }
+    return k;
+  };
+  const std::size_t south = last_copy(0), equator = last_copy(12 * 32 + 5);
+  ConstraintSpec spec;
+  spec.points.push_back({south, std::nullopt, {ConstraintValue::Kind::Number, 0.25}});
+  spec.points.push_back({equator, std::nullopt, {ConstraintValue::Kind::Number, 0.75}});
+  const VertexConstraints c = resolve_constraints(spec, pm);
+  ASSERT_EQ(c.vertices.size(), 2u);
+  const double tol = 1e-12 * pm.mesh.bbox_diagonal();
+  EXPECT_LT((pm.mesh.position(c.vertices[0]) + pm.mesh.origin() - file.positions[south]).norm(), tol);
+  EXPECT_LT((pm.mesh.position(c.vertices[1]) + pm.mesh.origin() - file.positions[equator]).norm(), tol);
+  RemeshOptions o;
+  o.target_vertices = 400;
+  const RemeshResult r = remesh(pm, c, o);
+  expect_valid(pm, r);
+  // The field holds the values at the file vertices' positions, and its
+  // extremes are there.
+  auto u_at = [&](std::size_t file_vertex) {
+    for (Index v = 0; v < pm.mesh.num_vertices(); ++v)
+      if ((pm.mesh.position(v) + pm.mesh.origin() - file.positions[file_vertex]).norm() < tol) return r.u[v];
+    ADD_FAILURE() << "no mesh vertex at file vertex " << file_vertex;
+    return -1.0;
+  };
+  EXPECT_EQ(u_at(south), 0.25);
+  EXPECT_EQ(u_at(equator), 0.75);
+  EXPECT_GE(*std::min_element(r.u.begin(), r.u.end()), 0.25 - 1e-12);
+  EXPECT_LE(*std::max_element(r.u.begin(), r.u.end()), 0.75 + 1e-12);
 }
