@@ -1,6 +1,6 @@
 // End-to-end tests of the conforming post-process (paper 6.2): remesh(),
-// then make_conforming() and triangulate_faces(), on procedural shapes and
-// (when ../shared is present) on the shared real meshes.
+// then make_conforming() and triangulate_faces(), on procedural shapes, and
+// remesh() with `conforming` on the shared real meshes (shared_data.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,7 +13,9 @@
 #include "hquad/io/read_mesh.h"
 #include "hquad/mesh/closest_point.h"
 #include "hquad/remesh.h"
+#include "hquad/extract/repair_faces.h"
 #include "remesh_checks.h"
+#include "shared_data.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
@@ -203,28 +205,36 @@ TEST(ConformingRemesh, OpenCylinderKeepsItsBoundaries) {
   EXPECT_EQ(check_mesh(c.mesh).boundary_loops, 2u);
 }
 
-// The shared real meshes at the default 5000 vertices and the CLI's default
-// (automatic) constraints: one pass each, default options.
+// The shared real meshes as `hquad remesh IN OUT --conforming` makes them:
+// the conforming = true path of remesh() (each attempt judged by its
+// conforming result), the CLI's default (automatic) constraints, 5000
+// vertices. docs/PERFORMANCE.md claims no inverted and no degenerate face and
+// at least 85% quads on all 12.
 TEST(ConformingRemesh, SharedMeshes) {
-  const fs::path dir = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes";
-  if (!fs::exists(dir)) GTEST_SKIP() << "no " << dir;
+  const fs::path dir = shared_data("meshes");
+  HQUAD_REQUIRE_SHARED_DATA(dir);
   std::vector<fs::path> meshes;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".obj") meshes.push_back(e.path());
   std::sort(meshes.begin(), meshes.end());
-  ASSERT_FALSE(meshes.empty());
+  ASSERT_EQ(meshes.size(), 12u);
   for (const fs::path& path : meshes) {
     SCOPED_TRACE(path.stem().string());
     const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
-    const RemeshOptions o;
-    double area = 0;
-    for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
-    AutoConstraintOptions ao;
-    ao.cluster_radius = 5.0 * std::sqrt(1.08 * area / double(o.target_vertices));  // as the CLI does
-    const RemeshResult r = remesh(pm, auto_constraints(pm.mesh, ao).constraints, o);
-    const ConformResult c = make_conforming(pm.mesh, r.mesh, r.vertex_points, r.straight_vertices);
-    // The 85% quads, crease meshes included (0.86-0.97 measured,
-    // docs/PERFORMANCE.md).
-    expect_conforming(pm, r, c, false, 0.85);
+    RemeshOptions o;
+    o.conforming = true;
+    const RemeshResult r = remesh(pm, cli_default_constraints(pm, o.target_vertices), o);
+    expect_valid(pm, r);
+    std::size_t quads = 0;
+    for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) {
+      ASSERT_TRUE(r.mesh.face_size(f) == 3 || r.mesh.face_size(f) == 4) << "face " << f << ": " << r.mesh.face_size(f);
+      quads += r.mesh.face_size(f) == 4;
+    }
+    EXPECT_GE(double(quads) / double(r.mesh.num_faces()), 0.85);
+    EXPECT_EQ(count_t_junctions(r.mesh), 0u);
+    EXPECT_NEAR(double(r.mesh.num_vertices()), double(o.target_vertices), 0.1 * double(o.target_vertices));
+    const FaceDefects d = find_face_defects(pm.mesh, r.mesh);
+    EXPECT_EQ(d.inverted.size(), 0u) << "inverted faces";
+    EXPECT_EQ(d.degenerate.size(), 0u) << "degenerate faces";
   }
 }

@@ -1,4 +1,5 @@
-// Integration tests on the shared real meshes (skipped when ../shared is absent).
+// Integration tests on the shared real meshes (../shared/data; a loud skip
+// when it is absent, a failure in CI: shared_data.h).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,58 +13,46 @@
 #include "hquad/mesh/closest_point.h"
 #include "hquad/extract/repair_faces.h"
 #include "hquad/remesh.h"
+#include "remesh_checks.h"
+#include "shared_data.h"
 
 namespace fs = std::filesystem;
 using namespace hquad;
+using namespace hquad::testing_util;
 
 namespace {
-
-std::vector<fs::path> shared_meshes() {
-  std::vector<fs::path> out;
-  const fs::path dir = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes";
-  if (!fs::exists(dir)) return out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".obj") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 class SharedMesh : public ::testing::TestWithParam<std::string> {};
 
 }  // namespace
 
+// What `hquad remesh IN OUT --target-vertices N` does with its defaults:
+// automatic constraints with the cluster radius 5 h of the spacing estimated
+// from the area, cotan weights (with the mean-value fallback), features on.
 TEST_P(SharedMesh, DefaultRemeshIsValidAndOnTheSurface) {
-  const fs::path path = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes" / (GetParam() + ".obj");
-  if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
+  const fs::path path = shared_data("meshes/" + GetParam() + ".obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
   const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
   const TriMesh& m = pm.mesh;
   for (std::size_t target : {std::size_t(2000), std::size_t(5000)}) {
     RemeshOptions o;
     o.target_vertices = target;
-    const RemeshResult r = remesh(pm, diameter_constraints(m), o);
     SCOPED_TRACE(GetParam() + " at " + std::to_string(target));
-    EXPECT_TRUE(r.check.manifold());
-    long chi = 0;
-    for (const auto& c : m.components()) chi += c.euler_characteristic;
-    EXPECT_EQ(r.check.euler_characteristic(), chi);
-    EXPECT_EQ(r.check.closed(), m.boundary_loops().empty());
-    EXPECT_EQ(r.check.boundary_loops, m.boundary_loops().size());
+    const RemeshResult r = remesh(pm, cli_default_constraints(pm, target), o);
+    expect_valid(pm, r);
     EXPECT_NEAR(double(r.mesh.num_vertices()), double(target), 0.1 * double(target));
-    // Every vertex is a point of the input surface: exactly its surface point,
-    // and (sampled) within 1e-6 of the diagonal from the surface.
-    ASSERT_EQ(r.vertex_points.size(), r.mesh.num_vertices());
-    for (Index v = 0; v < r.mesh.num_vertices(); ++v)
-      ASSERT_LT((r.vertex_points[v].position(m) + m.origin() - r.mesh.positions[v]).norm(), 1e-9 * m.bbox_diagonal());
-    for (Index v = 0; v < r.mesh.num_vertices(); v += 97)
-      EXPECT_LT(closest_point(m, r.mesh.positions[v] - m.origin()).distance, 1e-6 * m.bbox_diagonal());
+    // docs/PERFORMANCE.md: no inverted and no degenerate face on any of the 12.
+    const FaceDefects d = find_face_defects(m, r.mesh);
+    EXPECT_EQ(d.inverted.size(), 0u) << "inverted faces";
+    EXPECT_EQ(d.degenerate.size(), 0u) << "degenerate faces";
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, SharedMesh,
                          ::testing::Values("botijo", "camelhead", "eight_hole", "fandisk", "fertility", "hand", "joint",
                                            "knot", "nefertiti", "octopus", "plane_holes", "rocker-arm"),
-                         [](const auto& info) {
-                           std::string s = info.param;
+                         [](const auto& param_info) {
+                           std::string s = param_info.param;
                            std::replace(s.begin(), s.end(), '-', '_');
                            return s;
                          });
@@ -71,8 +60,8 @@ INSTANTIATE_TEST_SUITE_P(Meshes, SharedMesh,
 #include "hquad/trace/isoline_flow.h"
 
 TEST(SharedGenusOne, TwoLoopsOnTheKnotGiveNoSingularVertex) {
-  const fs::path path = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes" / "knot.obj";
-  if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
+  const fs::path path = shared_data("meshes/knot.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
   const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
   const TriMesh& m = pm.mesh;
   // Two loops around the tube: with a diameter field (a minimum and a maximum
@@ -111,8 +100,8 @@ TEST(SharedGenusOne, TwoLoopsOnTheKnotGiveNoSingularVertex) {
 
 // The awkward real meshes: each is repaired and remeshed, or refused cleanly.
 TEST(SharedAwkward, RepairedAndRemeshedOrRefused) {
-  const fs::path dir = fs::path(HQUAD_SHARED_DIR) / "data" / "awkward";
-  if (!fs::exists(dir)) GTEST_SKIP() << "no " << dir;
+  const fs::path dir = shared_data("awkward");
+  HQUAD_REQUIRE_SHARED_DATA(dir);
   // 47 non-manifold edges: a repair would be a guess.
   EXPECT_THROW(prepare_mesh(read_mesh((dir / "beetle.obj").string())), TopologyError);
   struct Case {
@@ -137,11 +126,7 @@ TEST(SharedAwkward, RepairedAndRemeshedOrRefused) {
     const PreparedMesh pm = prepare_mesh(read_mesh((dir / (std::string(c.name) + ".obj")).string()));
     c.check(pm);
     const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints);
-    EXPECT_TRUE(r.check.manifold());
-    long chi = 0;
-    for (const auto& comp : pm.mesh.components()) chi += comp.euler_characteristic;
-    EXPECT_EQ(r.check.euler_characteristic(), chi);
-    EXPECT_EQ(r.check.boundary_loops, pm.mesh.boundary_loops().size());
+    expect_valid(pm, r);
   }
 }
 
@@ -149,8 +134,8 @@ TEST(SharedAwkward, RepairedAndRemeshedOrRefused) {
 // stay folded over them whatever the repair does, until the spacing is made
 // finer around them.
 TEST(SharedOctopus, FacesFoldedOverThinPartsAreTracedAgainFiner) {
-  const fs::path path = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes" / "octopus.obj";
-  if (!fs::exists(path)) GTEST_SKIP() << "no " << path;
+  const fs::path path = shared_data("meshes/octopus.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
   const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
   RemeshOptions o;
   double area = 0;
