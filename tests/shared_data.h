@@ -20,9 +20,11 @@ inline bool running_in_ci() {
   return ci && *ci && std::strcmp(ci, "0") != 0 && std::strcmp(ci, "false") != 0;
 }
 
-/// `relative` under the shared data directory (HQUAD_SHARED_DIR/data).
+/// `relative` under the shared data directory: $HQUAD_SHARED_DIR/data when
+/// that is set in the environment, else the build's HQUAD_SHARED_DIR/data.
 inline std::filesystem::path shared_data(const std::string& relative) {
-  return std::filesystem::path(HQUAD_SHARED_DIR) / "data" / relative;
+  const char* env = std::getenv("HQUAD_SHARED_DIR");
+  return std::filesystem::path(env && *env ? env : HQUAD_SHARED_DIR) / "data" / relative;
 }
 
 inline std::string missing_shared_data_message(const std::filesystem::path& p) {

@@ -229,3 +229,46 @@ TEST(FeatureRemesh, CornerCutsAlongCreasesAreMadeQuads) {
     EXPECT_NEAR(covered_length(r.mesh, a, b, 1e-9), (b - a).norm(), 1e-6) << "a cube edge is not kept";
   }
 }
+
+namespace {
+
+// A genus-1 voxel slab (3 x 3 x 1 with the middle voxel missing) squashed to a
+// tenth of its thickness: every voxel edge is a sharp feature, and the bars
+// around the hole are so thin that at 80 output vertices no net along the
+// chains cuts the surface into disks.
+shapes::Shape thin_slab() {
+  shapes::Shape s = shapes::slab_with_holes(1, 8);
+  for (Vec3& p : s.positions) p.z() *= 0.1;
+  return s;
+}
+
+}  // namespace
+
+// README: "If no valid net can be built along the chains (after six tries)
+// the output is built without them, with a warning and features.dropped in
+// the report." The warning is the CLI's (tests/remesh/cli_warnings_test.cpp).
+TEST(FeaturesRemesh, FeaturesAreDroppedAfterSixFailedTries) {
+  const PreparedMesh pm = prepare_mesh(thin_slab().poly());
+  // Which retry succeeds depends on the target; at 40 and 60 vertices the
+  // chains were dropped when written (2026-12), at 80 the sixth try passed.
+  std::size_t dropped = 0;
+  for (std::size_t target : {std::size_t(40), std::size_t(60)}) {
+    SCOPED_TRACE(target);
+    RemeshOptions o;
+    o.target_vertices = target;
+    const VertexConstraints c = cli_default_constraints(pm, target);
+    const RemeshResult r = remesh(pm, c, o);
+    EXPECT_GT(r.feature_chains, 0u);
+    expect_valid(pm, r);
+    if (!r.features_dropped) continue;
+    ++dropped;
+    EXPECT_GE(r.attempts, 7) << "six failed tries with the chains, then at least one without";
+    // Control: without features nothing is dropped, and the output is valid too.
+    RemeshOptions plain = o;
+    plain.features = false;
+    const RemeshResult p = remesh(pm, c, plain);
+    EXPECT_FALSE(p.features_dropped);
+    expect_valid(pm, p);
+  }
+  EXPECT_GT(dropped, 0u) << "the thin slab should make the chains be dropped";
+}
