@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <cstdint>
 #include <mutex>
 
 namespace hquad {
@@ -11,33 +12,44 @@ namespace {
 // The BLAS is found through the symbols of the loaded libraries, not linked by
 // name: Debian picks the implementation behind libblas.so.3 through its
 // alternatives, so the one hquad runs with is known only at run time.
-using GetThreads = int (*)();
-using SetThreads = void (*)(int);
-
-struct BlasControl {
-  GetThreads get = nullptr;
-  SetThreads set = nullptr;
-};
-
 template <class F>
 F lookup(const char* name) {
   return reinterpret_cast<F>(dlsym(RTLD_DEFAULT, name));
 }
 
+// The thread-count calls of one BLAS; BLIS counts in its 64-bit dim_t, the
+// others in int, so each keeps its own signature.
+struct BlasControl {
+  int (*get_int)() = nullptr;
+  void (*set_int)(int) = nullptr;
+  std::int64_t (*get_dim)() = nullptr;
+  void (*set_dim)(std::int64_t) = nullptr;
+
+  bool found() const { return (get_int && set_int) || (get_dim && set_dim); }
+  int get() const { return get_int ? get_int() : int(get_dim()); }
+  void set(int n) const {
+    if (set_int)
+      set_int(n);
+    else
+      set_dim(n);
+  }
+};
+
 BlasControl find_blas() {
   BlasControl c;
   // OpenBLAS (pthread and OpenMP builds alike).
-  c.get = lookup<GetThreads>("openblas_get_num_threads");
-  c.set = lookup<SetThreads>("openblas_set_num_threads");
-  if (c.get && c.set) return c;
-  // BLIS.
-  c.get = lookup<GetThreads>("bli_thread_get_num_threads");
-  c.set = lookup<SetThreads>("bli_thread_set_num_threads");
-  if (c.get && c.set) return c;
+  c.get_int = lookup<int (*)()>("openblas_get_num_threads");
+  c.set_int = lookup<void (*)(int)>("openblas_set_num_threads");
+  if (c.found()) return c;
   // MKL.
-  c.get = lookup<GetThreads>("mkl_get_max_threads");
-  c.set = lookup<SetThreads>("mkl_set_num_threads");
-  if (c.get && c.set) return c;
+  c.get_int = lookup<int (*)()>("mkl_get_max_threads");
+  c.set_int = lookup<void (*)(int)>("mkl_set_num_threads");
+  if (c.found()) return c;
+  // BLIS.
+  c = {};
+  c.get_dim = lookup<std::int64_t (*)()>("bli_thread_get_num_threads");
+  c.set_dim = lookup<void (*)(std::int64_t)>("bli_thread_set_num_threads");
+  if (c.found()) return c;
   return {};
 }
 
@@ -62,7 +74,7 @@ GuardState& guard_state() {
 SerialBlas::SerialBlas() noexcept {
   GuardState& s = guard_state();
   const std::lock_guard<std::mutex> lock(s.mutex);
-  if (s.live++ == 0 && s.blas.set) {
+  if (s.live++ == 0 && s.blas.found()) {
     s.saved = s.blas.get();
     if (s.saved != 1) s.blas.set(1);
   }
@@ -71,12 +83,12 @@ SerialBlas::SerialBlas() noexcept {
 SerialBlas::~SerialBlas() {
   GuardState& s = guard_state();
   const std::lock_guard<std::mutex> lock(s.mutex);
-  if (--s.live == 0 && s.blas.set && s.saved != 1) s.blas.set(s.saved);
+  if (--s.live == 0 && s.blas.found() && s.saved != 1) s.blas.set(s.saved);
 }
 
 int blas_thread_count() noexcept {
   const BlasControl& b = guard_state().blas;
-  return b.get ? b.get() : 1;
+  return b.found() ? b.get() : 1;
 }
 
 }  // namespace hquad
