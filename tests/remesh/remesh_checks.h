@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -88,6 +90,89 @@ struct Dsu {
 inline std::uint64_t edge_key(Index a, Index b) {
   return (std::uint64_t(std::min(a, b)) << 32) | std::uint64_t(std::max(a, b));
 }
+
+/// Nearest input triangle to a point, through a uniform grid of the
+/// triangles' bounding boxes, so the checks below can sample densely on real
+/// meshes (a scan over all faces per query made them minutes under ASan).
+class NearestTriangle {
+ public:
+  explicit NearestTriangle(const TriMesh& m) : m_(m) {
+    lo_ = hi_ = m.position(0);
+    for (Index v = 1; v < m.num_vertices(); ++v) {
+      lo_ = lo_.cwiseMin(m.position(v));
+      hi_ = hi_.cwiseMax(m.position(v));
+    }
+    const Vec3 ext = (hi_ - lo_).cwiseMax(Vec3::Constant(1e-12 * (m.bbox_diagonal() + 1e-300)));
+    // About eight triangles per cell of the surface (the cells a surface
+    // crosses number about its area over the cell area; the box's half
+    // surface stands in for the area). Empty cells cost a vector each.
+    const double cells = std::max(1.0, double(m.num_faces()) / 8.0);
+    cell_ = std::max({std::sqrt(ext.x() * ext.y() + ext.y() * ext.z() + ext.z() * ext.x()) / std::sqrt(cells),
+                      ext.maxCoeff() / 128.0, 1e-300});
+    for (int k = 0; k < 3; ++k) n_[k] = std::max(1, int(std::ceil(ext[k] / cell_)));
+    bins_.assign(std::size_t(n_[0]) * n_[1] * n_[2], {});
+    for (Index f = 0; f < m.num_faces(); ++f) {
+      const Triangle& t = m.triangle(f);
+      Vec3 a = m.position(t[0]), b = a;
+      for (Index v : t) {
+        a = a.cwiseMin(m.position(v));
+        b = b.cwiseMax(m.position(v));
+      }
+      const auto i0 = cell_of(a), i1 = cell_of(b);
+      for (int x = i0[0]; x <= i1[0]; ++x)
+        for (int y = i0[1]; y <= i1[1]; ++y)
+          for (int z = i0[2]; z <= i1[2]; ++z) bins_[index(x, y, z)].push_back(f);
+    }
+  }
+
+  /// The input face nearest to p (mesh coordinates).
+  Index face(const Vec3& p) const {
+    const auto c = cell_of(p);
+    double best = std::numeric_limits<double>::infinity();
+    Index best_face = kInvalid;
+    const int max_ring = std::max({n_[0], n_[1], n_[2]});
+    for (int r = 0; r <= max_ring; ++r) {
+      for (int x = c[0] - r; x <= c[0] + r; ++x)
+        for (int y = c[1] - r; y <= c[1] + r; ++y)
+          for (int z = c[2] - r; z <= c[2] + r; ++z) {
+            if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r) continue;
+            if (x < 0 || y < 0 || z < 0 || x >= n_[0] || y >= n_[1] || z >= n_[2]) continue;
+            for (Index f : bins_[index(x, y, z)]) {
+              const Triangle& t = m_.triangle(f);
+              const Vec3 w = closest_point_on_triangle(p, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
+              const Vec3 q = w[0] * m_.position(t[0]) + w[1] * m_.position(t[1]) + w[2] * m_.position(t[2]);
+              const double d = (q - p).norm();
+              if (d < best) {
+                best = d;
+                best_face = f;
+              }
+            }
+          }
+      // Everything in ring r + 1 and beyond is at least r cells away (p may
+      // lie outside the grid: then its clamped cell bounds it less tightly).
+      if (best_face != kInvalid && best <= double(r) * cell_ - outside(p)) break;
+    }
+    return best_face;
+  }
+
+ private:
+  std::array<int, 3> cell_of(const Vec3& p) const {
+    std::array<int, 3> c;
+    for (int k = 0; k < 3; ++k) c[k] = std::clamp(int(std::floor((p[k] - lo_[k]) / cell_)), 0, n_[k] - 1);
+    return c;
+  }
+  // How far p lies outside the grid's box (0 inside).
+  double outside(const Vec3& p) const {
+    return ((lo_ - p).cwiseMax(0.0) + (p - hi_).cwiseMax(0.0)).norm();
+  }
+  std::size_t index(int x, int y, int z) const { return (std::size_t(z) * n_[1] + y) * n_[0] + x; }
+
+  const TriMesh& m_;
+  Vec3 lo_, hi_;
+  double cell_ = 1;
+  int n_[3] = {1, 1, 1};
+  std::vector<std::vector<Index>> bins_;
+};
 
 }  // namespace detail
 
@@ -210,13 +295,12 @@ inline void expect_euler_per_component(const PreparedMesh& pm, const PolyMesh& m
     if (t.vertex_component[v] != kInvalid) members[t.vertex_component[v]].push_back(Index(v));
   std::vector<std::vector<std::size_t>> matched(nin);  // output components per input component
   std::ostringstream problems;
+  const detail::NearestTriangle nearest(pm.mesh);
   for (std::size_t oc = 0; oc < nout; ++oc) {
     std::vector<std::size_t> votes(nin, 0);
-    const std::size_t stride = std::max<std::size_t>(1, members[oc].size() / 16);
-    for (std::size_t k = 0; k < members[oc].size(); k += stride) {
-      const ClosestPoint cp = closest_point(pm.mesh, mesh.positions[members[oc][k]] - pm.mesh.origin());
-      ++votes[pm.mesh.face_component(cp.face)];
-    }
+    const std::size_t stride = std::max<std::size_t>(1, members[oc].size() / 64);
+    for (std::size_t k = 0; k < members[oc].size(); k += stride)
+      ++votes[pm.mesh.face_component(nearest.face(mesh.positions[members[oc][k]] - pm.mesh.origin()))];
     matched[std::max_element(votes.begin(), votes.end()) - votes.begin()].push_back(oc);
   }
   for (std::size_t ic = 0; ic < nin; ++ic) {
@@ -233,15 +317,15 @@ inline void expect_euler_per_component(const PreparedMesh& pm, const PolyMesh& m
 }
 
 /// Faces turn the same way as the input surface under them: per output
-/// component, at least 90% of the (sampled) face area has a normal within 90
+/// component, at least 90% of the face area has a normal within 90
 /// degrees of the normal of the input triangle nearest to the face's centre.
 /// A few faces folded over a thin part may disagree; a flipped component
 /// agrees on almost none.
 inline void expect_oriented_as_input(const PreparedMesh& pm, const PolyMesh& mesh) {
   const PolyTopology t = poly_topology(mesh);
   std::vector<double> agree(t.component_chi.size(), 0.0), total(t.component_chi.size(), 0.0);
-  const std::size_t stride = std::max<std::size_t>(1, mesh.num_faces() / 400);
-  for (std::size_t f = 0; f < mesh.num_faces(); f += stride) {
+  const detail::NearestTriangle nearest(pm.mesh);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
     const Index n = mesh.face_size(f);
     const Index* fv = mesh.face(f);
     if (n < 3) continue;
@@ -253,10 +337,9 @@ inline void expect_oriented_as_input(const PreparedMesh& pm, const PolyMesh& mes
     centre /= double(n);
     const double a = 0.5 * area.norm();
     if (!(a > 0)) continue;
-    const ClosestPoint cp = closest_point(pm.mesh, centre - pm.mesh.origin());
     const Index c = t.vertex_component[fv[0]];
     total[c] += a;
-    if (area.dot(pm.mesh.face_normal(cp.face)) > 0) agree[c] += a;
+    if (area.dot(pm.mesh.face_normal(nearest.face(centre - pm.mesh.origin()))) > 0) agree[c] += a;
   }
   std::ostringstream problems;
   for (std::size_t c = 0; c < total.size(); ++c)
@@ -295,10 +378,18 @@ inline void expect_valid(const PreparedMesh& pm, const RemeshResult& r) {
     EXPECT_NO_THROW(p.validate(pm.mesh)) << "output vertex " << v;
     EXPECT_LT((r.mesh.positions[v] - (p.position(pm.mesh) + pm.mesh.origin())).norm(), tol) << "output vertex " << v;
   }
-  // Sampled: the closest-point query scans every input face.
-  const Index stride = std::max<Index>(7, Index(r.mesh.num_vertices() / 400));
-  for (Index v = 0; v < r.mesh.num_vertices(); v += stride)
-    EXPECT_LT(closest_point(pm.mesh, r.mesh.positions[v] - pm.mesh.origin()).distance, tol);
+  // Every vertex within tol of the surface, measured here, not through its
+  // surface point.
+  const detail::NearestTriangle nearest(pm.mesh);
+  std::size_t off_surface = 0;
+  for (Index v = 0; v < r.mesh.num_vertices(); ++v) {
+    const Vec3 p = r.mesh.positions[v] - pm.mesh.origin();
+    const Triangle& t = pm.mesh.triangle(nearest.face(p));
+    const Vec3 w = closest_point_on_triangle(p, pm.mesh.position(t[0]), pm.mesh.position(t[1]), pm.mesh.position(t[2]));
+    const Vec3 q = w[0] * pm.mesh.position(t[0]) + w[1] * pm.mesh.position(t[1]) + w[2] * pm.mesh.position(t[2]);
+    off_surface += !((q - p).norm() < tol);
+  }
+  EXPECT_EQ(off_surface, 0u) << "output vertices off the input surface";
 }
 
 }  // namespace hquad::testing_util

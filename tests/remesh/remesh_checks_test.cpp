@@ -159,3 +159,30 @@ TEST(RemeshChecks, ExpectValidRejectsAFlippedRemesh) {
   r.mesh = flipped(r.mesh);
   EXPECT_NONFATAL_FAILURE(expect_valid(pm, r), "not oriented as the input");
 }
+
+TEST(RemeshChecks, NearestTriangleAgreesWithAScanOverAllFaces) {
+  for (const shapes::Shape& s : {shapes::icosphere(3), shapes::slab_with_holes(2, 3), shapes::cylinder(30, 4, 1.0, 0.1)}) {
+    const TriMesh m = s.mesh();
+    const testing_util::detail::NearestTriangle nearest(m);
+    Vec3 lo = m.position(0), hi = lo;
+    for (Index v = 0; v < m.num_vertices(); ++v) {
+      lo = lo.cwiseMin(m.position(v));
+      hi = hi.cwiseMax(m.position(v));
+    }
+    // Points in and well outside the bounding box, deterministic.
+    unsigned x = 12345;
+    auto next = [&] {
+      x = x * 1103515245u + 12345u;
+      return double((x >> 8) & 0xffff) / 65535.0;
+    };
+    for (int k = 0; k < 300; ++k) {
+      const Vec3 t(next(), next(), next());
+      const Vec3 p = lo - 0.5 * (hi - lo) + 2.0 * t.cwiseProduct(hi - lo);
+      const ClosestPoint scan = closest_point(m, p);
+      const Triangle& tri = m.triangle(nearest.face(p));
+      const Vec3 w = closest_point_on_triangle(p, m.position(tri[0]), m.position(tri[1]), m.position(tri[2]));
+      const Vec3 q = w[0] * m.position(tri[0]) + w[1] * m.position(tri[1]) + w[2] * m.position(tri[2]);
+      ASSERT_NEAR((q - p).norm(), scan.distance, 1e-12) << "point " << k;
+    }
+  }
+}
