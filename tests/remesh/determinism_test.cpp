@@ -122,6 +122,10 @@ TEST_F(Determinism, LargeInputTakesTheParallelPaths) {
   EXPECT_GE(free_vertices, HarmonicOptions{}.iterative_threshold);
   EXPECT_GE(nv, 3 * 8192);
   EXPECT_GE(pm.mesh.num_faces(), 20 * 2048);
+  // The default solver choice really is the multigrid here.
+  const HarmonicSolver solver(pm.mesh, ac.constraints.vertices);
+  EXPECT_GE(solver.linear_solver().multigrid_levels(), 3);
+  EXPECT_EQ(solver.linear_solver().factor_nonzeros(), 0.0);
 }
 
 TEST_F(Determinism, LargeInputIsByteIdenticalForAnyCpuAndThreadCount) {
