@@ -319,27 +319,31 @@ inline void expect_euler_per_component(const PreparedMesh& pm, const PolyMesh& m
 /// Faces turn the same way as the input surface under them: per output
 /// component, at least 90% of the face area has a (Newell) normal within 90
 /// degrees of the input's normal around its corners (the sum of the normals
-/// of the input triangles nearest to them; corners lie on the surface, so
-/// this holds for coarse faces on small parts too, where a face's centre can
-/// be nearer to another part of the surface). A few faces folded over a thin
-/// part may disagree; a flipped component agrees on almost none.
+/// of the input triangles nearest to points a tenth of the way from each
+/// corner to the face's centre: a corner itself can sit on a sharp edge, where
+/// the nearest triangle is either side's, and the centre of a coarse face on
+/// a small part can be nearer to another part of the surface). A few faces
+/// folded over a thin part may disagree; a flipped component agrees on
+/// almost none.
 inline void expect_oriented_as_input(const PreparedMesh& pm, const PolyMesh& mesh) {
   const PolyTopology t = poly_topology(mesh);
   std::vector<double> agree(t.component_chi.size(), 0.0), total(t.component_chi.size(), 0.0);
   const detail::NearestTriangle nearest(pm.mesh);
-  std::vector<Vec3> corner_normal(mesh.num_vertices(), Vec3::Zero());
-  for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
-    if (t.vertex_component[v] != kInvalid)
-      corner_normal[v] = pm.mesh.face_normal(nearest.face(mesh.positions[v] - pm.mesh.origin()));
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
     const Index n = mesh.face_size(f);
     const Index* fv = mesh.face(f);
     if (n < 3) continue;
-    Vec3 area = Vec3::Zero(), ref = Vec3::Zero();  // Newell's area vector
+    Vec3 area = Vec3::Zero(), centre = Vec3::Zero();  // Newell's area vector
     const Vec3& o = mesh.positions[fv[0]];
     for (Index i = 0; i < n; ++i) {
       area += (mesh.positions[fv[i]] - o).cross(mesh.positions[fv[(i + 1) % n]] - o);
-      ref += corner_normal[fv[i]];
+      centre += mesh.positions[fv[i]];
+    }
+    centre /= double(n);
+    Vec3 ref = Vec3::Zero();
+    for (Index i = 0; i < n; ++i) {
+      const Vec3 inset = 0.9 * mesh.positions[fv[i]] + 0.1 * centre - pm.mesh.origin();
+      ref += pm.mesh.face_normal(nearest.face(inset));
     }
     const double a = 0.5 * area.norm();
     if (!(a > 0)) continue;
