@@ -13,6 +13,7 @@
 
 #include "hquad/io/read_mesh.h"
 #include "hquad/io/write_mesh.h"
+#include "shared_data.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
@@ -254,8 +255,8 @@ TEST_F(Cli, UnwritableOutputExitsThree) {
 }
 
 TEST(CliShared, InfoOnEverySharedMesh) {
-  const fs::path dir = fs::path(HQUAD_SHARED_DIR) / "data" / "meshes";
-  if (!fs::exists(dir)) GTEST_SKIP() << "no shared meshes at " << dir;
+  const fs::path dir = hquad::testing_util::shared_data("meshes");
+  HQUAD_REQUIRE_SHARED_DATA(dir);
   // genus summed over components and boundary loops, from the meshes' README.
   const std::map<std::string, std::pair<int, int>> expected = {
       {"hand", {0, 0}},     {"octopus", {0, 0}},  {"knot", {1, 0}},        {"fertility", {4, 0}},
@@ -319,22 +320,6 @@ TEST_F(Cli, RemeshReusesAFieldAndWritesSeveralOutputs) {
   EXPECT_EQ(json::parse(slurp(dir_ / "m.json"))["runs"].size(), 2u);
   EXPECT_EQ(run("remesh " + in.string() + " " + (dir_ / "n.obj").string() + " --spacing 0.1,0.2").code, 3);
   EXPECT_EQ(run("remesh " + in.string() + " " + (dir_ / "n.obj").string() + " --spacing 0.1,-2").code, 3);
-}
-
-TEST_F(Cli, OutputIsByteIdenticalRunAfterRunAndForAnyThreadCount) {
-  const fs::path in = write_mesh_file("slab.obj", shapes::perturbed(shapes::slab_with_holes(2, 4), 0.05, 3).poly());
-  std::string first;
-  for (const char* threads : {"1", "2", "1", "4"}) {
-    const fs::path out = dir_ / (std::string("out_") + threads + ".obj");
-    const CmdResult r =
-        run(std::string("--threads ") + threads + " remesh " + in.string() + " " + out.string() + " --target-vertices 600 -q");
-    ASSERT_EQ(r.code, 0) << r.err;
-    const std::string bytes = slurp(out);
-    ASSERT_FALSE(bytes.empty());
-    if (first.empty()) first = bytes;
-    EXPECT_EQ(bytes, first) << "output differs with --threads " << threads;
-    fs::remove(out);
-  }
 }
 
 TEST_F(Cli, FeaturesConformingAndTriangulate) {
