@@ -9,6 +9,7 @@
 #include "hquad/extract/collapse_short_edges.h"
 #include "hquad/extract/repair_faces.h"
 #include "hquad/field/gradient.h"
+#include "hquad/keep_input_components.h"
 #include "hquad/mesh/edge_paths.h"
 #include "hquad/mesh/features.h"
 #include "hquad/mesh/ring_signs.h"
@@ -278,10 +279,9 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
   }
 }
 
-}  // namespace
 
-RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
-  check_options(options);
+// The attempt loop on a mesh fine enough for the spacing.
+RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
   const TriMesh& m = input.mesh;
   if (u.size() != m.num_vertices()) throw InternalError("remesh: field has the wrong size");
   RemeshResult r;
@@ -323,6 +323,10 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                                                std::to_string(m.bbox_diagonal()) + ")");
   if (h < 1e-6 * m.bbox_diagonal())
     throw OptionError("spacing " + std::to_string(h) + " is below 1e-6 of the model size: the output would be enormous");
+  // The spacing correction stays within a factor of the first estimate, so
+  // a net that cannot reach the target is never traced ever finer.
+  const double h_floor = std::max(h / options.max_spacing_change, 1e-6 * m.bbox_diagonal());
+  const double h_ceiling = std::min(h * options.max_spacing_change, m.bbox_diagonal());
 
   // Features: one skeleton for all attempts, with noise measured against the first h.
   FeatureSkeleton features;
@@ -369,7 +373,41 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   std::size_t best_bad = std::numeric_limits<std::size_t>::max();
   bool best_processed = false;  // the kept attempt went through post_process already
   int retries = 0;
-  for (int attempt = 0; attempt < 16; ++attempt) {
+  // Components no net fits, as input triangles: per component the input's
+  // area and vertex count decide "small".
+  std::vector<double> component_area(m.num_components(), 0);
+  for (Index f = 0; f < m.num_faces(); ++f) component_area[m.face_component(f)] += m.face_area(f);
+  auto is_small = [&](Index c) {
+    const double hc = h * component_scale[c];
+    return m.components()[c].vertices < options.small_component_vertices ||
+           component_area[c] < options.small_component_area * hc * hc;
+  };
+  // The failed round with the fewest failing components, completed with
+  // input triangles should every round fail.
+  struct Failed {
+    ExtractResult ex;
+    ExtractStats stats;
+    ChainSimplifyStats simplified;
+    std::vector<char> kept;
+    std::size_t failing = 0;
+    double h = 0;
+    std::size_t gradient_lines = 0, isolines = 0;
+  };
+  std::unique_ptr<Failed> failed;
+  std::size_t kept_components = 0;  // of the round being judged
+  // Spacing correction: the vertex count goes as 1 / h^2. Vertices of
+  // components kept as input triangles do not follow h and are left out.
+  // False when h cannot move (at a bound of its range).
+  auto correct_spacing = [&](double count, double fixed) {
+    const double want = double(options.target_vertices) - fixed;
+    const double net = count - fixed;
+    const double f = want > 0 && net > 0 ? std::sqrt(net / want) : 0.5;
+    const double next = std::clamp(h * std::clamp(f, 0.5, 2.0), h_floor, h_ceiling);
+    if (next == h) return false;
+    h = next;
+    return true;
+  };
+  for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
     ++r.attempts;
     const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale, &local_scale);
     const VertexData<double>& hv = sf.h1;
@@ -390,7 +428,40 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                                         options.chain_simplify);
     MeshCheck chk;
     std::vector<long> got_chi;
-    const bool topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
+    bool topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
+    kept_components = 0;
+    double fixed = 0;  // output vertices of components kept as input triangles
+    if (!topo_ok) {
+      std::vector<char> kept = components_kept(m, ex.mesh, ex.vertex_points);
+      std::vector<char> replace(kept.size(), 0);
+      bool all_small = true;
+      std::size_t failing = 0;
+      for (Index c = 0; c < kept.size(); ++c)
+        if (!kept[c]) {
+          ++failing;
+          replace[c] = 1;
+          all_small = all_small && is_small(c);
+        }
+      if (all_small && failing > 0) {
+        // Only parts with no room for a net failed: they keep their input
+        // triangles and the round counts.
+        fixed = double(substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
+                                                   &ex.features.vertices));
+        ex.features.chain_edges.clear();
+        topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
+        if (topo_ok) kept_components = failing;
+      } else if (failing > 0 && (!failed || failing < failed->failing)) {
+        failed = std::make_unique<Failed>();
+        failed->ex = ex;
+        failed->stats = ex.stats;
+        failed->simplified = simplified;
+        failed->kept = std::move(kept);
+        failed->failing = failing;
+        failed->h = h;
+        failed->gradient_lines = net.gradient.size();
+        failed->isolines = net.isolines.size();
+      }
+    }
     // Faces folded over thin parts, wound against the surface or of no area:
     // split along diagonals, collapsed away or moved. Only a valid extraction
     // is repaired, so the repair never changes which net is kept.
@@ -422,11 +493,11 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       // trace again with a finer spacing.
       // Failures are local (a thin handle or a tangle near a critical point), so
       // a slightly different net usually clears them.
-      if (++retries > 10) break;
+      if (++retries > options.max_topology_retries) break;
       // Feature chains add nodes and edges in tight places; when they keep
       // the net from cutting the surface into disks, go on without them
       // (reported) rather than fail.
-      if (feature_ptr && retries == 6) {
+      if (feature_ptr && retries == options.feature_retries) {
         feature_ptr = nullptr;
         r.features_dropped = true;
         seeded.corners.clear();
@@ -444,11 +515,13 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
           component_scale[c] *= 0.9;
           local = true;
         }
-      if (!local) h *= 0.95;
+      if (!local) h = std::max(h_floor, 0.95 * h);
       continue;
     }
+    // With components kept as input triangles, the count is the output's.
+    const double total = fixed > 0 ? double(ex.mesh.num_vertices()) : count;
     const double err =
-        options.spacing > 0 ? 0.0 : std::abs(count - double(options.target_vertices)) / double(options.target_vertices);
+        options.spacing > 0 ? 0.0 : std::abs(total - double(options.target_vertices)) / double(options.target_vertices);
     // The attempt as it will be output. With --conforming it is
     // post-processed here, on a copy, since the conforming step's cuts can
     // leave pieces folded over a thin part too; it is judged by that.
@@ -498,15 +571,43 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       r.spacing = h;
       r.gradient_lines = net.gradient.size();
       r.isolines = net.isolines.size();
+      r.input_components_kept = kept_components;
     }
     if (refine) {
       ++refinements;
       ++r.fold_refinements;
-      if (err > 0.04) h *= std::sqrt(count / double(options.target_vertices));
+      if (err > 0.04) correct_spacing(total, fixed);
       continue;
     }
     if (err <= 0.04) break;
-    h *= std::sqrt(count / double(options.target_vertices));
+    if (!correct_spacing(total, fixed)) break;
+  }
+  if (!have && failed) {
+    // Every round failed somewhere: the round that failed on the fewest
+    // components, with those kept as their input triangles.
+    std::vector<char> replace(failed->kept.size(), 0);
+    for (std::size_t c = 0; c < replace.size(); ++c) replace[c] = !failed->kept[c];
+    ExtractResult& ex = failed->ex;
+    substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices, &ex.features.vertices);
+    MeshCheck chk;
+    if (keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk)) {
+      have = true;
+      r.check = chk;
+      if (options.repair_faces)
+        r.repair = repair_keeping_topology(m, want_chi, options.repair, repair_grid(), ex.mesh, ex.vertex_points,
+                                           ex.straight_vertices, feature_ptr ? &ex.features.vertices : nullptr,
+                                           r.check);
+      r.mesh = std::move(ex.mesh);
+      r.vertex_points = std::move(ex.vertex_points);
+      r.straight_vertices = std::move(ex.straight_vertices);
+      r.extraction = failed->stats;
+      r.chain_simplify = failed->simplified;
+      r.spacing = failed->h;
+      r.gradient_lines = failed->gradient_lines;
+      r.isolines = failed->isolines;
+      r.input_components_kept = failed->failing;
+      best_processed = false;
+    }
   }
   if (!have)
     throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
@@ -520,6 +621,30 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   }
   r.u = std::move(u);
   return r;
+}
+
+}  // namespace
+
+RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
+  check_options(options);
+  const TriMesh& m = input.mesh;
+  if (u.size() != m.num_vertices()) throw InternalError("remesh: field has the wrong size");
+  if (options.refine_coarse_input) {
+    // The isotropic first estimate of h (the curvature only makes it finer).
+    double area = 0;
+    for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
+    const double h = options.spacing > 0 ? options.spacing : std::sqrt(1.08 * area / double(options.target_vertices));
+    const int levels = coarse_input_levels(m, h, options.coarse_input);
+    if (levels > 0) {
+      const RefinedInput fine = refine_input(input, u, levels);
+      RemeshResult r = remesh_net(fine.prepared, fine.u, options);
+      for (SurfacePoint& p : r.vertex_points) p = to_input_point(m, fine, p);
+      r.u = std::move(u);
+      r.input_subdivisions = levels;
+      return r;
+    }
+  }
+  return remesh_net(input, std::move(u), options);
 }
 
 RemeshField solve_remesh_field(const PreparedMesh& input, const VertexConstraints& constraints,

@@ -14,6 +14,7 @@
 #include "hquad/field/critical_points.h"
 #include "hquad/field/harmonic.h"
 #include "hquad/mesh/prepare.h"
+#include "hquad/refine_coarse_input.h"
 #include "hquad/trace/seeding.h"
 
 namespace hquad {
@@ -63,6 +64,34 @@ struct RemeshOptions {
   /// nearest the target count) is kept. 0 = never. Default 3.
   std::size_t max_fold_refinements = 3;
   ConformOptions conform;
+  /// Tracing rounds at most (spacing corrections, topology retries and fold
+  /// refinements together). Default 16.
+  int max_attempts = 16;
+  /// Rounds whose output failed the topology check, at most, before the
+  /// best one is completed with input triangles (below). Default 10.
+  int max_topology_retries = 10;
+  /// With features, after this many failed rounds in a row the chains are
+  /// dropped (reported as features_dropped). Default 6.
+  int feature_retries = 6;
+  /// The spacing correction keeps h within this factor of the first
+  /// estimate (either way): the vertex count goes as 1 / h^2, so 4 allows
+  /// 16 times the estimated density; a net that stays far off the target
+  /// beyond that (a surface the net cannot follow) is not traced ever finer.
+  /// Default 4.
+  double max_spacing_change = 4.0;
+  /// A component whose net fails the topology check and which is small
+  /// (fewer input vertices than `small_component_vertices`, or less area
+  /// than `small_component_area` h^2) is output as its own input triangles
+  /// instead of failing the round; so is any component still failing when
+  /// the topology retries run out (report: input_components_kept).
+  /// Defaults 100 and 24 (the area below which spacing_for caps h).
+  Index small_component_vertices = 100;
+  double small_component_area = 24.0;
+  /// Split the input's triangles 1-to-4 first where they are many spacings
+  /// wide (refine_coarse_input.h), so the net can be seeded densely enough;
+  /// the output still lies on (and refers to) the input. Default true.
+  bool refine_coarse_input = true;
+  CoarseInputOptions coarse_input;
   /// Without `conforming`: carry stopped flow lines on through the quads
   /// beyond to another stopped line (or the boundary) where they meet end to
   /// end, so both T-junctions become proper corners and the pentagons quads
@@ -103,6 +132,10 @@ struct RemeshResult {
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
   std::size_t fold_refinements = 0;         ///< rounds made finer around faces left folded
+  /// Input components written as their own input triangles (no net fitted them).
+  std::size_t input_components_kept = 0;
+  /// 1-to-4 splits of a coarse input before tracing (0: none).
+  int input_subdivisions = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;
   VertexData<double> u;                     ///< the field on the input mesh
   LaplacianWeights weights_used = LaplacianWeights::Cotan;

@@ -1,0 +1,30 @@
+#pragma once
+// Components the flow-line net could not cut into disks. A part with a few
+// input triangles, or smaller than the net's spacing, has no room for a net
+// of its own; there the output keeps the part's own input triangles (a
+// minimal valid polygon mesh with the part's topology and every vertex on
+// the surface) rather than failing the whole run or densifying every part.
+#include <vector>
+
+#include "hquad/mesh/poly_mesh.h"
+#include "hquad/trace/surface_point.h"
+
+namespace hquad {
+
+/// Per input component, 1 where the output faces on it keep its topology:
+/// at least one face, manifold and consistently oriented on their own, the
+/// component's Euler characteristic and boundary loop count, and no face
+/// reaching another component. `points[v]` is output vertex v on the input.
+std::vector<char> components_kept(const TriMesh& m, const PolyMesh& mesh, const std::vector<SurfacePoint>& points);
+
+/// Replaces the output on every input component c with replace[c] set by
+/// the component's input triangles (one output vertex per input vertex, a
+/// surface point at it, in model coordinates). Output vertices keep their
+/// order (those of replaced components are dropped); `straight` and
+/// `marks` (optional, per output vertex) follow, 0 at the new vertices.
+/// Returns the number of output vertices added.
+std::size_t substitute_input_components(const TriMesh& m, const std::vector<char>& replace, PolyMesh& mesh,
+                                        std::vector<SurfacePoint>& points, std::vector<char>& straight,
+                                        std::vector<char>* marks = nullptr);
+
+}  // namespace hquad

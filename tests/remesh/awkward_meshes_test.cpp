@@ -1,0 +1,46 @@
+// Every defective real mesh of shared/data/awkward gives a valid remesh with
+// its repairs reported (skipped, loudly, when the shared data is absent).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "component_topology.h"
+#include "hquad/field/auto_constraints.h"
+#include "hquad/io/read_mesh.h"
+#include "hquad/remesh.h"
+#include "remesh_checks.h"
+
+namespace fs = std::filesystem;
+using namespace hquad;
+using namespace hquad::testing_util;
+
+namespace {
+
+fs::path awkward(const std::string& name) { return fs::path(HQUAD_SHARED_DIR) / "data" / "awkward" / (name + ".obj"); }
+
+Index repairs_made(const RepairReport& r) {
+  return r.welded + r.degenerate_faces + r.unreferenced + r.flipped + r.split_vertices + r.triangulated_polygons +
+         r.edge_splits;
+}
+
+// Prepared, remeshed at the default target, valid per component.
+void remesh_awkward(const std::string& name) {
+  const fs::path path = awkward(name);
+  if (!fs::exists(path)) GTEST_SKIP() << "SKIPPED: no shared mesh " << path;
+  const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
+  EXPECT_GT(repairs_made(pm.repairs), 0u) << "an awkward mesh needs a repair, and it is reported";
+  const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints);
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  EXPECT_NEAR(double(r.mesh.num_vertices()), 5000.0, 500.0);
+}
+
+}  // namespace
+
+TEST(AwkwardMeshes, CowWithAPinchedVertex) { remesh_awkward("cow"); }
+TEST(AwkwardMeshes, BunnyWithHolesAndUnreferencedVertices) { remesh_awkward("stanford-bunny"); }
+TEST(AwkwardMeshes, OgreOf44Components) { remesh_awkward("ogre"); }
+// Non-manifold edges: passes once prepare_mesh cuts them (issue 12, the
+// preparation side); until then prepare_mesh refuses it with a TopologyError.
+TEST(AwkwardMeshes, BeetleWithNonManifoldEdges) { remesh_awkward("beetle"); }

@@ -1,0 +1,228 @@
+// Tiny inputs, upsampling, many small parts and many thin handles: each gives
+// a valid output near its target, in a bounded number of rounds.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "component_topology.h"
+#include "hquad/errors.h"
+#include "hquad/field/resolve_constraints.h"
+#include "hquad/keep_input_components.h"
+#include "hquad/refine_coarse_input.h"
+#include "remesh_checks.h"
+#include "shapes.h"
+
+using namespace hquad;
+using namespace hquad::testing_util;
+
+namespace {
+
+shapes::Shape one_triangle() {
+  shapes::Shape s;
+  s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  s.triangles = {{0, 1, 2}};
+  return s;
+}
+
+shapes::Shape tetrahedron() {
+  shapes::Shape s;
+  s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  s.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  return s;
+}
+
+// Appends b to a (a separate component).
+void append(shapes::Shape& a, const shapes::Shape& b, const Vec3& offset, double scale) {
+  const Index base = Index(a.positions.size());
+  for (const Vec3& p : b.positions) a.positions.push_back(offset + scale * p);
+  for (const Triangle& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void expect_near_target(const RemeshResult& r, std::size_t target) {
+  EXPECT_NEAR(double(r.mesh.num_vertices()), double(target), 0.1 * double(target));
+}
+
+}  // namespace
+
+TEST(HardInputs, SingleTriangleIsUpsampledToTheTarget) {
+  const PreparedMesh pm = prepare_mesh(one_triangle().poly());
+  const auto t0 = std::chrono::steady_clock::now();
+  const RemeshResult r = remesh(pm, points({{0, 0.0}, {1, 1.0}}));
+  EXPECT_LT(seconds_since(t0), 60.0);
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  EXPECT_GT(r.input_subdivisions, 0);
+  expect_near_target(r, 5000);
+}
+
+TEST(HardInputs, TetrahedronIsUpsampledToTheTarget) {
+  const PreparedMesh pm = prepare_mesh(tetrahedron().poly());
+  const RemeshResult r = remesh(pm, points({{0, 0.0}, {3, 1.0}}));
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  EXPECT_TRUE(r.check.closed());
+  EXPECT_EQ(r.check.euler_characteristic(), 2);
+  expect_near_target(r, 5000);
+}
+
+// The bound on the spacing correction: without the subdivision a single
+// triangle's net stays far sparser than the target whatever h is, and the
+// correction used to shrink h round after round (each round slower) without
+// end. Now h stays within max_spacing_change of the first estimate, and the
+// rounds stop once it sits at that bound.
+TEST(HardInputs, SpacingCorrectionIsBoundedOnACoarseInput) {
+  const PreparedMesh pm = prepare_mesh(one_triangle().poly());
+  RemeshOptions o;
+  o.refine_coarse_input = false;
+  o.target_vertices = 5000;
+  const auto t0 = std::chrono::steady_clock::now();
+  RemeshResult r;
+  try {
+    r = remesh(pm, points({{0, 0.0}, {1, 1.0}}), o);
+  } catch (const InternalError&) {
+    SUCCEED() << "no valid net: a clear error, also fine";
+    return;
+  }
+  EXPECT_LT(seconds_since(t0), 60.0);
+  EXPECT_LE(r.attempts, o.max_attempts);
+  const double h0 = std::sqrt(1.08 * 0.5 / 5000.0);
+  EXPECT_GE(r.spacing, h0 / o.max_spacing_change * (1 - 1e-12));
+  expect_valid(pm, r);
+}
+
+TEST(HardInputs, AttemptsAreBounded) {
+  const auto s = shapes::uv_sphere(30, 40);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  for (int max : {1, 2}) {
+    RemeshOptions o;
+    o.target_vertices = 700;
+    o.max_attempts = max;
+    o.max_fold_refinements = 0;
+    const RemeshResult r = remesh(pm, points({{0, 0.0}, {Index(s.positions.size() - 1), 1.0}}), o);
+    EXPECT_LE(r.attempts, max);
+    expect_valid(pm, r);
+  }
+}
+
+TEST(HardInputs, CoarseInputLevels) {
+  const TriMesh m = one_triangle().mesh();
+  EXPECT_EQ(coarse_input_levels(m, 0.5), 0);  // edges about 1-1.4 h: fine as it is
+  const int levels = coarse_input_levels(m, 0.01);
+  EXPECT_GT(levels, 0);
+  EXPECT_LE(1.0 / double(1 << levels), 2.0 * 0.01 + 1e-12);
+  CoarseInputOptions capped;
+  capped.max_levels = 2;
+  EXPECT_EQ(coarse_input_levels(m, 1e-4, capped), 2);
+}
+
+TEST(HardInputs, RefinedPointsMapBackExactly) {
+  const auto s = tetrahedron();
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  VertexData<double> u = {0.0, 0.3, 0.6, 1.0};
+  const RefinedInput fine = refine_input(pm, u, 3);
+  EXPECT_EQ(fine.prepared.mesh.num_faces(), 4u * 64u);
+  EXPECT_EQ(fine.prepared.mesh.num_components(), 1u);
+  for (Index v = 0; v < pm.mesh.num_vertices(); ++v) {
+    const SurfacePoint p = to_input_point(pm.mesh, fine, SurfacePoint::at_vertex(v));
+    EXPECT_EQ(p.kind, SurfacePoint::Kind::Vertex);
+    EXPECT_EQ(p.element, v);
+  }
+  const TriMesh& fm = fine.prepared.mesh;
+  for (Index v = 0; v < fm.num_vertices(); ++v) {
+    const SurfacePoint p = to_input_point(pm.mesh, fine, SurfacePoint::at_vertex(v));
+    EXPECT_NO_THROW(p.validate(pm.mesh));
+    EXPECT_LT((p.position(pm.mesh) - fm.position(v)).norm(), 1e-12);
+    EXPECT_NEAR(p.interpolate(pm.mesh, u), fine.u[v], 1e-12);  // the same linear field
+  }
+  for (Index f = 0; f < fm.num_faces(); f += 5) {
+    const SurfacePoint q = SurfacePoint::in_face(f, Vec3(0.2, 0.3, 0.5));
+    const SurfacePoint p = to_input_point(pm.mesh, fine, q);
+    EXPECT_EQ(p.kind, SurfacePoint::Kind::Face);
+    EXPECT_LT((p.position(pm.mesh) - q.position(fm)).norm(), 1e-12);
+  }
+}
+
+TEST(HardInputs, ComponentsKeptAndSubstituted) {
+  shapes::Shape s = shapes::icosphere(2);
+  append(s, shapes::icosphere(1), Vec3(3, 0, 0), 0.2);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  const TriMesh& m = pm.mesh;
+  ASSERT_EQ(m.num_components(), 2u);
+  // An "output" holding only the big sphere's input triangles: the small one is missing.
+  PolyMesh out;
+  std::vector<SurfacePoint> pts;
+  std::vector<char> straight;
+  std::vector<Index> id(m.num_vertices(), kInvalid);
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    if (m.face_component(f) != m.face_component(0)) continue;
+    Index tri[3];
+    for (int i = 0; i < 3; ++i) {
+      const Index v = m.triangle(f)[i];
+      if (id[v] == kInvalid) {
+        id[v] = Index(out.positions.size());
+        out.positions.push_back(m.position(v) + m.origin());
+        pts.push_back(SurfacePoint::at_vertex(v));
+        straight.push_back(0);
+      }
+      tri[i] = id[v];
+    }
+    out.add_face(tri, 3);
+  }
+  std::vector<char> kept = components_kept(m, out, pts);
+  EXPECT_EQ(kept[m.face_component(0)], 1);
+  EXPECT_EQ(kept[1 - m.face_component(0)], 0);
+  std::vector<char> replace(2, 0);
+  replace[1 - m.face_component(0)] = 1;
+  const std::size_t added = substitute_input_components(m, replace, out, pts, straight);
+  EXPECT_EQ(added, 42u);
+  kept = components_kept(m, out, pts);
+  EXPECT_EQ(kept[0] + kept[1], 2);
+}
+
+// 40 small spheres (icospheres of 42 vertices, no room for a net of their own
+// at this target) around one big one: every part is in the output, each
+// closed with chi 2, and the target counts them all.
+TEST(HardInputs, ManySmallSpheresAroundABigOne) {
+  shapes::Shape s = shapes::uv_sphere(40, 60, 1.0);
+  for (int k = 0; k < 40; ++k)
+    append(s, shapes::icosphere(1), Vec3(3.0 + 0.5 * (k % 8), 0.5 * (k / 8), 0), 0.08 + 0.002 * k);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  ASSERT_EQ(pm.mesh.num_components(), 41u);
+  RemeshOptions o;
+  o.target_vertices = 3000;
+  const RemeshResult r = remesh(pm, diameter_constraints(pm.mesh), o);
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  EXPECT_TRUE(r.check.closed());
+  expect_near_target(r, o.target_vertices);
+}
+
+// A plate of genus 12 whose handles are one voxel thick, asked for few vertices.
+TEST(HardInputs, HighGenusPlateWithThinHandles) {
+  const auto s = shapes::slab_with_holes(12, 3);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  RemeshOptions o;
+  o.target_vertices = 2000;
+  const RemeshResult r = remesh(pm, diameter_constraints(pm.mesh), o);
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  EXPECT_EQ(r.check.euler_characteristic(), 2 - 2 * 12);
+  expect_near_target(r, o.target_vertices);
+}
+
+// Upsampling a genus-3 mesh of about 3.6k vertices to 5000 used to give 5760.
+TEST(HardInputs, GenusThreeUpsampledWithinTenPercent) {
+  const auto s = shapes::slab_with_holes(3, 7);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  ASSERT_GT(pm.mesh.num_vertices(), 3000u);
+  ASSERT_LT(pm.mesh.num_vertices(), 5000u);
+  const RemeshResult r = remesh(pm, diameter_constraints(pm.mesh));
+  expect_valid(pm, r);
+  EXPECT_EQ(r.check.euler_characteristic(), -4);
+  expect_near_target(r, 5000);
+}
