@@ -446,7 +446,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
         // Only parts with no room for a net failed: they keep their input
         // triangles and the round counts.
         fixed = double(substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
-                                                   &ex.features.vertices));
+                                                   ex.features.vertices.empty() ? nullptr : &ex.features.vertices));
         ex.features.chain_edges.clear();
         topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
         if (topo_ok) kept_components = failing;
@@ -554,7 +554,13 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       for (Index k = 0; k < cand.mesh.face_size(f); ++k) folded_corners.push_back(cand.mesh.face(f)[k]);
     const bool refine = !folded.empty() && refinements < options.max_fold_refinements;
     if (refine) refine_around(m, cand.vertex_points, folded_corners, 1.5 * h, 0.7, local_scale);
-    const bool better = !have || folded.size() < best_bad || (folded.size() == best_bad && err < best_err);
+    // A round near the target (within target_band) beats one far off
+    // whatever its folds: fewer folded faces bought with 15% more vertices
+    // misses what the user asked for.
+    const bool in_band = err <= options.target_band, best_in_band = best_err <= options.target_band;
+    const bool better = !have || (in_band && !best_in_band) ||
+                        (in_band == best_in_band &&
+                         (folded.size() < best_bad || (folded.size() == best_bad && err < best_err)));
     if (better) {
       have = true;
       best_err = err;
@@ -588,7 +594,8 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     std::vector<char> replace(failed->kept.size(), 0);
     for (std::size_t c = 0; c < replace.size(); ++c) replace[c] = !failed->kept[c];
     ExtractResult& ex = failed->ex;
-    substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices, &ex.features.vertices);
+    substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
+                                ex.features.vertices.empty() ? nullptr : &ex.features.vertices);
     MeshCheck chk;
     if (keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk)) {
       have = true;
@@ -623,6 +630,43 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   return r;
 }
 
+// The rounds, and once more for a scaled target when the output after the
+// post-processes is still off target by more than the tolerance (the rounds
+// steer by the extraction's count; joining T-junctions, the repair and kept
+// input components change it afterwards). The output nearer the target is
+// kept; a second run that fails leaves the first.
+RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double>& u, const RemeshOptions& options) {
+  RemeshResult r = remesh_net(input, u, options);
+  if (options.spacing > 0 || !(options.final_count_tolerance > 0)) return r;
+  const double target = double(options.target_vertices);
+  const double got = double(r.mesh.num_vertices());
+  if (std::abs(got - target) <= options.final_count_tolerance * target || !(got > 0)) return r;
+  RemeshOptions again = options;
+  again.target_vertices = std::size_t(std::clamp(std::round(target * target / got), 4.0, 1e8));
+  if (again.target_vertices == options.target_vertices) return r;
+  try {
+    RemeshResult s = remesh_net(input, u, again);
+    s.attempts += r.attempts;
+    s.fold_refinements += r.fold_refinements;
+    for (const auto& [stage, seconds] : r.stage_seconds) {
+      bool found = false;
+      for (auto& e : s.stage_seconds)
+        if (e.first == stage) {
+          e.second += seconds;
+          found = true;
+        }
+      if (!found) s.stage_seconds.emplace_back(stage, seconds);
+    }
+    if (std::abs(double(s.mesh.num_vertices()) - target) < std::abs(got - target)) return s;
+    r.attempts = s.attempts;
+    r.fold_refinements = s.fold_refinements;
+    r.stage_seconds = std::move(s.stage_seconds);
+  } catch (const InternalError&) {
+    // The first output stands.
+  }
+  return r;
+}
+
 }  // namespace
 
 RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
@@ -637,14 +681,14 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     const int levels = coarse_input_levels(m, h, options.coarse_input);
     if (levels > 0) {
       const RefinedInput fine = refine_input(input, u, levels);
-      RemeshResult r = remesh_net(fine.prepared, fine.u, options);
+      RemeshResult r = remesh_to_target(fine.prepared, fine.u, options);
       for (SurfacePoint& p : r.vertex_points) p = to_input_point(m, fine, p);
       r.u = std::move(u);
       r.input_subdivisions = levels;
       return r;
     }
   }
-  return remesh_net(input, std::move(u), options);
+  return remesh_to_target(input, u, options);
 }
 
 RemeshField solve_remesh_field(const PreparedMesh& input, const VertexConstraints& constraints,

@@ -64,6 +64,16 @@ struct RemeshOptions {
   /// nearest the target count) is kept. 0 = never. Default 3.
   std::size_t max_fold_refinements = 3;
   ConformOptions conform;
+  /// Relative distance to target_vertices within which a round counts as on
+  /// target: such a round is kept over one off target even with more faces
+  /// left folded. Default 0.08 (the joined T-junctions add a few percent
+  /// after the round is chosen; the promise is 10%).
+  double target_band = 0.08;
+  /// When the output after the post-processes is still more than
+  /// `final_count_tolerance` off target (the passes after the rounds add or
+  /// remove vertices), the rounds run again once for a target scaled by
+  /// that miss, and the output nearer the target is kept. Default 0.09.
+  double final_count_tolerance = 0.09;
   /// Tracing rounds at most (spacing corrections, topology retries and fold
   /// refinements together). Default 16.
   int max_attempts = 16;
@@ -79,14 +89,15 @@ struct RemeshOptions {
   /// beyond that (a surface the net cannot follow) is not traced ever finer.
   /// Default 4.
   double max_spacing_change = 4.0;
-  /// A component whose net fails the topology check and which is small
+  /// A component whose net fails the topology check and which is tiny
   /// (fewer input vertices than `small_component_vertices`, or less area
-  /// than `small_component_area` h^2) is output as its own input triangles
-  /// instead of failing the round; so is any component still failing when
-  /// the topology retries run out (report: input_components_kept).
-  /// Defaults 100 and 24 (the area below which spacing_for caps h).
-  Index small_component_vertices = 100;
-  double small_component_area = 24.0;
+  /// than `small_component_area` h^2: no room for a net of its own) is
+  /// output as its own input triangles instead of failing the round; so is
+  /// any component still failing when the topology retries run out, in the
+  /// round that failed on the fewest (report: input_components_kept).
+  /// Larger parts are first traced again finer. Defaults 24 and 4.
+  Index small_component_vertices = 24;
+  double small_component_area = 4.0;
   /// Split the input's triangles 1-to-4 first where they are many spacings
   /// wide (refine_coarse_input.h), so the net can be seeded densely enough;
   /// the output still lies on (and refers to) the input. Default true.
