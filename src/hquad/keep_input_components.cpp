@@ -1,5 +1,7 @@
 #include "hquad/keep_input_components.h"
 
+#include <algorithm>
+
 #include "hquad/errors.h"
 #include "hquad/extract/check_mesh.h"
 
@@ -51,6 +53,66 @@ std::vector<char> components_kept(const TriMesh& m, const PolyMesh& mesh, const 
             chk.boundary_loops == info.boundary_loops;
   }
   return ok;
+}
+
+std::vector<Index> topology_defect_vertices(const PolyMesh& mesh) {
+  const std::size_t nv = mesh.num_vertices();
+  std::vector<char> bad(nv, 0);
+  // Directed edges sorted by their undirected key: more than two uses, or
+  // two in one direction, is a defect at both ends.
+  struct Half {
+    Index lo, hi;
+    bool forward;
+    bool operator<(const Half& o) const { return lo != o.lo ? lo < o.lo : hi != o.hi ? hi < o.hi : forward < o.forward; }
+  };
+  std::vector<Half> halves;
+  halves.reserve(mesh.face_vertices.size());
+  // Per vertex, its corners as (previous, next) pairs, for the fan count.
+  std::vector<std::vector<std::pair<Index, Index>>> corners(nv);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Index n = mesh.face_size(f);
+    const Index* fv = mesh.face(f);
+    for (Index i = 0; i < n; ++i) {
+      const Index a = fv[i], b = fv[(i + 1) % n];
+      halves.push_back({std::min(a, b), std::max(a, b), a < b});
+      corners[a].emplace_back(fv[(i + n - 1) % n], b);
+      for (Index j = i + 1; j < n; ++j)
+        if (fv[j] == a)
+          for (Index k = 0; k < n; ++k) bad[fv[k]] = 1;
+    }
+  }
+  std::sort(halves.begin(), halves.end());
+  for (std::size_t i = 0; i < halves.size();) {
+    std::size_t j = i;
+    int fwd = 0, bwd = 0;
+    while (j < halves.size() && halves[j].lo == halves[i].lo && halves[j].hi == halves[i].hi) {
+      (halves[j].forward ? fwd : bwd) += 1;
+      ++j;
+    }
+    if (fwd + bwd > 2 || fwd > 1 || bwd > 1) bad[halves[i].lo] = bad[halves[i].hi] = 1;
+    i = j;
+  }
+  // Fans: corners of v joined where one's next is another's previous.
+  for (Index v = 0; v < nv; ++v) {
+    const auto& c = corners[v];
+    if (c.size() < 2 || bad[v]) continue;
+    std::vector<std::size_t> parent(c.size());
+    for (std::size_t k = 0; k < c.size(); ++k) parent[k] = k;
+    auto find = [&](std::size_t x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (std::size_t a = 0; a < c.size(); ++a)
+      for (std::size_t b = 0; b < c.size(); ++b)
+        if (a != b && c[a].second == c[b].first) parent[find(a)] = find(b);
+    std::size_t groups = 0;
+    for (std::size_t k = 0; k < c.size(); ++k) groups += find(k) == k;
+    if (groups > 1) bad[v] = 1;
+  }
+  std::vector<Index> out;
+  for (Index v = 0; v < nv; ++v)
+    if (bad[v]) out.push_back(v);
+  return out;
 }
 
 std::size_t substitute_input_components(const TriMesh& m, const std::vector<char>& replace, PolyMesh& mesh,

@@ -17,6 +17,13 @@ namespace hquad {
 /// reaching another component. `points[v]` is output vertex v on the input.
 std::vector<char> components_kept(const TriMesh& m, const PolyMesh& mesh, const std::vector<SurfacePoint>& points);
 
+/// Output vertices where the mesh is not a manifold: ends of edges used by
+/// more than two faces or twice in one direction, corners of faces visiting
+/// a vertex twice, and vertices whose faces form more than one fan. These
+/// are where the net failed to cut the surface into disks locally (a face
+/// wrapped round a thin handle), so the spacing is made finer there.
+std::vector<Index> topology_defect_vertices(const PolyMesh& mesh);
+
 /// Replaces the output on every input component c with replace[c] set by
 /// the component's input triangles (one output vertex per input vertex, a
 /// surface point at it, in model coordinates). Output vertices keep their

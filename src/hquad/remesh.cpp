@@ -509,9 +509,20 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
         continue;
       }
       po.tau = options.tau;
-      bool local = false;
+      // Where the output is not a manifold the net failed right there (a
+      // face wrapped round a handle thinner than h): finer spacing around
+      // those places only, as around folded faces. A component whose Euler
+      // characteristic is off with no such place (a handle no line went
+      // round) is made finer as a whole.
+      const std::vector<Index> defects =
+          options.refine_around_defects && retries >= options.defect_refinement_after ? topology_defect_vertices(ex.mesh)
+                                                                                      : std::vector<Index>{};
+      std::vector<char> located(m.num_components(), 0);
+      for (Index v : defects) located[component_of(m, ex.vertex_points[v])] = 1;
+      if (!defects.empty()) refine_around(m, ex.vertex_points, defects, 1.5 * h, 0.8, local_scale);
+      bool local = !defects.empty();
       for (std::size_t c = 0; c < got_chi.size(); ++c)
-        if (got_chi[c] != want_chi[c]) {
+        if (got_chi[c] != want_chi[c] && !located[c]) {
           component_scale[c] *= 0.9;
           local = true;
         }
@@ -641,6 +652,9 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
   const double target = double(options.target_vertices);
   const double got = double(r.mesh.num_vertices());
   if (std::abs(got - target) <= options.final_count_tolerance * target || !(got > 0)) return r;
+  // A run that needed most of its rounds (topology retries, fold
+  // refinements) is a hard surface where a second run mostly doubles the time.
+  if (2 * r.attempts > options.max_attempts) return r;
   RemeshOptions again = options;
   again.target_vertices = std::size_t(std::clamp(std::round(target * target / got), 4.0, 1e8));
   if (again.target_vertices == options.target_vertices) return r;

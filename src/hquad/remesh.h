@@ -72,7 +72,8 @@ struct RemeshOptions {
   /// When the output after the post-processes is still more than
   /// `final_count_tolerance` off target (the passes after the rounds add or
   /// remove vertices), the rounds run again once for a target scaled by
-  /// that miss, and the output nearer the target is kept. Default 0.09.
+  /// that miss, and the output nearer the target is kept (not after a run
+  /// that used more than half of max_attempts). Default 0.09.
   double final_count_tolerance = 0.09;
   /// Tracing rounds at most (spacing corrections, topology retries and fold
   /// refinements together). Default 16.
@@ -98,6 +99,16 @@ struct RemeshOptions {
   /// Larger parts are first traced again finer. Defaults 24 and 4.
   Index small_component_vertices = 24;
   double small_component_area = 4.0;
+  /// After a round whose output is not a manifold, from the
+  /// `defect_refinement_after`-th failed round on, make the spacing 0.8
+  /// times finer within 1.5 h of the offending vertices (cumulative, at
+  /// most 0.3 times) instead of making their whole component finer. The
+  /// earlier rounds perturb the net and refine whole components, as before
+  /// (on the octopus, refining around the defects from the first failure
+  /// trades 0.6% of quads and 0.35 degrees of angle deviation for a lower
+  /// Hausdorff distance). Defaults true and 6.
+  bool refine_around_defects = true;
+  int defect_refinement_after = 6;
   /// Split the input's triangles 1-to-4 first where they are many spacings
   /// wide (refine_coarse_input.h), so the net can be seeded densely enough;
   /// the output still lies on (and refers to) the input. Default true.

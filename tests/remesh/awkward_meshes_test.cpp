@@ -2,6 +2,7 @@
 // its repairs reported (skipped, loudly, when the shared data is absent).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -30,7 +31,12 @@ void remesh_awkward(const std::string& name) {
   if (!fs::exists(path)) GTEST_SKIP() << "SKIPPED: no shared mesh " << path;
   const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
   EXPECT_GT(repairs_made(pm.repairs), 0u) << "an awkward mesh needs a repair, and it is reported";
-  const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints);
+  // The constraints `hquad remesh IN OUT` uses: clusters of 5 h.
+  double area = 0;
+  for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
+  AutoConstraintOptions ao;
+  ao.cluster_radius = 5.0 * std::sqrt(1.08 * area / 5000.0);
+  const RemeshResult r = remesh(pm, auto_constraints(pm.mesh, ao).constraints);
   expect_valid(pm, r);
   expect_components_kept(pm, r);
   EXPECT_NEAR(double(r.mesh.num_vertices()), 5000.0, 500.0);

@@ -226,3 +226,25 @@ TEST(HardInputs, GenusThreeUpsampledWithinTenPercent) {
   EXPECT_EQ(r.check.euler_characteristic(), -4);
   expect_near_target(r, 5000);
 }
+
+TEST(HardInputs, TopologyDefectVerticesAreFound) {
+  EXPECT_TRUE(topology_defect_vertices(shapes::icosphere(1).poly()).empty());
+  // Two triangles touching at vertex 0 only (a pinch).
+  PolyMesh pinch;
+  pinch.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)};
+  pinch.add_face({0, 1, 2});
+  pinch.add_face({0, 3, 4});
+  EXPECT_EQ(topology_defect_vertices(pinch), std::vector<Index>{0});
+  // Three triangles on the edge 0-1.
+  PolyMesh fin;
+  fin.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1)};
+  fin.add_face({0, 1, 2});
+  fin.add_face({1, 0, 3});
+  fin.add_face({1, 0, 4});
+  EXPECT_EQ(topology_defect_vertices(fin), (std::vector<Index>{0, 1}));
+  // A face visiting vertex 2 twice.
+  PolyMesh twice;
+  twice.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(2, 1, 0)};
+  twice.add_face({0, 1, 2, 4, 2, 3});
+  EXPECT_EQ(topology_defect_vertices(twice).size(), 5u);
+}
