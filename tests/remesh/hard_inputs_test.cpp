@@ -4,9 +4,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <iostream>
 
 #include "component_topology.h"
 #include "hquad/errors.h"
+#include "hquad/field/auto_constraints.h"
 #include "hquad/field/resolve_constraints.h"
 #include "hquad/keep_input_components.h"
 #include "hquad/refine_coarse_input.h"
@@ -247,4 +249,74 @@ TEST(HardInputs, TopologyDefectVerticesAreFound) {
   twice.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(2, 1, 0)};
   twice.add_face({0, 1, 2, 4, 2, 3});
   EXPECT_EQ(topology_defect_vertices(twice).size(), 5u);
+}
+
+// A raw scan's loose pieces: one large surface, 20 tiny tetrahedra and 20
+// single triangles. With automatic constraints the tetrahedra had only their
+// seed (their other vertices tie) and the run failed; now every piece is in
+// the output with its own topology, and the target counts them all.
+TEST(HardInputs, ScanWithPiecesOfAFewTriangles) {
+  shapes::Shape s = shapes::uv_sphere(40, 60, 1.0);
+  for (int k = 0; k < 20; ++k) append(s, tetrahedron(), Vec3(3.0 + 0.5 * (k % 8), 0.5 * (k / 8), 0), 0.1 + 0.003 * k);
+  for (int k = 0; k < 20; ++k) append(s, one_triangle(), Vec3(3.0 + 0.5 * (k % 8), 0.5 * (k / 8), 2), 0.1 + 0.003 * k);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  ASSERT_EQ(pm.mesh.num_components(), 41u);
+  const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints);
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  expect_near_target(r, 5000);
+  std::cout << "pieces kept as input triangles: " << r.input_components_kept << "\n";
+}
+
+namespace {
+
+// A sphere with u = z beside a second part on which u is constant: no line
+// can be traced there, so no net covers it and every round fails on it.
+struct FlatPart {
+  PreparedMesh pm;
+  VertexData<double> u;
+};
+FlatPart sphere_and_flat_part(const shapes::Shape& part, double scale) {
+  shapes::Shape s = shapes::uv_sphere(30, 40, 1.0);
+  const Index n = Index(s.positions.size());
+  append(s, part, Vec3(3, 0, 0), scale);
+  FlatPart f{prepare_mesh(s.poly()), {}};
+  f.u.resize(f.pm.mesh.num_vertices());
+  for (Index v = 0; v < f.pm.mesh.num_vertices(); ++v) {
+    const Index in = f.pm.mesh_to_input[v];
+    f.u[v] = in < n ? f.pm.mesh.position(v).z() : 0.0;
+  }
+  return f;
+}
+
+}  // namespace
+
+// A tiny part (area below 4 h^2) no net covers is written as its own input
+// triangles within the round.
+TEST(HardInputs, TinyPartWithoutANetKeepsItsInputTriangles) {
+  const FlatPart f = sphere_and_flat_part(shapes::icosphere(2), 0.05);
+  RemeshOptions o;
+  o.target_vertices = 600;
+  const RemeshResult r = remesh_with_field(f.pm, f.u, o);
+  expect_valid(f.pm, r);
+  expect_components_kept(f.pm, r);
+  EXPECT_EQ(r.input_components_kept, 1u);
+  expect_near_target(r, o.target_vertices);
+}
+
+// A larger part no net covers: the topology retries are bounded, then the
+// round failing on the fewest parts is completed with their input triangles.
+TEST(HardInputs, TopologyRetriesAreBoundedThenPartsKeepTheirTriangles) {
+  const FlatPart f = sphere_and_flat_part(shapes::icosphere(2), 0.3);
+  for (int retries : {0, 2}) {
+    RemeshOptions o;
+    o.target_vertices = 600;
+    o.max_topology_retries = retries;
+    o.final_count_tolerance = 0;  // one run: its rounds are what is counted
+    const RemeshResult r = remesh_with_field(f.pm, f.u, o);
+    EXPECT_EQ(r.attempts, retries + 1);
+    expect_valid(f.pm, r);
+    expect_components_kept(f.pm, r);
+    EXPECT_EQ(r.input_components_kept, 1u);
+  }
 }

@@ -89,13 +89,26 @@ AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& 
     for (Index w = 0; w < nv; ++w)
       if (d[w] <= radius) covered[w] = 1;
   }
+  // A component with no strict maximum (a tetrahedron, whose other vertices
+  // tie) gets its highest vertex other than the seed: with the seed alone
+  // the field would be constant there and the run would fail.
+  std::vector<char> has_max(m.num_components(), 0);
+  for (Index v : out.maxima) has_max[m.vertex_component(v)] = 1;
+  std::vector<Index> highest(m.num_components(), kInvalid);
+  for (Index v = 0; v < nv; ++v) {
+    const Index c = m.vertex_component(v);
+    if (c == kInvalid || has_max[c] || v == out.seeds[c] || m.vertex_halfedge(v) == kInvalid) continue;
+    if (highest[c] == kInvalid || f[v] > f[highest[c]]) highest[c] = v;
+  }
+  for (Index v : highest)
+    if (v != kInvalid) out.maxima.push_back(v);
   for (Index s : out.seeds) {
     out.constraints.vertices.push_back(s);
     out.constraints.values.push_back(0.0);
   }
   for (Index v : out.maxima) {
     out.constraints.vertices.push_back(v);
-    out.constraints.values.push_back(f[v]);
+    out.constraints.values.push_back(f[v] > 0 ? f[v] : 1.0);
   }
   out.poisson = std::move(f);
   return out;
