@@ -398,11 +398,27 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   // Spacing correction: the vertex count goes as 1 / h^2. Vertices of
   // components kept as input triangles do not follow h and are left out.
   // False when h cannot move (at a bound of its range).
-  auto correct_spacing = [&](double count, double fixed) {
+  // Where the count jumps with h (a net snapping between two layouts on a
+  // regular surface), the plain correction swings between both sides of the
+  // target forever: once h is bracketed (a denser and a sparser result
+  // seen), a step leaving the bracket is replaced by its geometric middle.
+  // A fold refinement changes the spacing field, so it forgets the bracket
+  // (`bracket` false).
+  double h_dense = 0, h_sparse = std::numeric_limits<double>::infinity();
+  auto correct_spacing = [&](double count, double fixed, bool bracket) {
     const double want = double(options.target_vertices) - fixed;
     const double net = count - fixed;
+    if (!bracket) {
+      h_dense = 0;
+      h_sparse = std::numeric_limits<double>::infinity();
+    }
+    if (bracket && count > double(options.target_vertices)) h_dense = std::max(h_dense, h);
+    if (bracket && count < double(options.target_vertices)) h_sparse = std::min(h_sparse, h);
     const double f = want > 0 && net > 0 ? std::sqrt(net / want) : 0.5;
-    const double next = std::clamp(h * std::clamp(f, 0.5, 2.0), h_floor, h_ceiling);
+    double next = std::clamp(h * std::clamp(f, 0.5, 2.0), h_floor, h_ceiling);
+    if (bracket && h_dense > 0 && h_sparse < h_ceiling * 2 && h_dense < h_sparse &&
+        !(next > h_dense && next < h_sparse))
+      next = std::sqrt(h_dense * h_sparse);
     if (next == h) return false;
     h = next;
     return true;
@@ -593,11 +609,11 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     if (refine) {
       ++refinements;
       ++r.fold_refinements;
-      if (err > 0.04) correct_spacing(total, fixed);
+      if (err > 0.04) correct_spacing(total, fixed, false);
       continue;
     }
     if (err <= 0.04) break;
-    if (!correct_spacing(total, fixed)) break;
+    if (!correct_spacing(total, fixed, refinements == 0)) break;
   }
   if (!have && failed) {
     // Every round failed somewhere: the round that failed on the fewest

@@ -217,7 +217,10 @@ TEST(HardInputs, HighGenusPlateWithThinHandles) {
   expect_near_target(r, o.target_vertices);
 }
 
-// Upsampling a genus-3 mesh of about 3.6k vertices to 5000 used to give 5760.
+// Upsampling a genus-3 mesh of 3.3k vertices to 5000 (a guard: the issue's
+// 3.6k-vertex mesh that gave 5760 is not this one, which today's main
+// already meets; the swinging correction and the count after the
+// post-processes are tested in vertex_target_test.cpp).
 TEST(HardInputs, GenusThreeUpsampledWithinTenPercent) {
   const auto s = shapes::slab_with_holes(3, 7);
   const PreparedMesh pm = prepare_mesh(s.poly());
