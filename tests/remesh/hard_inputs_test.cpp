@@ -323,3 +323,34 @@ TEST(HardInputs, TopologyRetriesAreBoundedThenPartsKeepTheirTriangles) {
     EXPECT_EQ(r.input_components_kept, 1u);
   }
 }
+
+// The feature tries are bounded: with a part no net covers every round
+// fails, and after `feature_retries` failed rounds the chains are dropped.
+TEST(HardInputs, FeatureTriesAreBounded) {
+  shapes::Shape s = shapes::box(8, 2.0);
+  const Index n = Index(s.positions.size());
+  append(s, shapes::icosphere(2), Vec3(4, 0, 0), 0.3);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  VertexData<double> u(pm.mesh.num_vertices());
+  for (Index v = 0; v < pm.mesh.num_vertices(); ++v) {
+    const Vec3 p = pm.mesh.position(v);
+    u[v] = pm.mesh_to_input[v] < n ? p.x() + 0.3 * p.y() + 0.1 * p.z() : 0.0;
+  }
+  for (int tries : {1, 3}) {
+    RemeshOptions o;
+    o.target_vertices = 600;
+    o.feature_retries = tries;
+    o.max_topology_retries = 3;
+    o.final_count_tolerance = 0;
+    const RemeshResult r = remesh_with_field(pm, u, o);
+    ASSERT_GT(r.feature_chains, 0u);
+    EXPECT_EQ(r.features_dropped, tries <= o.max_topology_retries);
+    expect_valid(pm, r);
+    expect_components_kept(pm, r);
+  }
+  RemeshOptions o;
+  o.target_vertices = 600;
+  o.feature_retries = 5;
+  o.max_topology_retries = 3;
+  EXPECT_FALSE(remesh_with_field(pm, u, o).features_dropped);
+}
