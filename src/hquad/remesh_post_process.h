@@ -1,0 +1,41 @@
+#pragma once
+// The checks and passes remesh() applies to every output it considers: the
+// topology check against the input (per input component), the face repair
+// taken only when it keeps that topology, and the conforming, T-junction
+// joining and triangulating post-processes, each checked the same way.
+// Internal to the pipeline (remesh.cpp), not part of the library's API.
+#include <memory>
+#include <vector>
+
+#include "hquad/remesh.h"
+
+namespace hquad::remesh_detail {
+
+/// V - E + F of the output per input component (`points[v]` is output vertex v on the input).
+std::vector<long> euler_per_input_component(const TriMesh& m, const PolyMesh& mesh,
+                                            const std::vector<SurfacePoint>& points);
+
+/// The output keeps the input's topology: manifold, the Euler characteristic
+/// of every input component (`want_chi`), the input's boundary loop count.
+/// `check` and `chi` (optional) receive what was measured.
+bool keeps_topology(const TriMesh& m, const std::vector<long>& want_chi, const PolyMesh& mesh,
+                    const std::vector<SurfacePoint>& points, MeshCheck* check = nullptr,
+                    std::vector<long>* chi = nullptr);
+
+/// The face repair on a copy of an output that keeps the topology, taken
+/// only if the repaired one keeps it too; when it is not taken, nothing
+/// counts as applied. `check` follows the mesh kept.
+RepairFacesStats repair_keeping_topology(const TriMesh& m, const std::vector<long>& want_chi,
+                                         const RepairFacesOptions& o,
+                                         const std::shared_ptr<const InputTriangleGrid>& grid, PolyMesh& mesh,
+                                         std::vector<SurfacePoint>& points, std::vector<char>& flags,
+                                         std::vector<char>* feature_vertices, MeshCheck& check);
+
+/// The conforming and triangulating post-processes (and the T-junction
+/// joining) on `r`, each checked like the extraction. Throws InternalError
+/// when a result lost the topology: never a broken file.
+void post_process(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
+                  const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
+                  RemeshResult& r);
+
+}  // namespace hquad::remesh_detail

@@ -1,0 +1,101 @@
+#include "hquad/remesh_spacing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hquad/mesh/ring_signs.h"
+
+namespace hquad::remesh_detail {
+
+CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const VertexData<double>& u) {
+  CriticalSeeds s;
+  for (const CriticalSet& set : cp.sets) {
+    if (set.vertices.size() == 1) {
+      const Index v = set.vertices[0];
+      if (set.kind == CriticalKind::Minimum) s.minima.push_back(v);
+      else if (set.kind == CriticalKind::Maximum) s.maxima.push_back(v);
+      else if (set.kind == CriticalKind::Saddle) s.saddles.push_back(v);
+      continue;
+    }
+    if (set.lower_link_empty || set.upper_link_empty) {
+      s.flat_extrema.push_back(set.vertices);
+    } else if (set.kind == CriticalKind::Saddle) {
+      // A saddle plateau (a saddle with flat edges) had no seeds and vanished
+      // from the output: seed it as a saddle at the plateau vertex whose ring
+      // shows most of its up and down runs (interior vertices first).
+      Index best = set.vertices.front();
+      int best_score = -1;
+      for (Index v : set.vertices) {
+        const int score = 2 * ring_signs(m, u, v).changes + (m.is_boundary_vertex(v) ? 0 : 1);
+        if (score > best_score) {
+          best_score = score;
+          best = v;
+        }
+      }
+      s.saddles.push_back(best);
+    }
+  }
+  return s;
+}
+
+// Per-vertex spacings h1, h2 (paper section 5.3: eq. 13 and a smaller h near
+// critical points), capped on small components so each still gets a few
+// rings of lines.
+SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad, double h,
+                         const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale,
+                         const std::vector<double>* local) {
+  std::vector<Index> critical = seeds.minima;
+  critical.insert(critical.end(), seeds.maxima.begin(), seeds.maxima.end());
+  critical.insert(critical.end(), seeds.saddles.begin(), seeds.saddles.end());
+  SpacingOptions so;
+  so.h = h;
+  so.alpha = o.alpha;
+  so.critical_factor = o.critical_factor;
+  SpacingField sf = curvature ? compute_spacing(m, *curvature, grad.g1, grad.g2, critical, so)
+                              : compute_spacing(m, grad.g1, grad.g2, critical, so);
+  std::vector<double> area(m.num_components(), 0);
+  for (Index f = 0; f < m.num_faces(); ++f) area[m.face_component(f)] += m.face_area(f);
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    const Index c = m.vertex_component(v);
+    if (c == kInvalid) continue;
+    const double cap = std::sqrt(area[c] / 24.0);
+    const double l = local && !local->empty() ? (*local)[v] : 1.0;
+    sf.h1[v] = std::min(sf.h1[v], cap) * scale[c] * l;
+    sf.h2[v] = std::min(sf.h2[v], cap) * scale[c] * l;
+  }
+  return sf;
+}
+
+// Makes the spacing finer around output vertices (by `factor`, within
+// `radius` of each along the input's edges): where faces stayed folded over
+// a part thinner than the net, a finer net there follows it.
+void refine_around(const TriMesh& m, const std::vector<SurfacePoint>& points, const std::vector<Index>& vertices,
+                   double radius, double factor, std::vector<double>& local) {
+  if (local.empty()) local.assign(m.num_vertices(), 1.0);
+  std::vector<double> dist(m.num_vertices(), std::numeric_limits<double>::infinity());
+  std::vector<Index> queue;
+  for (Index v : vertices) {
+    const SurfacePoint& p = points[v];
+    const Index seed = p.kind == SurfacePoint::Kind::Vertex ? p.element
+                       : p.kind == SurfacePoint::Kind::Edge ? m.from(p.element)
+                                                            : m.triangle(p.element)[0];
+    dist[seed] = 0;
+    queue.push_back(seed);
+  }
+  // Breadth first over the input's edges, with distances along them.
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    const Index v = queue[k];
+    m.for_each_neighbour(v, [&](Index w) {
+      const double d = dist[v] + (m.position(w) - m.position(v)).norm();
+      if (d < dist[w] && d <= radius) {
+        dist[w] = d;
+        queue.push_back(w);
+      }
+    });
+  }
+  for (Index v = 0; v < m.num_vertices(); ++v)
+    if (dist[v] <= radius) local[v] = std::max(0.3, local[v] * factor);
+}
+
+}  // namespace hquad::remesh_detail
