@@ -18,8 +18,8 @@ namespace hquad {
 struct CoarseInputOptions {
   /// The input is coarse when its median edge is longer than this many
   /// spacings. Default 6: every shared test mesh at its default target is
-  /// below 4 (eight_hole, the coarsest, about 3.3), a single triangle asked
-  /// for 5000 vertices is at about 100.
+  /// at most 3 (eight_hole, the coarsest, 2.98; knot 2.06; the others below
+  /// 1.2), a single triangle asked for 5000 vertices is at about 100.
   double coarse_edges = 6.0;
   /// Subdivide until the median edge is at most this many spacings. Default 2.
   double target_edges = 2.0;
