@@ -7,17 +7,18 @@
 
 using namespace hquad;
 
-// A sphere and 12 regular tetrahedra: on a tetrahedron the three vertices
-// other than the seed tie, so none is a strict maximum; each still needs a
-// maximum, or its field is constant and the whole run fails.
+// A sphere and 12 corner tetrahedra (the corner of a cube cut off): the
+// seed is the vertex farthest along edges, and the others' Poisson values
+// tie, so none is a strict maximum; each still needs a maximum, or its field
+// is constant and the whole run fails ("fewer than two distinct constraint
+// values").
 TEST(AutoConstraintsTinyParts, EveryComponentGetsTwoValues) {
   shapes::Shape s = shapes::icosphere(3);
-  const double k = 1.0 / std::sqrt(2.0);
-  const std::vector<Vec3> tet = {Vec3(1, 0, -k), Vec3(-1, 0, -k), Vec3(0, 1, k), Vec3(0, -1, k)};
-  const std::vector<Triangle> tris = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  const std::vector<Vec3> tet = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  const std::vector<Triangle> tris = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
   for (int c = 0; c < 12; ++c) {
     const Index base = Index(s.positions.size());
-    for (const Vec3& p : tet) s.positions.push_back(Vec3(3.0 + c, 0, 0) + 0.1 * p);
+    for (const Vec3& p : tet) s.positions.push_back(Vec3(3.0 + c, 0, 0) + (0.1 + 0.003 * c) * p);
     for (const Triangle& t : tris) s.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
   }
   const TriMesh m = s.mesh();
