@@ -9,6 +9,9 @@
 #include "hquad/postprocess/collapse_short_edges.h"
 #include "hquad/postprocess/repair_faces.h"
 #include "hquad/field/gradient.h"
+#include "hquad/keep_input_components.h"
+#include "hquad/remesh_post_process.h"
+#include "hquad/remesh_spacing.h"
 #include "hquad/mesh/edge_paths.h"
 #include "hquad/mesh/features.h"
 #include "hquad/mesh/ring_signs.h"
@@ -20,6 +23,7 @@ namespace hquad {
 
 namespace {
 
+using namespace remesh_detail;
 using Clock = std::chrono::steady_clock;
 
 class StageTimer {
@@ -59,229 +63,9 @@ void check_options(const RemeshOptions& o) {
     throw OptionError("feature minimum chain length must be a finite number >= 0");
 }
 
-// V - E + F of the output per input component.
-std::vector<long> euler_per_input_component(const TriMesh& m, const PolyMesh& mesh,
-                                            const std::vector<SurfacePoint>& points) {
-  std::vector<long> chi(m.num_components(), 0);
-  std::vector<Index> comp(mesh.num_vertices());
-  for (Index v = 0; v < mesh.num_vertices(); ++v) comp[v] = component_of(m, points[v]);
-  std::vector<char> used(mesh.num_vertices(), 0);
-  std::vector<std::pair<Index, Index>> edges;
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-    const Index n = mesh.face_size(f);
-    const Index* fv = mesh.face(f);
-    chi[comp[fv[0]]] += 1;
-    for (Index i = 0; i < n; ++i) {
-      used[fv[i]] = 1;
-      edges.emplace_back(std::min(fv[i], fv[(i + 1) % n]), std::max(fv[i], fv[(i + 1) % n]));
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  for (const auto& e : edges) chi[comp[e.first]] -= 1;
-  for (Index v = 0; v < mesh.num_vertices(); ++v)
-    if (used[v]) chi[comp[v]] += 1;
-  return chi;
-}
 
-// The output keeps the input's topology: manifold, the Euler characteristic
-// of every input component, the input's boundary loop count. `check` and
-// `chi` (optional) receive what was measured.
-bool keeps_topology(const TriMesh& m, const std::vector<long>& want_chi, const PolyMesh& mesh,
-                    const std::vector<SurfacePoint>& points, MeshCheck* check = nullptr,
-                    std::vector<long>* chi = nullptr) {
-  const MeshCheck chk = check_mesh(mesh);
-  std::vector<long> got = euler_per_input_component(m, mesh, points);
-  const bool ok = chk.manifold() && got == want_chi && chk.boundary_loops == m.boundary_loops().size();
-  if (check) *check = chk;
-  if (chi) *chi = std::move(got);
-  return ok;
-}
-
-// The face repair on a copy of an output that keeps the topology, taken
-// only if the repaired one keeps it too (it always should); when it is not
-// taken, nothing counts as applied and what is left is what was found.
-// `check` follows the mesh kept.
-RepairFacesStats repair_keeping_topology(const TriMesh& m, const std::vector<long>& want_chi,
-                                         const RepairFacesOptions& o,
-                                         const std::shared_ptr<const InputTriangleGrid>& grid, PolyMesh& mesh,
-                                         std::vector<SurfacePoint>& points, std::vector<char>& flags,
-                                         std::vector<char>* feature_vertices, MeshCheck& check) {
-  PolyMesh repaired = mesh;
-  std::vector<SurfacePoint> repaired_points = points;
-  std::vector<char> repaired_flags = flags;
-  std::vector<char> repaired_features = feature_vertices ? *feature_vertices : std::vector<char>{};
-  RepairFacesStats st = repair_faces(m, repaired, repaired_points, repaired_flags, o,
-                                     feature_vertices ? &repaired_features : nullptr, grid);
-  if (st.splits + st.collapses + st.relocations == 0) return st;
-  MeshCheck chk;
-  if (!keeps_topology(m, want_chi, repaired, repaired_points, &chk)) {
-    st.splits = st.collapses = st.relocations = 0;
-    st.after = st.before;
-    return st;
-  }
-  mesh = std::move(repaired);
-  points = std::move(repaired_points);
-  flags = std::move(repaired_flags);
-  if (feature_vertices) *feature_vertices = std::move(repaired_features);
-  check = chk;
-  return st;
-}
-
-CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const VertexData<double>& u) {
-  CriticalSeeds s;
-  for (const CriticalSet& set : cp.sets) {
-    if (set.vertices.size() == 1) {
-      const Index v = set.vertices[0];
-      if (set.kind == CriticalKind::Minimum) s.minima.push_back(v);
-      else if (set.kind == CriticalKind::Maximum) s.maxima.push_back(v);
-      else if (set.kind == CriticalKind::Saddle) s.saddles.push_back(v);
-      continue;
-    }
-    if (set.lower_link_empty || set.upper_link_empty) {
-      s.flat_extrema.push_back(set.vertices);
-    } else if (set.kind == CriticalKind::Saddle) {
-      // A saddle plateau (a saddle with flat edges) had no seeds and vanished
-      // from the output: seed it as a saddle at the plateau vertex whose ring
-      // shows most of its up and down runs (interior vertices first).
-      Index best = set.vertices.front();
-      int best_score = -1;
-      for (Index v : set.vertices) {
-        const int score = 2 * ring_signs(m, u, v).changes + (m.is_boundary_vertex(v) ? 0 : 1);
-        if (score > best_score) {
-          best_score = score;
-          best = v;
-        }
-      }
-      s.saddles.push_back(best);
-    }
-  }
-  return s;
-}
-
-// Per-vertex spacings h1, h2 (paper section 5.3: eq. 13 and a smaller h near
-// critical points), capped on small components so each still gets a few
-// rings of lines.
-SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad, double h,
-                         const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale,
-                         const std::vector<double>* local = nullptr) {
-  std::vector<Index> critical = seeds.minima;
-  critical.insert(critical.end(), seeds.maxima.begin(), seeds.maxima.end());
-  critical.insert(critical.end(), seeds.saddles.begin(), seeds.saddles.end());
-  SpacingOptions so;
-  so.h = h;
-  so.alpha = o.alpha;
-  so.critical_factor = o.critical_factor;
-  SpacingField sf = curvature ? compute_spacing(m, *curvature, grad.g1, grad.g2, critical, so)
-                              : compute_spacing(m, grad.g1, grad.g2, critical, so);
-  std::vector<double> area(m.num_components(), 0);
-  for (Index f = 0; f < m.num_faces(); ++f) area[m.face_component(f)] += m.face_area(f);
-  for (Index v = 0; v < m.num_vertices(); ++v) {
-    const Index c = m.vertex_component(v);
-    if (c == kInvalid) continue;
-    const double cap = std::sqrt(area[c] / 24.0);
-    const double l = local && !local->empty() ? (*local)[v] : 1.0;
-    sf.h1[v] = std::min(sf.h1[v], cap) * scale[c] * l;
-    sf.h2[v] = std::min(sf.h2[v], cap) * scale[c] * l;
-  }
-  return sf;
-}
-
-// Makes the spacing finer around output vertices (by `factor`, within
-// `radius` of each along the input's edges): where faces stayed folded over
-// a part thinner than the net, a finer net there follows it.
-void refine_around(const TriMesh& m, const std::vector<SurfacePoint>& points, const std::vector<Index>& vertices,
-                   double radius, double factor, std::vector<double>& local) {
-  if (local.empty()) local.assign(m.num_vertices(), 1.0);
-  std::vector<double> dist(m.num_vertices(), std::numeric_limits<double>::infinity());
-  std::vector<Index> queue;
-  for (Index v : vertices) {
-    const SurfacePoint& p = points[v];
-    const Index seed = p.kind == SurfacePoint::Kind::Vertex ? p.element
-                       : p.kind == SurfacePoint::Kind::Edge ? m.from(p.element)
-                                                            : m.triangle(p.element)[0];
-    dist[seed] = 0;
-    queue.push_back(seed);
-  }
-  // Breadth first over the input's edges, with distances along them.
-  for (std::size_t k = 0; k < queue.size(); ++k) {
-    const Index v = queue[k];
-    m.for_each_neighbour(v, [&](Index w) {
-      const double d = dist[v] + (m.position(w) - m.position(v)).norm();
-      if (d < dist[w] && d <= radius) {
-        dist[w] = d;
-        queue.push_back(w);
-      }
-    });
-  }
-  for (Index v = 0; v < m.num_vertices(); ++v)
-    if (dist[v] <= radius) local[v] = std::max(0.3, local[v] * factor);
-}
-
-// The conforming and triangulating post-processes, each checked like the
-// extraction: a result that lost the topology is an internal error, never a
-// file.
-void post_process(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
-                  const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
-                  RemeshResult& r) {
-  auto verify = [&](const char* step) {
-    if (!keeps_topology(m, want_chi, r.mesh, r.vertex_points, &r.check))
-      throw InternalError(std::string("the ") + step + " step broke the mesh topology");
-  };
-  bool changed = false;
-  if (o.conforming) {
-    changed = true;
-    ConformResult c = make_conforming(m, r.mesh, r.vertex_points, r.straight_vertices, o.conform);
-    r.mesh = std::move(c.mesh);
-    r.vertex_points = std::move(c.vertex_points);
-    r.conform = c.stats;
-    r.straight_vertices.assign(r.mesh.num_vertices(), 0);
-    verify("conforming");
-    if (c.stats.other_out > 0)
-      throw InternalError(std::to_string(c.stats.other_out) +
-                          " polygons with more than four sides could not be split into valid quads and triangles");
-  } else if (o.join_t_junctions) {
-    // Stopped lines carried on to each other: kept only if the topology
-    // checks out (it always should), else the mesh stays as extracted.
-    std::vector<char> straight;
-    ConformResult c = join_t_junctions(m, r.mesh, r.vertex_points, r.straight_vertices, o.conform, &straight);
-    MeshCheck chk;
-    if (c.stats.strips > 0 && keeps_topology(m, want_chi, c.mesh, c.vertex_points, &chk)) {
-      r.mesh = std::move(c.mesh);
-      r.vertex_points = std::move(c.vertex_points);
-      r.straight_vertices = std::move(straight);
-      r.check = chk;
-      r.joined_t_junctions = c.stats.strips;
-      changed = true;
-    }
-  }
-  if (o.triangulate) {
-    changed = true;
-    r.mesh = triangulate_faces(r.mesh);
-    r.straight_vertices.assign(r.mesh.num_vertices(), 0);
-    verify("triangulating");
-  }
-  // Cutting polygons into quads and triangles on a curved surface can leave
-  // a piece facing away from the surface under it: repair once more (splits
-  // and collapses keep the mesh conforming), keeping the unrepaired mesh
-  // should the topology check disagree.
-  if (o.repair_faces && changed) {
-    std::vector<char> marks;
-    if (features) marks = feature_marks(m, *features, r.vertex_points);
-    const RepairFacesStats st = repair_keeping_topology(m, want_chi, o.repair, grid, r.mesh, r.vertex_points,
-                                                        r.straight_vertices, features ? &marks : nullptr, r.check);
-    r.repair.splits += st.splits;
-    r.repair.collapses += st.collapses;
-    r.repair.relocations += st.relocations;
-    // What is left is of the mesh kept: the repaired one, or the one repaired before.
-    r.repair.after = st.after;
-  }
-}
-
-}  // namespace
-
-RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
-  check_options(options);
+// The attempt loop on a mesh fine enough for the spacing.
+RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
   const TriMesh& m = input.mesh;
   if (u.size() != m.num_vertices()) throw InternalError("remesh: field has the wrong size");
   RemeshResult r;
@@ -323,6 +107,10 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                                                std::to_string(m.bbox_diagonal()) + ")");
   if (h < 1e-6 * m.bbox_diagonal())
     throw OptionError("spacing " + std::to_string(h) + " is below 1e-6 of the model size: the output would be enormous");
+  // The spacing correction stays within a factor of the first estimate, so
+  // a net that cannot reach the target is never traced ever finer.
+  const double h_floor = std::max(h / options.max_spacing_change, 1e-6 * m.bbox_diagonal());
+  const double h_ceiling = std::min(h * options.max_spacing_change, m.bbox_diagonal());
 
   // Features: one skeleton for all attempts, with noise measured against the first h.
   FeatureSkeleton features;
@@ -369,7 +157,57 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   std::size_t best_bad = std::numeric_limits<std::size_t>::max();
   bool best_processed = false;  // the kept attempt went through post_process already
   int retries = 0;
-  for (int attempt = 0; attempt < 16; ++attempt) {
+  // Components no net fits, as input triangles: per component the input's
+  // area and vertex count decide "small".
+  std::vector<double> component_area(m.num_components(), 0);
+  for (Index f = 0; f < m.num_faces(); ++f) component_area[m.face_component(f)] += m.face_area(f);
+  auto is_small = [&](Index c) {
+    const double hc = h * component_scale[c];
+    return m.components()[c].vertices < options.small_component_vertices ||
+           component_area[c] < options.small_component_area * hc * hc;
+  };
+  // The failed round with the fewest failing components, completed with
+  // input triangles should every round fail.
+  struct Failed {
+    ExtractResult ex;
+    ExtractStats stats;
+    ChainSimplifyStats simplified;
+    std::vector<char> kept;
+    std::size_t failing = 0;
+    double h = 0;
+    std::size_t gradient_lines = 0, isolines = 0;
+  };
+  std::unique_ptr<Failed> failed;
+  std::size_t kept_components = 0;  // of the round being judged
+  // Spacing correction: the vertex count goes as 1 / h^2. Vertices of
+  // components kept as input triangles do not follow h and are left out.
+  // False when h cannot move (at a bound of its range).
+  // Where the count jumps with h (a net snapping between two layouts on a
+  // regular surface), the plain correction swings between both sides of the
+  // target forever: once h is bracketed (a denser and a sparser result
+  // seen), a step leaving the bracket is replaced by its geometric middle.
+  // A fold refinement changes the spacing field, so it forgets the bracket
+  // (`bracket` false).
+  double h_dense = 0, h_sparse = std::numeric_limits<double>::infinity();
+  auto correct_spacing = [&](double count, double fixed, bool bracket) {
+    const double want = double(options.target_vertices) - fixed;
+    const double net = count - fixed;
+    if (!bracket) {
+      h_dense = 0;
+      h_sparse = std::numeric_limits<double>::infinity();
+    }
+    if (bracket && count > double(options.target_vertices)) h_dense = std::max(h_dense, h);
+    if (bracket && count < double(options.target_vertices)) h_sparse = std::min(h_sparse, h);
+    const double f = want > 0 && net > 0 ? std::sqrt(net / want) : 0.5;
+    double next = std::clamp(h * std::clamp(f, 0.5, 2.0), h_floor, h_ceiling);
+    if (bracket && h_dense > 0 && h_sparse < h_ceiling * 2 && h_dense < h_sparse &&
+        !(next > h_dense && next < h_sparse))
+      next = std::sqrt(h_dense * h_sparse);
+    if (next == h) return false;
+    h = next;
+    return true;
+  };
+  for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
     ++r.attempts;
     const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale, &local_scale);
     const VertexData<double>& hv = sf.h1;
@@ -390,7 +228,40 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                                         options.chain_simplify);
     MeshCheck chk;
     std::vector<long> got_chi;
-    const bool topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
+    bool topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
+    kept_components = 0;
+    double fixed = 0;  // output vertices of components kept as input triangles
+    if (!topo_ok) {
+      std::vector<char> kept = components_kept(m, ex.mesh, ex.vertex_points);
+      std::vector<char> replace(kept.size(), 0);
+      bool all_small = true;
+      std::size_t failing = 0;
+      for (Index c = 0; c < kept.size(); ++c)
+        if (!kept[c]) {
+          ++failing;
+          replace[c] = 1;
+          all_small = all_small && is_small(c);
+        }
+      if (all_small && failing > 0) {
+        // Only parts with no room for a net failed: they keep their input
+        // triangles and the round counts.
+        fixed = double(substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
+                                                   ex.features.vertices.empty() ? nullptr : &ex.features.vertices));
+        ex.features.chain_edges.clear();
+        topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
+        if (topo_ok) kept_components = failing;
+      } else if (failing > 0 && (!failed || failing < failed->failing)) {
+        failed = std::make_unique<Failed>();
+        failed->ex = ex;
+        failed->stats = ex.stats;
+        failed->simplified = simplified;
+        failed->kept = std::move(kept);
+        failed->failing = failing;
+        failed->h = h;
+        failed->gradient_lines = net.gradient.size();
+        failed->isolines = net.isolines.size();
+      }
+    }
     // Faces folded over thin parts, wound against the surface or of no area:
     // split along diagonals, collapsed away or moved. Only a valid extraction
     // is repaired, so the repair never changes which net is kept.
@@ -422,11 +293,11 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       // trace again with a finer spacing.
       // Failures are local (a thin handle or a tangle near a critical point), so
       // a slightly different net usually clears them.
-      if (++retries > 10) break;
+      if (++retries > options.max_topology_retries) break;
       // Feature chains add nodes and edges in tight places; when they keep
       // the net from cutting the surface into disks, go on without them
       // (reported) rather than fail.
-      if (feature_ptr && retries == 6) {
+      if (feature_ptr && retries == options.feature_retries) {
         feature_ptr = nullptr;
         r.features_dropped = true;
         seeded.corners.clear();
@@ -438,17 +309,30 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
         continue;
       }
       po.tau = options.tau;
-      bool local = false;
+      // Where the output is not a manifold the net failed right there (a
+      // face wrapped round a handle thinner than h): finer spacing around
+      // those places only, as around folded faces. A component whose Euler
+      // characteristic is off with no such place (a handle no line went
+      // round) is made finer as a whole.
+      const std::vector<Index> defects =
+          options.refine_around_defects && retries >= options.defect_refinement_after ? topology_defect_vertices(ex.mesh)
+                                                                                      : std::vector<Index>{};
+      std::vector<char> located(m.num_components(), 0);
+      for (Index v : defects) located[component_of(m, ex.vertex_points[v])] = 1;
+      if (!defects.empty()) refine_around(m, ex.vertex_points, defects, 1.5 * h, 0.8, local_scale);
+      bool local = !defects.empty();
       for (std::size_t c = 0; c < got_chi.size(); ++c)
-        if (got_chi[c] != want_chi[c]) {
+        if (got_chi[c] != want_chi[c] && !located[c]) {
           component_scale[c] *= 0.9;
           local = true;
         }
-      if (!local) h *= 0.95;
+      if (!local) h = std::max(h_floor, 0.95 * h);
       continue;
     }
+    // With components kept as input triangles, the count is the output's.
+    const double total = fixed > 0 ? double(ex.mesh.num_vertices()) : count;
     const double err =
-        options.spacing > 0 ? 0.0 : std::abs(count - double(options.target_vertices)) / double(options.target_vertices);
+        options.spacing > 0 ? 0.0 : std::abs(total - double(options.target_vertices)) / double(options.target_vertices);
     // The attempt as it will be output. With --conforming it is
     // post-processed here, on a copy, since the conforming step's cuts can
     // leave pieces folded over a thin part too; it is judged by that.
@@ -481,7 +365,13 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       for (Index k = 0; k < cand.mesh.face_size(f); ++k) folded_corners.push_back(cand.mesh.face(f)[k]);
     const bool refine = !folded.empty() && refinements < options.max_fold_refinements;
     if (refine) refine_around(m, cand.vertex_points, folded_corners, 1.5 * h, 0.7, local_scale);
-    const bool better = !have || folded.size() < best_bad || (folded.size() == best_bad && err < best_err);
+    // A round near the target (within target_band) beats one far off
+    // whatever its folds: fewer folded faces bought with 15% more vertices
+    // misses what the user asked for.
+    const bool in_band = err <= options.target_band, best_in_band = best_err <= options.target_band;
+    const bool better = !have || (in_band && !best_in_band) ||
+                        (in_band == best_in_band &&
+                         (folded.size() < best_bad || (folded.size() == best_bad && err < best_err)));
     if (better) {
       have = true;
       best_err = err;
@@ -498,15 +388,44 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
       r.spacing = h;
       r.gradient_lines = net.gradient.size();
       r.isolines = net.isolines.size();
+      r.input_components_kept = kept_components;
     }
     if (refine) {
       ++refinements;
       ++r.fold_refinements;
-      if (err > 0.04) h *= std::sqrt(count / double(options.target_vertices));
+      if (err > 0.04) correct_spacing(total, fixed, false);
       continue;
     }
     if (err <= 0.04) break;
-    h *= std::sqrt(count / double(options.target_vertices));
+    if (!correct_spacing(total, fixed, refinements == 0)) break;
+  }
+  if (!have && failed) {
+    // Every round failed somewhere: the round that failed on the fewest
+    // components, with those kept as their input triangles.
+    std::vector<char> replace(failed->kept.size(), 0);
+    for (std::size_t c = 0; c < replace.size(); ++c) replace[c] = !failed->kept[c];
+    ExtractResult& ex = failed->ex;
+    substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
+                                ex.features.vertices.empty() ? nullptr : &ex.features.vertices);
+    MeshCheck chk;
+    if (keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk)) {
+      have = true;
+      r.check = chk;
+      if (options.repair_faces)
+        r.repair = repair_keeping_topology(m, want_chi, options.repair, repair_grid(), ex.mesh, ex.vertex_points,
+                                           ex.straight_vertices, feature_ptr ? &ex.features.vertices : nullptr,
+                                           r.check);
+      r.mesh = std::move(ex.mesh);
+      r.vertex_points = std::move(ex.vertex_points);
+      r.straight_vertices = std::move(ex.straight_vertices);
+      r.extraction = failed->stats;
+      r.chain_simplify = failed->simplified;
+      r.spacing = failed->h;
+      r.gradient_lines = failed->gradient_lines;
+      r.isolines = failed->isolines;
+      r.input_components_kept = failed->failing;
+      best_processed = false;
+    }
   }
   if (!have)
     throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
@@ -520,6 +439,70 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   }
   r.u = std::move(u);
   return r;
+}
+
+// The rounds, and once more for a scaled target when the output after the
+// post-processes is still off target by more than the tolerance (the rounds
+// steer by the extraction's count; joining T-junctions, the repair and kept
+// input components change it afterwards). The output nearer the target is
+// kept; a second run that fails leaves the first.
+RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double>& u, const RemeshOptions& options) {
+  RemeshResult r = remesh_net(input, u, options);
+  if (options.spacing > 0 || !(options.final_count_tolerance > 0)) return r;
+  const double target = double(options.target_vertices);
+  const double got = double(r.mesh.num_vertices());
+  if (std::abs(got - target) <= options.final_count_tolerance * target || !(got > 0)) return r;
+  // A run that needed most of its rounds (topology retries, fold
+  // refinements) is a hard surface where a second run mostly doubles the time.
+  if (2 * r.attempts > options.max_attempts) return r;
+  RemeshOptions again = options;
+  again.target_vertices = std::size_t(std::clamp(std::round(target * target / got), 4.0, 1e8));
+  if (again.target_vertices == options.target_vertices) return r;
+  try {
+    RemeshResult s = remesh_net(input, u, again);
+    s.attempts += r.attempts;
+    s.fold_refinements += r.fold_refinements;
+    for (const auto& [stage, seconds] : r.stage_seconds) {
+      bool found = false;
+      for (auto& e : s.stage_seconds)
+        if (e.first == stage) {
+          e.second += seconds;
+          found = true;
+        }
+      if (!found) s.stage_seconds.emplace_back(stage, seconds);
+    }
+    if (std::abs(double(s.mesh.num_vertices()) - target) < std::abs(got - target)) return s;
+    r.attempts = s.attempts;
+    r.fold_refinements = s.fold_refinements;
+    r.stage_seconds = std::move(s.stage_seconds);
+  } catch (const InternalError&) {
+    // The first output stands.
+  }
+  return r;
+}
+
+}  // namespace
+
+RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
+  check_options(options);
+  const TriMesh& m = input.mesh;
+  if (u.size() != m.num_vertices()) throw InternalError("remesh: field has the wrong size");
+  if (options.refine_coarse_input) {
+    // The isotropic first estimate of h (the curvature only makes it finer).
+    double area = 0;
+    for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
+    const double h = options.spacing > 0 ? options.spacing : std::sqrt(1.08 * area / double(options.target_vertices));
+    const int levels = coarse_input_levels(m, h, options.coarse_input);
+    if (levels > 0) {
+      const RefinedInput fine = refine_input(input, u, levels);
+      RemeshResult r = remesh_to_target(fine.prepared, fine.u, options);
+      for (SurfacePoint& p : r.vertex_points) p = to_input_point(m, fine, p);
+      r.u = std::move(u);
+      r.input_subdivisions = levels;
+      return r;
+    }
+  }
+  return remesh_to_target(input, u, options);
 }
 
 RemeshField solve_remesh_field(const PreparedMesh& input, const VertexConstraints& constraints,

@@ -53,6 +53,9 @@ const FaceRepairRow kFaceRepairRows[] = {
     {"degenerate_before", [](const RepairFacesStats& r) { return Json(r.before.degenerate.size()); }},
     {"inverted_after", [](const RepairFacesStats& r) { return Json(r.after.inverted.size()); }},
     {"degenerate_after", [](const RepairFacesStats& r) { return Json(r.after.degenerate.size()); }},
+    {"work", [](const RepairFacesStats& r) { return Json(r.work); }},
+    {"work_budget", [](const RepairFacesStats& r) { return Json(r.work_budget); }},
+    {"budget_spent", [](const RepairFacesStats& r) { return Json(r.budget_spent); }},
 };
 
 Json faces_by_size_report(const MeshCheck& c) {
@@ -209,6 +212,8 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"straight_vertices", std::count(r.straight_vertices.begin(), r.straight_vertices.end(), 1)},
               {"joined_t_junctions", r.joined_t_junctions},
               {"fold_refinements", r.fold_refinements},
+              {"input_components_kept", r.input_components_kept},
+              {"input_subdivisions", r.input_subdivisions},
               {"features", features_report(r)},
               {"gradient_lines", r.gradient_lines},
               {"isolines", r.isolines},
