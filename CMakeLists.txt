@@ -32,6 +32,12 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(Threads REQUIRED)
+# Debian's libtinygltf-dev: header only as hquad uses it (src/hquad/io/tinygltf.h
+# compiles the implementation once, without images), on nlohmann json.
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h)
+if(NOT TINYGLTF_INCLUDE_DIR)
+  message(FATAL_ERROR "tiny_gltf.h not found: install libtinygltf-dev (scripts/install-deps.sh)")
+endif()
 
 # One static library per pipeline stage, so a stage builds and tests alone;
 # `hquad::hquad` links them all. Sources are listed by directory.

@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   cmake make g++ pkg-config
   libeigen3-dev libsuitesparse-dev libopenblas-dev libmetis-dev
-  libtbb-dev nlohmann-json3-dev libcli11-dev
+  libtbb-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev
   libgtest-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev
 )

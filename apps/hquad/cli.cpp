@@ -16,7 +16,7 @@ const char* const kExitCodesHelp =
     "3 bad constraints or options (including an unwritable output path); 4 internal failure.";
 
 void add_common(CLI::App* cmd, CommonArgs& a) {
-  cmd->add_option("input", a.input, "Input mesh (.obj, .off, .ply, .stl)")->required();
+  cmd->add_option("input", a.input, "Input mesh (.obj, .off, .ply, .stl, .gltf, .glb)")->required();
   cmd->add_option("--weld", a.weld,
                   "Merge vertices closer than this fraction of the bounding-box diagonal (0 = off)")
       ->capture_default_str();

@@ -68,9 +68,9 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
 Subcommand add_remesh(CLI::App& app) {
   auto args = std::make_shared<RemeshArgs>();
   RemeshArgs& a = *args;
-  CLI::App* rem = app.add_subcommand("remesh", "Remesh IN into a quad-dominant mesh OUT (.obj, .off, .ply)");
+  CLI::App* rem = app.add_subcommand("remesh", "Remesh IN into a quad-dominant mesh OUT (.obj, .off, .ply, .gltf, .glb)");
   add_common(rem, a.common);
-  rem->add_option("output", a.output, "Output mesh (.obj, .off or .ply)")->required();
+  rem->add_option("output", a.output, "Output mesh (.obj, .off, .ply, .gltf or .glb)")->required();
   rem->add_option("-c,--constraints", a.constraints,
                   "Constraint file (JSON; see README). Without it: automatic constraints (--auto)");
   CLI::Option* spacing_opt = rem->add_option(

@@ -283,7 +283,7 @@ TEST_F(Api, PlanRunsChecksBeforeAnyWork) {
   req.values = {};
   req.output = (dir_ / "o.stl").string();
   EXPECT_EQ(message_of<api::OutputError>([&] { api::plan_runs(req); }),
-            "'" + req.output + "': writing STL is not supported (it cannot hold polygons); use .obj, .off or .ply");
+            "'" + req.output + "': writing STL is not supported (it cannot hold polygons); use .obj, .off, .ply, .gltf or .glb");
   req.output = (dir_ / "o.obj").string();
   req.field_file = "f.ply";
   req.constraints.diameter = true;

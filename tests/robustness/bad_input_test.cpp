@@ -584,8 +584,8 @@ TEST_F(Robustness, UnwritableOutputPath) {
   const fs::path no_dir = dir_ / "no" / "such" / "dir", blocker = dir_ / "out_blocker", nope = dir_ / "nope";
   fails("remesh " + in("t.obj") + " " + (dir_ / "no" / "such" / "dir" / "o.obj").string(), 3, err("cannot write '" + no_dir.string() + "/o.obj': the folder '" + no_dir.string() + "' does not exist"));
   fails("remesh " + in("t.obj") + " " + (dir_ / "out_blocker" / "o.obj").string(), 3, err("cannot write '" + blocker.string() + "/o.obj': '" + blocker.string() + "' is a file, not a folder"));
-  fails("remesh " + in("t.obj") + " " + (dir_ / "out").string(), 3, err("'" + (dir_ / "out").string() + "': unknown mesh format (no file extension); use a file ending in .obj, .off, .ply or .stl"));  // a folder
-  fails("remesh " + in("t.obj") + " " + out("o.stl"), 3, err("'" + out("o.stl") + "': writing STL is not supported (it cannot hold polygons); use .obj, .off or .ply"));  // STL cannot be written
+  fails("remesh " + in("t.obj") + " " + (dir_ / "out").string(), 3, err("'" + (dir_ / "out").string() + "': unknown mesh format (no file extension); use a file ending in .obj, .off, .ply, .stl, .gltf or .glb"));  // a folder
+  fails("remesh " + in("t.obj") + " " + out("o.stl"), 3, err("'" + out("o.stl") + "': writing STL is not supported (it cannot hold polygons); use .obj, .off, .ply, .gltf or .glb"));  // STL cannot be written
   fails("remesh " + in("t.obj") + " " + out("o.obj") + " --report " + (dir_ / "nope" / "r.json").string(), 3, err("cannot write '" + nope.string() + "/r.json': the folder '" + nope.string() + "' does not exist"));
   fails("field " + in("t.obj") + " -o " + (dir_ / "nope" / "f.ply").string(), 3, err("cannot write '" + nope.string() + "/f.ply': the folder '" + nope.string() + "' does not exist"));
   // The input itself missing is a bad input file.

@@ -55,7 +55,7 @@ FieldResult compute_field(const LoadedMesh& mesh, const ChosenConstraints& const
 std::string field_file_contents(const std::string& path, const LoadedMesh& mesh, const VertexData<double>& u) {
   const MeshFormat format = format_from_path(path);
   if (format == MeshFormat::Stl)
-    throw InputError("'" + path + "': writing STL is not supported (it cannot hold polygons); use .obj, .off or .ply");
+    throw InputError("'" + path + "': writing STL is not supported (it cannot hold polygons); use .obj, .off, .ply, .gltf or .glb");
   WriteOptions wo;
   wo.vertex_scalar = &u;
   wo.scalar_name = "u";

@@ -29,7 +29,7 @@ void check_mesh_output_path(const std::string& path) {
     throw OutputError(e.what());
   }
   if (format_from_path(path) == MeshFormat::Stl)
-    throw OutputError("'" + path + "': writing STL is not supported (it cannot hold polygons); use .obj, .off or .ply");
+    throw OutputError("'" + path + "': writing STL is not supported (it cannot hold polygons); use .obj, .off, .ply, .gltf or .glb");
   check_output_path(path);
 }
 

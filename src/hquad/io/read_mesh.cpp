@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "hquad/errors.h"
+#include "hquad/io/gltf_internal.h"
 #include "hquad/io/readers_internal.h"
 
 namespace hquad {
@@ -78,9 +79,11 @@ MeshFormat format_from_path(const std::string& path) {
   if (ext == ".off") return MeshFormat::Off;
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".stl") return MeshFormat::Stl;
+  if (ext == ".gltf") return MeshFormat::Gltf;
+  if (ext == ".glb") return MeshFormat::Glb;
   throw InputError("'" + path + "': unknown mesh format" +
                    (ext.empty() ? std::string(" (no file extension)") : " '" + ext + "'") +
-                   "; use a file ending in .obj, .off, .ply or .stl");
+                   "; use a file ending in .obj, .off, .ply, .stl, .gltf or .glb");
 }
 
 const char* format_name(MeshFormat format) {
@@ -93,6 +96,10 @@ const char* format_name(MeshFormat format) {
       return "ply";
     case MeshFormat::Stl:
       return "stl";
+    case MeshFormat::Gltf:
+      return "gltf";
+    case MeshFormat::Glb:
+      return "glb";
   }
   return "unknown";
 }
@@ -133,8 +140,10 @@ std::string read_file(const std::string& path) {
   return data;
 }
 
-PolyMesh read_mesh_from_buffer(std::string_view data, MeshFormat format, const std::string& name_for_errors,
-                               std::vector<double>* vertex_scalar, const std::string& scalar_name) {
+namespace {
+
+PolyMesh read_any(std::string_view data, MeshFormat format, const std::string& name_for_errors,
+                  std::vector<double>* vertex_scalar, const std::string& scalar_name, const std::string* gltf_dir) {
   if (vertex_scalar && format != MeshFormat::Ply)
     throw InputError(name_for_errors + ": a vertex scalar ('" + scalar_name +
                      "') can only be read from a PLY file, not from " + format_name(format));
@@ -147,8 +156,18 @@ PolyMesh read_mesh_from_buffer(std::string_view data, MeshFormat format, const s
       return io_internal::read_ply(data, name_for_errors, vertex_scalar, scalar_name);
     case MeshFormat::Stl:
       return io_internal::read_stl(data, name_for_errors);
+    case MeshFormat::Gltf:
+    case MeshFormat::Glb:
+      return io_internal::read_gltf(data, name_for_errors, gltf_dir);
   }
   throw InternalError("read_mesh_from_buffer: unknown format");
+}
+
+}  // namespace
+
+PolyMesh read_mesh_from_buffer(std::string_view data, MeshFormat format, const std::string& name_for_errors,
+                               std::vector<double>* vertex_scalar, const std::string& scalar_name) {
+  return read_any(data, format, name_for_errors, vertex_scalar, scalar_name, nullptr);
 }
 
 PolyMesh read_mesh_from_buffer(std::string_view data, MeshFormat format, const std::string& name_for_errors) {
@@ -160,7 +179,10 @@ PolyMesh read_mesh(const std::string& path, std::vector<double>* vertex_scalar,
   // Decide the format first: an unsupported extension fails before any I/O.
   const MeshFormat format = format_from_path(path);
   const std::string data = read_file(path);
-  return read_mesh_from_buffer(data, format, path, vertex_scalar, scalar_name);
+  // glTF's external buffers are read from the file's own folder.
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? std::string(".") : path.substr(0, slash + 1);
+  return read_any(data, format, path, vertex_scalar, scalar_name, &dir);
 }
 
 PolyMesh read_mesh(const std::string& path) { return read_mesh(path, nullptr, std::string()); }

@@ -1,6 +1,6 @@
 #pragma once
-// Reading polygon and triangle meshes from OBJ, OFF, PLY and STL. The readers
-// only parse: polygons stay polygons, STL stays a triangle soup, and nothing
+// Reading polygon and triangle meshes from OBJ, OFF, PLY, STL and glTF 2.0
+// (.gltf, .glb). The readers only parse: polygons stay polygons, STL stays a triangle soup, and nothing
 // is welded, oriented or triangulated (that is preparation's job). Bad input
 // never crashes: every problem throws InputError with a one-line message of
 // the form `NAME:LINE: problem` (text) or `NAME: byte OFFSET: problem`
@@ -13,14 +13,17 @@
 
 namespace hquad {
 
-/// The mesh file formats hquad knows. STL can be read but not written.
-enum class MeshFormat { Obj, Off, Ply, Stl };
+/// The mesh file formats hquad knows. STL can be read but not written. Gltf
+/// (text, .gltf) and Glb (binary, .glb) read the same: the content decides.
+enum class MeshFormat { Obj, Off, Ply, Stl, Gltf, Glb };
 
-/// Format from the file extension (case-insensitive .obj .off .ply .stl).
+/// Format from the file extension (case-insensitive .obj .off .ply .stl
+/// .gltf .glb).
 /// Throws InputError naming the path for any other extension.
 MeshFormat format_from_path(const std::string& path);
 
-/// Lower-case name of a format ("obj", "off", "ply", "stl"), for messages.
+/// Lower-case name of a format ("obj", "off", "ply", "stl", "gltf", "glb"),
+/// for messages.
 const char* format_name(MeshFormat format);
 
 /// Reads the mesh at `path`, format chosen by extension. Polygons are kept as
@@ -38,6 +41,8 @@ PolyMesh read_mesh(const std::string& path, std::vector<double>* vertex_scalar,
 
 /// Parses a whole file held in memory. `name_for_errors` is the file name put
 /// at the start of every error message. Throws InputError on malformed data.
+/// glTF from memory can use only embedded buffers (data URIs, the .glb BIN
+/// chunk); read_mesh(path) also reads external buffers next to the file.
 PolyMesh read_mesh_from_buffer(std::string_view data, MeshFormat format, const std::string& name_for_errors);
 
 /// As above, also reading the per-vertex scalar `scalar_name` (PLY only; see

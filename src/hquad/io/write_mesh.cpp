@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "hquad/errors.h"
+#include "hquad/io/gltf_internal.h"
 
 namespace hquad {
 namespace {
@@ -213,7 +214,7 @@ std::string write_ply(const PolyMesh& mesh, const WriteOptions& options) {
 
 std::string write_mesh_to_string(const PolyMesh& mesh, MeshFormat format, const WriteOptions& options) {
   if (format == MeshFormat::Stl)
-    throw InputError("writing STL is not supported (it cannot hold polygons); use .obj, .off or .ply");
+    throw InputError("writing STL is not supported (it cannot hold polygons); use .obj, .off, .ply, .gltf or .glb");
   check_mesh(mesh, options);
   switch (format) {
     case MeshFormat::Obj:
@@ -222,6 +223,10 @@ std::string write_mesh_to_string(const PolyMesh& mesh, MeshFormat format, const 
       return write_off(mesh);
     case MeshFormat::Ply:
       return write_ply(mesh, options);
+    case MeshFormat::Gltf:
+      return io_internal::write_gltf(mesh, false);
+    case MeshFormat::Glb:
+      return io_internal::write_gltf(mesh, true);
     case MeshFormat::Stl:
       break;
   }
@@ -232,7 +237,7 @@ void write_mesh(const std::string& path, const PolyMesh& mesh, const WriteOption
   const MeshFormat format = format_from_path(path);
   if (format == MeshFormat::Stl)
     throw InputError("'" + path +
-                     "': writing STL is not supported (it cannot hold polygons); use .obj, .off or .ply");
+                     "': writing STL is not supported (it cannot hold polygons); use .obj, .off, .ply, .gltf or .glb");
   // The whole file is built before anything touches the disk.
   write_file_atomically(path, write_mesh_to_string(mesh, format, options));
 }

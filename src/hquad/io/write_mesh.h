@@ -1,7 +1,8 @@
 #pragma once
-// Writing polygon meshes as OBJ, OFF or PLY, and atomic file output in
-// general. Each writer builds the whole file in one buffer (doubles in their
-// shortest round-trip form, so reading back gives the same bits) and writes
+// Writing polygon meshes as OBJ, OFF, PLY or glTF 2.0 (.gltf, .glb), and
+// atomic file output in general. Each writer builds the whole file in one
+// buffer (doubles in their shortest round-trip form, so reading back gives the
+// same bits; glTF stores 32-bit floats, its only position type) and writes
 // it once through write_file_atomically: a reader of the target path sees
 // either the old file or the complete new one, never a partial file.
 #include <string>
@@ -18,7 +19,7 @@ struct WriteOptions {
   /// Optional per-vertex scalar (#V values), e.g. the harmonic field u.
   /// Written only to PLY, as an extra double vertex property: PLY is the
   /// format for fields. OBJ and OFF have no standard place for it, so it is
-  /// ignored there. Null (default): no scalar.
+  /// ignored there (and in glTF). Null (default): no scalar.
   const std::vector<double>* vertex_scalar = nullptr;
   /// PLY property name of the scalar; a single word other than x, y, z.
   std::string scalar_name = "u";
@@ -27,16 +28,22 @@ struct WriteOptions {
   bool binary = true;
 };
 
-/// Serialises `mesh` in `format` (Obj, Off or Ply). Positions are written as
-/// doubles, faces as polygons; PLY uses a uchar face length when every face
-/// has at most 255 corners and uint otherwise.
-/// Throws InputError for MeshFormat::Stl (STL cannot hold polygons),
+/// Serialises `mesh` in `format` (Obj, Off, Ply, Gltf or Glb). Positions are
+/// written as doubles, faces as polygons; PLY uses a uchar face length when
+/// every face has at most 255 corners and uint otherwise. glTF (one file:
+/// .glb binary, .gltf with the buffer as a base64 data URI) holds float
+/// positions and triangles; polygons are triangulated by ear clipping and
+/// their corner counts kept in `meshes[0].extras.hquad_face_sizes`, which
+/// read_mesh uses to give the polygons back.
+/// Throws InputError for MeshFormat::Stl (STL cannot hold polygons), for glTF
+/// a coordinate beyond float range or a face that repeats a vertex,
 /// OptionError for a bad scalar_name, InternalError if the mesh is broken
 /// (offsets, an index out of range, a non-finite position, a scalar of the
 /// wrong size).
 std::string write_mesh_to_string(const PolyMesh& mesh, MeshFormat format, const WriteOptions& options = {});
 
-/// Writes `mesh` to `path`, format chosen by extension (.obj, .off, .ply).
+/// Writes `mesh` to `path`, format chosen by extension (.obj, .off, .ply,
+/// .gltf, .glb).
 /// Atomic: see write_file_atomically. Throws InputError for an unknown or
 /// .stl extension, IoError naming the path if the file cannot be written, and
 /// what write_mesh_to_string throws.
