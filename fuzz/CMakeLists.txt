@@ -27,6 +27,7 @@ foreach(fmt Obj Off Ply Stl)
   string(TOLOWER ${fmt} lower)
   hquad_add_fuzzer(fuzz_read_${lower} fuzz_mesh_reader.cpp HQUAD_FUZZ_FORMAT=${fmt})
 endforeach()
+hquad_add_fuzzer(fuzz_read_gltf fuzz_read_gltf.cpp)
 hquad_add_fuzzer(fuzz_constraints fuzz_constraints.cpp)
 hquad_add_fuzzer(fuzz_pipeline fuzz_pipeline.cpp)
 

@@ -64,6 +64,46 @@ def stl_binary(v, f):
     return b
 
 
+def gltf_parts(v, f, face_sizes=None, mode=None, extra_nodes=False):
+    """JSON dict and BIN bytes of one mesh: float positions, uint32 indices."""
+    pos = b"".join(struct.pack("<3f", *p) for p in v)
+    ind = b"".join(struct.pack("<3I", *t) for t in f)
+    prim = {"attributes": {"POSITION": 0}, "indices": 1}
+    if mode is not None:
+        prim["mode"] = mode
+    mesh = {"primitives": [prim, {"attributes": {"POSITION": 0}, "mode": 1}]}
+    if face_sizes:
+        mesh["extras"] = {"hquad_face_sizes": face_sizes}
+    nodes = [{"mesh": 0}]
+    if extra_nodes:
+        nodes = [{"mesh": 0, "children": [1], "matrix": [2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 1, 0, 0, 1]},
+                 {"mesh": 0, "translation": [0, 3, 0], "rotation": [0, 0, 0.7071068, 0.7071068], "scale": [1, -1, 1]}]
+    j = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": nodes, "meshes": [mesh],
+         "accessors": [{"bufferView": 0, "componentType": 5126, "count": len(v), "type": "VEC3"},
+                       {"bufferView": 1, "componentType": 5125, "count": 3 * len(f), "type": "SCALAR"}],
+         "bufferViews": [{"buffer": 0, "byteLength": len(pos)},
+                         {"buffer": 0, "byteOffset": len(pos), "byteLength": len(ind)}],
+         "buffers": [{"byteLength": len(pos) + len(ind)}]}
+    return j, pos + ind
+
+
+def gltf_text(v, f, **kw):
+    import base64, json
+    j, b = gltf_parts(v, f, **kw)
+    j["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(b).decode()
+    return json.dumps(j, sort_keys=True)
+
+
+def glb(v, f, **kw):
+    import json
+    j, b = gltf_parts(v, f, **kw)
+    js = json.dumps(j, sort_keys=True).encode()
+    js += b" " * (-len(js) % 4)
+    b += b"\0" * (-len(b) % 4)
+    body = struct.pack("<I", len(js)) + b"JSON" + js + struct.pack("<I", len(b)) + b"BIN\0" + b
+    return b"glTF" + struct.pack("<II", 2, 12 + len(body)) + body
+
+
 put("fuzz_read_obj", "tetra.obj", obj(TETRA_V, TETRA_F))
 put("fuzz_read_obj", "quad.obj", obj(QUAD_V, [(0, 1, 2, 3)]))
 put("fuzz_read_obj", "slashes.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1\nf -3//1 -2//1 -1//1\ng x\ns off\no y\n")
@@ -74,6 +114,10 @@ put("fuzz_read_ply", "tetra_le.ply", ply_binary(TETRA_V, TETRA_F))
 put("fuzz_read_ply", "tetra_be.ply", ply_binary(TETRA_V, TETRA_F, ">", "big"))
 put("fuzz_read_stl", "tetra_ascii.stl", stl_ascii(TETRA_V, TETRA_F))
 put("fuzz_read_stl", "tetra_binary.stl", stl_binary(TETRA_V, TETRA_F))
+put("fuzz_read_gltf", "tetra.gltf", gltf_text(TETRA_V, TETRA_F))
+put("fuzz_read_gltf", "tetra.glb", glb(TETRA_V, TETRA_F))
+put("fuzz_read_gltf", "quad_face_sizes.glb", glb(QUAD_V, [(0, 1, 2), (0, 2, 3)], face_sizes=[4]))
+put("fuzz_read_gltf", "nodes_strip.glb", glb(QUAD_V, [(0, 1, 3), (2, 0, 1)], mode=5, extra_nodes=True))
 
 put("fuzz_constraints", "points.json", '{"points": [{"vertex": 12, "value": "min"}, {"position": [0.1, 0.2, 0.3], "value": "max"}, {"vertex": 40, "value": 0.7}]}')
 put("fuzz_constraints", "curves.json", '{"curves": [{"vertices": [1, 2, 3], "value": 0.25}, {"positions": [[0, 0, 0], [1, 0, 0]], "value": "min"}]}')

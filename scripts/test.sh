@@ -32,7 +32,7 @@ echo "test.sh: sanitized build and tests took $((SECONDS - stage_start)) s"
 # A crash, leak, sanitizer report or timeout stops the fuzzer with a non-zero exit and
 # leaves the input in build-fuzz/artifacts/.
 stage_start=$SECONDS
-fuzzers="fuzz_read_obj fuzz_read_off fuzz_read_ply fuzz_read_stl fuzz_constraints fuzz_pipeline"
+fuzzers="fuzz_read_obj fuzz_read_off fuzz_read_ply fuzz_read_stl fuzz_read_gltf fuzz_constraints fuzz_pipeline"
 cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DHQUAD_BUILD_FUZZ=ON \
   -DHQUAD_BUILD_TESTS=OFF -DHQUAD_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 # shellcheck disable=SC2086
