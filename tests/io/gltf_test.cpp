@@ -311,7 +311,7 @@ TEST(Gltf, MalformedFilesGiveOneLineErrors) {
   EXPECT_EQ(error_of(one_triangle(R"({"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"})",
                                   R"({"buffer":0,"byteLength":36})", "",
                                   R"({"attributes":{"POSITION":0},"mode":1})")),
-            "t.gltf: the scene has no triangles (1 point or line primitives are skipped)");
+            "t.gltf: the scene has no triangles, only point or line primitives (1 skipped)");
   std::string cycle = one_triangle();
   cycle.replace(cycle.find(R"("nodes":[{"mesh":0}])"), 20, R"("nodes":[{"mesh":0,"children":[1]},{"children":[0]}])");
   EXPECT_EQ(error_of(cycle), "t.gltf: nodes[0] is reached twice from scenes[0]; the node hierarchy must be a tree");

@@ -585,7 +585,7 @@ PolyMesh read_gltf(std::string_view data, const std::string& name, const std::st
   }
   if (reader.out.num_faces() == 0)
     fail(name, "the scene has no triangles" +
-                   (reader.skipped ? " (" + uint_str(reader.skipped) + " point or line primitives are skipped)"
+                   (reader.skipped ? ", only point or line primitives (" + uint_str(reader.skipped) + " skipped)"
                                    : std::string()));
   return std::move(reader.out);
 }
