@@ -292,6 +292,9 @@ TEST(Gltf, MalformedFilesGiveOneLineErrors) {
   EXPECT_EQ(error_of(one_triangle(R"({"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"})",
                                   R"({"buffer":0,"byteOffset":8,"byteLength":36})")),
             "t.gltf: bufferViews[0] (byteOffset 8, byteLength 36) runs past the end of buffer 0 (36 bytes)");
+  // Without a bufferView the spec reads zeros: no geometry, and a count no buffer bounds.
+  EXPECT_EQ(error_of(one_triangle(R"({"componentType":5126,"count":4000000000,"type":"VEC3"})")),
+            "t.gltf: accessors[0] (meshes[0].primitives[0].POSITION) has no bufferView, so no data");
   EXPECT_EQ(error_of(one_triangle(R"({"bufferView":0,"componentType":5126,"count":3,"type":"SCALAR"})")),
             "t.gltf: accessors[0] (meshes[0].primitives[0].POSITION) has type SCALAR, expected VEC3");
   EXPECT_EQ(error_of(one_triangle(R"({"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"})",

@@ -21,7 +21,7 @@ struct LoadedMesh {
   PreparedMesh prepared;  ///< welded, repaired, oriented triangle mesh with its repair report
 };
 
-/// Reads `path` (.obj, .off, .ply, .stl) and prepares it. Progress stages
+/// Reads `path` (.obj, .off, .ply, .stl, .gltf, .glb) and prepares it. Progress stages
 /// "read" and "prepare". Throws InputError / IoError for the file,
 /// TopologyError when it cannot be made a manifold, OptionError for a bad weld.
 LoadedMesh load_mesh(const std::string& path, const LoadOptions& options = {}, const Progress& progress = {});

@@ -21,7 +21,7 @@ class OutputError : public Error {
 void check_output_path(const std::string& path);
 
 /// check_output_path, and the extension must be one a mesh writer has
-/// (.obj, .off, .ply). Throws OutputError.
+/// (.obj, .off, .ply, .gltf, .glb). Throws OutputError.
 void check_mesh_output_path(const std::string& path);
 
 /// `pattern` with its first "{}" replaced by `value` (unchanged without one).

@@ -27,7 +27,7 @@ struct RunValue {
 
 /// Everything one `hquad remesh` does.
 struct RemeshRequest {
-  /// Output mesh path (.obj, .off, .ply). With several values it needs a
+  /// Output mesh path (.obj, .off, .ply, .gltf, .glb). With several values it needs a
   /// "{}", replaced by each value's label.
   std::string output;
   /// JSON report path; empty = none. With several values: with "{}" one

@@ -26,6 +26,9 @@ namespace {
 // tinygltf turns JSON into its own values recursively: bound the nesting
 // before handing it the text, so a hostile file cannot exhaust the stack.
 constexpr std::size_t kMaxJsonDepth = 256;
+// Node instancing multiplies a mesh without growing the file: bound what the
+// scene can expand to (2.4 GB of positions), so a small file cannot exhaust memory.
+constexpr std::size_t kMaxSceneVertices = 100'000'000;
 
 [[noreturn]] void fail(const std::string& name, const std::string& problem) {
   throw InputError(name + ": " + problem);
@@ -199,7 +202,7 @@ std::size_t component_size(int type) {
 
 /// A checked window on one accessor's elements.
 struct AccessorView {
-  const unsigned char* base = nullptr;  // null: no bufferView, every value is 0
+  const unsigned char* base = nullptr;  // null only when count is 0
   std::size_t stride = 0;
   std::size_t count = 0;
   int components = 0;
@@ -208,7 +211,6 @@ struct AccessorView {
 
   // Component c of element i as a double (normalized integers per the spec).
   double get(std::size_t i, int c) const {
-    if (!base) return 0.0;
     const unsigned char* p = base + i * stride + static_cast<std::size_t>(c) * component_size(type);
     switch (type) {
       case TINYGLTF_COMPONENT_TYPE_BYTE: {
@@ -274,7 +276,9 @@ AccessorView view_accessor(const tinygltf::Model& model, int index, int want_com
   const std::size_t element = csize * static_cast<std::size_t>(v.components);
   if (v.count > kMaxElements)
     fail(name, where + " has " + uint_str(v.count) + " elements, more than hquad can index");
-  if (a.bufferView < 0) return v;  // the spec's all-zero accessor
+  // The spec reads such an accessor as all zeros, which is no geometry, and
+  // its count would be bounded by nothing in the file.
+  if (a.bufferView < 0) fail(name, where + " has no bufferView, so no data");
   if (static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size())
     fail(name, where + " refers to bufferView " + std::to_string(a.bufferView) + " but the file has " +
                    std::to_string(model.bufferViews.size()));
@@ -371,7 +375,9 @@ struct MeshReader {
     if (pos == p.attributes.end()) fail(name, where + " has no POSITION attribute");
     const AccessorView positions = view_accessor(model, pos->second, 3, where + ".POSITION", name);
     const std::size_t first = out.positions.size();
-    if (positions.count > kMaxElements - first) fail(name, "the scene has more vertices than hquad can index");
+    if (positions.count > kMaxSceneVertices - std::min(first, kMaxSceneVertices))
+      fail(name, "the scene's mesh instances have more than " + uint_str(kMaxSceneVertices) +
+                     " vertices in all, more than hquad reads");
     for (std::size_t i = 0; i < positions.count; ++i) {
       const Eigen::Vector4d local(positions.get(i, 0), positions.get(i, 1), positions.get(i, 2), 1.0);
       const Eigen::Vector4d w = world * local;
