@@ -345,6 +345,22 @@ TEST(Gltf, MalformedBinaryContainer) {
                                std::to_string(ok.size()));
 }
 
+TEST(Gltf, WriterRefusesWhatTrianglesCannotKeep) {
+  PolyMesh m;
+  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(2, 0, 0)};
+  m.add_face({0, 1, 2, 1, 4});  // visits vertex 1 twice
+  try {
+    write_mesh_to_string(m, MeshFormat::Glb);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "face 0 repeats a vertex, so glTF's triangles cannot keep it; write .obj, .off or .ply");
+  }
+  m = PolyMesh{};
+  m.positions = {Vec3(0, 0, 0), Vec3(1e300, 0, 0), Vec3(0, 1, 0)};
+  m.add_face({0, 1, 2});
+  EXPECT_THROW(write_mesh_to_string(m, MeshFormat::Gltf), InputError);
+}
+
 TEST(Gltf, FaceSizesThatDoNotMatchAreRefused) {
   std::string text = write_mesh_to_string(polygon_mesh(), MeshFormat::Gltf);
   const std::size_t key = text.find('[', text.find("\"hquad_face_sizes\""));

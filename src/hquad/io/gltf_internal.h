@@ -1,6 +1,7 @@
 #pragma once
 // Private to src/hquad/io: glTF 2.0 reading and writing (read_gltf.cpp,
-// write_gltf.cpp) and the polygon record they share.
+// write_gltf.cpp) and the polygon record they share
+// (polygon_from_triangles.cpp).
 #include <cstddef>
 #include <string>
 #include <string_view>

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hquad/errors.h"
+#include "hquad/io/gltf_accessor.h"
 #include "hquad/io/gltf_internal.h"
 #include "hquad/io/read_mesh.h"
 #include "hquad/io/readers_internal.h"
@@ -177,134 +178,6 @@ bool write_whole_file(std::string*, const std::string&, const std::vector<unsign
 bool ignore_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
                   void*) {
   return true;
-}
-
-// --- accessors ---
-
-std::size_t component_size(int type) {
-  switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-      return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-      return 2;
-    case TINYGLTF_COMPONENT_TYPE_INT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT:
-      return 4;
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
-      return 8;
-    default:
-      return 0;
-  }
-}
-
-/// A checked window on one accessor's elements.
-struct AccessorView {
-  const unsigned char* base = nullptr;  // null only when count is 0
-  std::size_t stride = 0;
-  std::size_t count = 0;
-  int components = 0;
-  int type = 0;
-  bool normalized = false;
-
-  // Component c of element i as a double (normalized integers per the spec).
-  double get(std::size_t i, int c) const {
-    const unsigned char* p = base + i * stride + static_cast<std::size_t>(c) * component_size(type);
-    switch (type) {
-      case TINYGLTF_COMPONENT_TYPE_BYTE: {
-        const double v = static_cast<std::int8_t>(p[0]);
-        return normalized ? std::max(v / 127.0, -1.0) : v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-        return normalized ? p[0] / 255.0 : p[0];
-      case TINYGLTF_COMPONENT_TYPE_SHORT: {
-        const double v = load_scalar<std::int16_t>(p, !host_is_little_endian());
-        return normalized ? std::max(v / 32767.0, -1.0) : v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-        const double v = load_scalar<std::uint16_t>(p, !host_is_little_endian());
-        return normalized ? v / 65535.0 : v;
-      }
-      case TINYGLTF_COMPONENT_TYPE_INT:
-        return load_scalar<std::int32_t>(p, !host_is_little_endian());
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        return load_scalar<std::uint32_t>(p, !host_is_little_endian());
-      case TINYGLTF_COMPONENT_TYPE_FLOAT:
-        return load_scalar<float>(p, !host_is_little_endian());
-      default:
-        return load_scalar<double>(p, !host_is_little_endian());
-    }
-  }
-};
-
-int components_of(int accessor_type) {
-  switch (accessor_type) {
-    case TINYGLTF_TYPE_SCALAR:
-      return 1;
-    case TINYGLTF_TYPE_VEC2:
-      return 2;
-    case TINYGLTF_TYPE_VEC3:
-      return 3;
-    case TINYGLTF_TYPE_VEC4:
-      return 4;
-    default:
-      return 0;  // matrices: never geometry
-  }
-}
-
-AccessorView view_accessor(const tinygltf::Model& model, int index, int want_components, const std::string& what,
-                           const std::string& name) {
-  if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
-    fail(name, what + " refers to accessor " + std::to_string(index) + " but the file has " +
-                   std::to_string(model.accessors.size()));
-  const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
-  const std::string where = "accessors[" + std::to_string(index) + "] (" + what + ")";
-  if (a.sparse.isSparse) fail(name, where + " is sparse; sparse accessors are not supported");
-  AccessorView v;
-  v.components = components_of(a.type);
-  v.type = a.componentType;
-  v.normalized = a.normalized;
-  v.count = a.count;
-  if (v.components != want_components) {
-    auto type_name = [](int c) { return c == 1 ? std::string("SCALAR") : c == 0 ? std::string("MAT") : "VEC" + std::to_string(c); };
-    fail(name, where + " has type " + type_name(v.components) + ", expected " + type_name(want_components));
-  }
-  const std::size_t csize = component_size(v.type);
-  if (csize == 0) fail(name, where + " has componentType " + std::to_string(v.type) + ", not a glTF component type");
-  const std::size_t element = csize * static_cast<std::size_t>(v.components);
-  if (v.count > kMaxElements)
-    fail(name, where + " has " + uint_str(v.count) + " elements, more than hquad can index");
-  // The spec reads such an accessor as all zeros, which is no geometry, and
-  // its count would be bounded by nothing in the file.
-  if (a.bufferView < 0) fail(name, where + " has no bufferView, so no data");
-  if (static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size())
-    fail(name, where + " refers to bufferView " + std::to_string(a.bufferView) + " but the file has " +
-                   std::to_string(model.bufferViews.size()));
-  const tinygltf::BufferView& bv = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
-  const std::string bv_where = "bufferViews[" + std::to_string(a.bufferView) + "]";
-  if (bv.buffer < 0 || static_cast<std::size_t>(bv.buffer) >= model.buffers.size())
-    fail(name, bv_where + " refers to buffer " + std::to_string(bv.buffer) + " but the file has " +
-                   std::to_string(model.buffers.size()));
-  const std::size_t buffer_size = model.buffers[static_cast<std::size_t>(bv.buffer)].data.size();
-  if (bv.byteOffset > buffer_size || bv.byteLength > buffer_size - bv.byteOffset)
-    fail(name, bv_where + " (byteOffset " + uint_str(bv.byteOffset) + ", byteLength " + uint_str(bv.byteLength) +
-                   ") runs past the end of buffer " + std::to_string(bv.buffer) + " (" + uint_str(buffer_size) +
-                   " bytes)");
-  v.stride = bv.byteStride ? bv.byteStride : element;
-  if (v.stride < element)
-    fail(name, bv_where + " has byteStride " + uint_str(bv.byteStride) + ", less than the " + uint_str(element) +
-                   "-byte elements of " + where);
-  if (v.count == 0) return v;
-  // Checked in this order so no product or sum can overflow.
-  const bool fits = a.byteOffset <= bv.byteLength && (v.count - 1) <= (bv.byteLength - a.byteOffset) / v.stride &&
-                    (v.count - 1) * v.stride + element <= bv.byteLength - a.byteOffset;
-  if (!fits)
-    fail(name, where + ": " + uint_str(v.count) + " elements from byteOffset " + uint_str(a.byteOffset) +
-                   " run past the end of " + bv_where + " (" + uint_str(bv.byteLength) + " bytes)");
-  v.base = model.buffers[static_cast<std::size_t>(bv.buffer)].data.data() + bv.byteOffset + a.byteOffset;
-  return v;
 }
 
 // --- nodes ---
@@ -500,39 +373,6 @@ void walk_nodes(const tinygltf::Model& model, const std::vector<int>& roots, con
 }
 
 }  // namespace
-
-bool polygon_from_triangles(const Triangle* triangles, std::size_t n, std::vector<Index>& out) {
-  out.clear();
-  if (n < 3) return false;
-  if (n == 3) {
-    out.assign(triangles[0].begin(), triangles[0].end());
-    return true;
-  }
-  // Interior edges appear once in each direction; the boundary once.
-  std::vector<std::pair<Index, Index>> edges;
-  edges.reserve(3 * (n - 2));
-  for (std::size_t t = 0; t < n - 2; ++t)
-    for (int k = 0; k < 3; ++k) edges.emplace_back(triangles[t][k], triangles[t][(k + 1) % 3]);
-  std::sort(edges.begin(), edges.end());
-  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
-  std::vector<std::pair<Index, Index>> boundary;
-  for (const auto& e : edges)
-    if (!std::binary_search(edges.begin(), edges.end(), std::make_pair(e.second, e.first))) boundary.push_back(e);
-  if (boundary.size() != n) return false;
-  // One outgoing boundary edge per corner, or the cycle is ambiguous.
-  for (std::size_t i = 1; i < n; ++i)
-    if (boundary[i].first == boundary[i - 1].first) return false;
-  const Index start = triangles[0][0];
-  Index v = start;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto it = std::lower_bound(boundary.begin(), boundary.end(), std::make_pair(v, Index{0}));
-    if (it == boundary.end() || it->first != v) return false;
-    out.push_back(v);
-    v = it->second;
-    if (v == start && i + 1 < n) return false;
-  }
-  return v == start;
-}
 
 PolyMesh read_gltf(std::string_view data, const std::string& name, const std::string* base_dir) {
   if (data.empty()) fail_at_line(name, 1, "file is empty");
