@@ -53,8 +53,8 @@ if(TARGET hquad_robustness_tests)
   target_include_directories(hquad_robustness_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 endif()
 if(TARGET hquad_cli)
-  # These run the built binary (the remesh tests: determinism_test.cpp).
-  foreach(t hquad_cli_tests hquad_robustness_tests hquad_remesh_tests)
+  # These run the built binary (the remesh tests: determinism_test.cpp; the io tests: glTF round trips).
+  foreach(t hquad_cli_tests hquad_robustness_tests hquad_remesh_tests hquad_io_tests)
     if(TARGET ${t})
       add_dependencies(${t} hquad_cli)
     endif()
