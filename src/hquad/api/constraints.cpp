@@ -77,6 +77,7 @@ const char* method_name(ConstraintMethod method) {
     case ConstraintMethod::Auto: return "auto";
     case ConstraintMethod::Diameter: return "diameter";
     case ConstraintMethod::FieldFile: return "field file";
+    case ConstraintMethod::FieldValues: return "field values";
   }
   return "file";
 }

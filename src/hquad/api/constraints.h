@@ -17,9 +17,11 @@ enum class ConstraintMethod {
   File,      ///< a constraint spec (file or JSON text)
   Auto,      ///< automatic: Poisson-field maxima and a seed (paper 7.1)
   Diameter,  ///< a minimum and a maximum at the ends of each component's diameter
-  FieldFile  ///< no constraints: the field was read from a file
+  FieldFile,   ///< no constraints: the field was read from a file
+  FieldValues  ///< no constraints: the field was given in memory (RemeshRequest::field_values)
 };
-/// The name reports give the method: "file", "auto", "diameter", "field file".
+/// The name reports give the method: "file", "auto", "diameter", "field file",
+/// "field values".
 const char* method_name(ConstraintMethod method);
 
 /// What the caller asks for. With a non-empty `spec` the spec is used; an

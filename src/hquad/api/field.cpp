@@ -1,5 +1,8 @@
 #include "hquad/api/field.h"
 
+#include <algorithm>
+#include <limits>
+
 #include "hquad/errors.h"
 #include "hquad/io/read_mesh.h"
 #include "hquad/io/write_mesh.h"
@@ -50,6 +53,36 @@ FieldResult compute_field(const LoadedMesh& mesh, const ChosenConstraints& const
                             std::to_string(t.saddles) + " saddles" +
                             (r.critical.morse_ok ? "" : " (Morse check FAILED)"));
   return r;
+}
+
+std::vector<double> field_on_input(const LoadedMesh& mesh, const VertexData<double>& u) {
+  const std::vector<Index>& to_mesh = mesh.prepared.input_to_mesh;
+  HQUAD_ASSERT(u.size() == mesh.prepared.mesh.num_vertices(), "field_on_input: one value per prepared vertex");
+  std::vector<double> out(to_mesh.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t v = 0; v < to_mesh.size(); ++v)
+    if (to_mesh[v] != kInvalid) out[v] = u[to_mesh[v]];
+  return out;
+}
+
+VertexData<double> field_from_input(const LoadedMesh& mesh, const std::vector<double>& input_values) {
+  const std::size_t n = mesh.input.num_vertices();
+  if (input_values.size() != n)
+    throw OptionError("the field has " + std::to_string(input_values.size()) + " values but the mesh has " +
+                      std::to_string(n) + " vertices");
+  const std::vector<Index>& to_input = mesh.prepared.mesh_to_input;
+  VertexData<double> u(to_input.size());
+  for (std::size_t v = 0; v < to_input.size(); ++v) u[v] = input_values[to_input[v]];
+  return u;
+}
+
+std::vector<Index> critical_input_vertices(const LoadedMesh& mesh, const CriticalPoints& critical, CriticalKind kind) {
+  std::vector<Index> out;
+  for (const CriticalSet& s : critical.sets)
+    if (s.kind == kind)
+      for (Index v : s.vertices) out.push_back(mesh.prepared.mesh_to_input[v]);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 std::string field_file_contents(const std::string& path, const LoadedMesh& mesh, const VertexData<double>& u) {

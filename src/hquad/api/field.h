@@ -43,6 +43,21 @@ LaplacianWeights parse_weights(const std::string& text);
 FieldResult compute_field(const LoadedMesh& mesh, const ChosenConstraints& constraints, const FieldOptions& options = {},
                           const Progress& progress = {});
 
+/// u (one value per prepared-mesh vertex) per vertex of the input as read:
+/// welded vertices share their value, vertices preparation dropped
+/// (unreferenced) get NaN. What front ends holding the input arrays show.
+std::vector<double> field_on_input(const LoadedMesh& mesh, const VertexData<double>& u);
+
+/// The other way: one value per input vertex to one per prepared-mesh vertex
+/// (each takes the value of the input vertex it came from), for
+/// RemeshRequest::field_values. Throws OptionError when the count is not the
+/// input's vertex count.
+VertexData<double> field_from_input(const LoadedMesh& mesh, const std::vector<double>& input_values);
+
+/// The input vertices (ascending, as read) of every critical set of `kind`;
+/// a plateau (a constraint curve or loop) gives all its vertices.
+std::vector<Index> critical_input_vertices(const LoadedMesh& mesh, const CriticalPoints& critical, CriticalKind kind);
+
 /// The prepared mesh with u as PLY vertex property 'u' (the file `--field`
 /// reads back), serialised for `path`'s format. Throws InputError for an
 /// extension that cannot be written.

@@ -28,9 +28,8 @@ void stage(StagedOutput& out, const std::string& path, std::string_view content)
   }
 }
 
-}  // namespace
-
-std::vector<PlannedRun> plan_runs(const RemeshRequest& request) {
+// The runs of the request's values, checked, with no paths filled in.
+std::vector<PlannedRun> plan_values(const RemeshRequest& request) {
   std::vector<PlannedRun> runs;
   std::vector<RunValue> values = request.values;
   const bool by_spacing = request.vary == RunParameter::Spacing;
@@ -51,33 +50,44 @@ std::vector<PlannedRun> plan_runs(const RemeshRequest& request) {
     }
     runs.push_back(std::move(r));
   }
-  if (runs.size() > 1 && request.output.find("{}") == std::string::npos)
-    throw OptionError("several values of --spacing/--target-vertices need a {} in OUT for the value");
-  const bool report_per_run = runs.size() == 1 || request.report.find("{}") != std::string::npos;
-  for (PlannedRun& r : runs) {
-    r.output = fill_placeholder(request.output, r.label);
-    check_mesh_output_path(r.output);
-    if (!request.report.empty()) {
-      const std::string report = fill_placeholder(request.report, r.label);
-      check_output_path(report);
-      if (report_per_run) r.report = report;
-    }
-  }
-  const ConstraintRequest& c = request.constraints;
-  if (!request.field_file.empty() && (!c.spec_name.empty() || !c.spec.empty() || c.auto_mode || c.diameter ||
-                                      !c.auto_seed.empty()))
-    throw OptionError("--field gives the field; constraints options cannot change it");
   return runs;
 }
 
-RemeshRunsResult remesh_runs(const LoadedMesh& mesh, const RemeshRequest& request,
-                             const std::vector<PlannedRun>& plan, const Progress& progress) {
+// A field file or given values leave constraints options nothing to do.
+void check_field_source(const RemeshRequest& request) {
+  const ConstraintRequest& c = request.constraints;
+  const bool constraint_options =
+      !c.spec_name.empty() || !c.spec.empty() || c.auto_mode || c.diameter || !c.auto_seed.empty();
+  if (!request.field_file.empty() && constraint_options)
+    throw OptionError("--field gives the field; constraints options cannot change it");
+  if (!request.field_values.empty() && (constraint_options || !request.field_file.empty()))
+    throw OptionError("a field given as values cannot be combined with constraints or a field file");
+}
+
+
+// Solves (or reads, or takes) the one field of every run, then computes the
+// runs in order, handing each to `on_run` (which stages its file) before the
+// next, so progress lines keep their order.
+template <class OnRun>
+RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, const std::vector<PlannedRun>& plan,
+                         const Progress& progress, OnRun on_run) {
   HQUAD_ASSERT(!plan.empty(), "remesh_runs needs at least one planned run");
   RemeshRunsResult out;
   const PreparedMesh& pm = mesh.prepared;
   RemeshOptions base = request.options;
   base.progress = progress.stage;
-  if (!request.field_file.empty()) {
+  if (!request.field_values.empty()) {
+    const std::size_t n = pm.mesh.num_vertices();
+    if (request.field_values.size() != n)
+      throw OptionError("the field has " + std::to_string(request.field_values.size()) +
+                        " values but the prepared mesh has " + std::to_string(n) + " vertices");
+    for (std::size_t v = 0; v < n; ++v)
+      if (!std::isfinite(request.field_values[v]))
+        throw OptionError("the field value of vertex " + std::to_string(v) + " is NaN or infinite");
+    out.field.u = request.field_values;
+    out.constraints.method = ConstraintMethod::FieldValues;
+    progress.report_stage("field", 0, "given");
+  } else if (!request.field_file.empty()) {
     StageClock clock;
     out.field.u = read_field_for(request.field_file, pm);
     out.field.seconds = clock.lap();
@@ -93,20 +103,55 @@ RemeshRunsResult remesh_runs(const LoadedMesh& mesh, const RemeshRequest& reques
     out.constraints = choose_constraints(request.constraints, mesh, 5.0 * h_estimate, progress);
     out.field = solve_remesh_field(pm, out.constraints.vertex, base);
   }
-
-  StagedOutput files;
   for (const PlannedRun& run : plan) {
     RemeshOptions o = run.options;
     o.progress = progress.stage;
     RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
     if (rec.result.features_dropped)
       progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");
-    StageClock clock;
-    stage(files, run.output, write_mesh_to_string(rec.result.mesh, format_from_path(run.output)));
-    rec.write_seconds = clock.lap();
-    progress.report_stage("write", rec.write_seconds, run.output);
+    on_run(rec);
     out.runs.push_back(std::move(rec));
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<PlannedRun> plan_runs(const RemeshRequest& request) {
+  std::vector<PlannedRun> runs = plan_values(request);
+  if (runs.size() > 1 && request.output.find("{}") == std::string::npos)
+    throw OptionError("several values of --spacing/--target-vertices need a {} in OUT for the value");
+  const bool report_per_run = runs.size() == 1 || request.report.find("{}") != std::string::npos;
+  for (PlannedRun& r : runs) {
+    r.output = fill_placeholder(request.output, r.label);
+    check_mesh_output_path(r.output);
+    if (!request.report.empty()) {
+      const std::string report = fill_placeholder(request.report, r.label);
+      check_output_path(report);
+      if (report_per_run) r.report = report;
+    }
+  }
+  check_field_source(request);
+  return runs;
+}
+
+std::vector<PlannedRun> plan_memory_runs(const RemeshRequest& request) {
+  if (!request.output.empty() || !request.report.empty())
+    throw OptionError("runs kept in memory write no files; leave the output and report paths empty");
+  std::vector<PlannedRun> runs = plan_values(request);
+  check_field_source(request);
+  return runs;
+}
+
+RemeshRunsResult remesh_runs(const LoadedMesh& mesh, const RemeshRequest& request,
+                             const std::vector<PlannedRun>& plan, const Progress& progress) {
+  StagedOutput files;
+  RemeshRunsResult out = run_all(mesh, request, plan, progress, [&](RemeshRunRecord& rec) {
+    StageClock clock;
+    stage(files, rec.run.output, write_mesh_to_string(rec.result.mesh, format_from_path(rec.run.output)));
+    rec.write_seconds = clock.lap();
+    progress.report_stage("write", rec.write_seconds, rec.run.output);
+  });
   if (!request.report.empty()) {
     for (std::size_t k = 0; k < out.runs.size(); ++k)
       if (!out.runs[k].run.report.empty())
@@ -120,6 +165,11 @@ RemeshRunsResult remesh_runs(const LoadedMesh& mesh, const RemeshRequest& reques
     throw OutputError(e.what());
   }
   return out;
+}
+
+RemeshRunsResult compute_runs(const LoadedMesh& mesh, const RemeshRequest& request,
+                              const std::vector<PlannedRun>& plan, const Progress& progress) {
+  return run_all(mesh, request, plan, progress, [](RemeshRunRecord&) {});
 }
 
 }  // namespace hquad::api

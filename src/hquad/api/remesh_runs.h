@@ -45,6 +45,10 @@ struct RemeshRequest {
   /// A field written by `hquad field -o` for this mesh, used instead of
   /// solving; empty = solve.
   std::string field_file;
+  /// A field given in memory, one value per prepared-mesh vertex (see
+  /// field_from_input), used instead of solving; empty = solve. Not with
+  /// field_file or constraints options.
+  VertexData<double> field_values;
   /// The weld the mesh was loaded with (the report gives it).
   double weld = LoadOptions().weld;
 };
@@ -63,6 +67,11 @@ struct PlannedRun {
 /// and constraints options next to a field file. Throws OptionError or
 /// OutputError.
 std::vector<PlannedRun> plan_runs(const RemeshRequest& request);
+
+/// plan_runs for runs kept in memory (compute_runs): the same checks of the
+/// values and of constraints options next to a given field, and no output
+/// paths: request.output and request.report must be empty (OptionError).
+std::vector<PlannedRun> plan_memory_runs(const RemeshRequest& request);
 
 struct RemeshRunRecord {
   PlannedRun run;
@@ -83,5 +92,13 @@ struct RemeshRunsResult {
 /// throw, and OutputError when a file cannot be written.
 RemeshRunsResult remesh_runs(const LoadedMesh& mesh, const RemeshRequest& request,
                              const std::vector<PlannedRun>& plan, const Progress& progress = {});
+
+/// The runs of remesh_runs, kept in memory and nothing written (for front
+/// ends that hand the meshes on, such as the Python module). Progress as
+/// remesh_runs without "write"; write_seconds stay 0. Throws what
+/// remesh_runs throws but OutputError, and OptionError for field_values of
+/// the wrong size or not finite.
+RemeshRunsResult compute_runs(const LoadedMesh& mesh, const RemeshRequest& request,
+                              const std::vector<PlannedRun>& plan, const Progress& progress = {});
 
 }  // namespace hquad::api

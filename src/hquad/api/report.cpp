@@ -177,7 +177,7 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
   for (const auto& [name, sec] : r.stage_seconds) stages[name] = sec;
   stages["write"] = rec.write_seconds;
   Json rep = {{"input", mesh.source},
-              {"output", rec.run.output},
+              {"output", path_or_null(rec.run.output)},
               {"options",
                {{"spacing", by_spacing ? Json(o.spacing) : Json(nullptr)},
                 {"target_vertices", by_spacing ? Json(nullptr) : Json(o.target_vertices)},
