@@ -15,6 +15,7 @@ option(HQUAD_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HQUAD_STRICT "Treat warnings as errors" OFF)
 option(HQUAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HQUAD_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
+option(HQUAD_BUILD_PYTHON "Build the Python module (python/) when Python 3 and pybind11 are found" ON)
 
 add_compile_options(-Wall -Wextra -Wshadow)
 if(HQUAD_STRICT)
@@ -32,6 +33,28 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_package(Threads REQUIRED)
+
+# The Python module links the static libraries into a shared object, so they
+# are built position-independent when it is built (decided before any
+# library is added). Debian's pybind11 and numpy are for Debian's
+# interpreter, so that one is preferred over another python3 on PATH.
+if(HQUAD_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  set(PYBIND11_FINDPYTHON ON)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    message(STATUS "hquad: building the Python module for ${Python3_EXECUTABLE}")
+  else()
+    message(STATUS "hquad: Python 3 development files or pybind11 not found; no Python module")
+    set(HQUAD_BUILD_PYTHON OFF)
+  endif()
+endif()
 
 # One static library per pipeline stage, so a stage builds and tests alone;
 # `hquad::hquad` links them all. Sources are listed by directory.
@@ -81,4 +104,7 @@ if(HQUAD_BUILD_BENCH)
 endif()
 if(HQUAD_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(HQUAD_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
