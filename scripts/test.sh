@@ -4,13 +4,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh -DHQUAD_BUILD_TESTS=ON
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+# The Python module's tests against that build; no module built is a failure.
+test -f build/python/hquad/__init__.py || { echo "test.sh: the Python module was not built" >&2; exit 1; }
+PYTHONPATH="$PWD/build/python" HQUAD_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
 
 # Stage 2: the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
 # (build-asan). Every sanitizer report aborts the process that made it, and is also
 # written to build-asan/sanitizer-logs/, so a report in a child process (the CLI
 # run by the cli and robustness tests) fails this script even if a test missed it.
 stage_start=$SECONDS
-cmake -S . -B build-asan -DHQUAD_SANITIZE=ON -DHQUAD_BUILD_TESTS=ON -DHQUAD_BUILD_BENCH=OFF \
+cmake -S . -B build-asan -DHQUAD_SANITIZE=ON -DHQUAD_BUILD_TESTS=ON -DHQUAD_BUILD_BENCH=OFF -DHQUAD_BUILD_PYTHON=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-asan -j"$(nproc)"
 san_logs="$PWD/build-asan/sanitizer-logs"
@@ -34,7 +37,7 @@ echo "test.sh: sanitized build and tests took $((SECONDS - stage_start)) s"
 stage_start=$SECONDS
 fuzzers="fuzz_read_obj fuzz_read_off fuzz_read_ply fuzz_read_stl fuzz_constraints fuzz_pipeline"
 cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DHQUAD_BUILD_FUZZ=ON \
-  -DHQUAD_BUILD_TESTS=OFF -DHQUAD_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  -DHQUAD_BUILD_TESTS=OFF -DHQUAD_BUILD_BENCH=OFF -DHQUAD_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 # shellcheck disable=SC2086
 cmake --build build-fuzz -j"$(nproc)" --target $fuzzers
 mkdir -p build-fuzz/artifacts
