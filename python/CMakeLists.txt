@@ -20,8 +20,11 @@ endforeach()
 add_custom_target(hquad_python_files ALL DEPENDS ${_py_copies})
 add_dependencies(_hquad hquad_python_files)
 
-# Where `cmake --install` puts the package: the interpreter's platform
-# site-packages unless set.
-set(HQUAD_PYTHON_INSTALL_DIR "${Python3_SITEARCH}" CACHE PATH "Folder the hquad Python package is installed into")
+# Where `cmake --install` puts the package unless set: the interpreter's
+# platform site-packages for local installs (sysconfig's platlib; on Debian
+# /usr/local/lib/python3.X/dist-packages, not the packaged modules' folder).
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                OUTPUT_VARIABLE _platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(HQUAD_PYTHON_INSTALL_DIR "${_platlib}" CACHE PATH "Folder the hquad Python package is installed into")
 install(TARGETS _hquad LIBRARY DESTINATION ${HQUAD_PYTHON_INSTALL_DIR}/hquad)
 install(FILES ${_py_files} DESTINATION ${HQUAD_PYTHON_INSTALL_DIR}/hquad)

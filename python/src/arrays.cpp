@@ -17,12 +17,14 @@ std::string shape_text(const py::array& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-// A numpy array of `h` without copying when it is one already.
-py::array as_array(const py::handle& h, const char* what) {
+// A numpy array of `h` without copying when it is one already; other
+// array-likes (lists) are converted, to `dtype` when given.
+py::array as_array(const py::handle& h, const char* what, const char* dtype = nullptr) {
   if (py::isinstance<py::array>(h)) return py::reinterpret_borrow<py::array>(h);
+  if (h.is_none()) throw InputError(std::string(what) + " must be a numpy array, not None");
   try {
-    // Lists and other array-likes: numpy makes an array of them (a copy).
-    py::object a = py::module_::import("numpy").attr("asarray")(h);
+    const py::object asarray = py::module_::import("numpy").attr("asarray");
+    py::object a = dtype ? asarray(h, py::arg("dtype") = dtype) : asarray(h);
     // None, strings and ragged lists become object or text arrays: not numbers
     if (py::isinstance<py::array>(a)) {
       const char kind = py::reinterpret_borrow<py::array>(a).dtype().kind();
@@ -91,7 +93,8 @@ std::vector<Index> index_row(const py::array& a, py::ssize_t row, const char* wh
 }  // namespace
 
 std::vector<double> vertices_from_array(const py::handle& V, const char* what) {
-  const py::array a = as_array(V, what);
+  // Lists of coordinates are read as float64 (an integer list is no mistake).
+  const py::array a = as_array(V, what, "float64");
   if (a.ndim() != 2 || a.shape(1) != 3)
     throw InputError(std::string(what) + " must have shape (n, 3), not " + shape_text(a));
   if (a.shape(0) == 0) throw InputError(std::string(what) + " has no vertices");

@@ -50,6 +50,7 @@ def test_info_in_every_layout(tetra):
     # plain lists and unsigned indices work too
     assert hquad.info(V.tolist(), F.tolist()) == ref
     assert hquad.info(V, F.astype(np.uint32)) == ref
+    assert hquad.info(V.astype(int).tolist(), F) == ref  # integer coordinates in a list are read as float64
 
 
 def test_polygon_faces_as_lists(tmp_path):
