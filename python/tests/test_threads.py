@@ -57,6 +57,7 @@ def test_gil_is_released_during_the_work(sample):
     hquad.remesh(V, F, target_vertices=900, progress=lambda s, sec: (calls.append(s), before.append(len(ticks))))
     stop.set()
     t.join()
-    # the ticker ran while the library worked (it would be stuck behind a
-    # held GIL, ticking at most at the callbacks)
-    assert before[-1] - before[0] >= 20, before
+    # the ticker ran while the library worked: behind a held GIL it could
+    # tick about once per callback at most (55 calls here; about 500 ticks
+    # with the GIL released)
+    assert before[-1] - before[0] >= 3 * len(before), (len(before), before[-1] - before[0])
