@@ -1,7 +1,7 @@
 #pragma once
 // What the subcommands of the hquad program share: exit codes, the options
 // every subcommand has, the progress printer and the error mapping. Each
-// subcommand (info.cpp, field.cpp, constraints.cpp, remesh.cpp) parses its
+// subcommand (info.cpp, field.cpp, constraints.cpp, remesh.cpp, batch.cpp) parses its
 // options, calls the library's API layer (hquad/hquad.h) and prints.
 #include <CLI/CLI.hpp>
 
@@ -15,7 +15,7 @@
 namespace hquad_cli {
 
 /// The documented exit codes (docs/ERRORS.md).
-enum ExitCode { kOk = 0, kUsage = 1, kBadInput = 2, kBadOptions = 3, kInternal = 4 };
+enum ExitCode { kOk = 0, kUsage = 1, kBadInput = 2, kBadOptions = 3, kInternal = 4, kBatchFailures = 5 };
 
 extern const char* const kExitCodesHelp;
 
@@ -69,6 +69,7 @@ Subcommand add_info(CLI::App& app);
 Subcommand add_field(CLI::App& app);
 Subcommand add_constraints(CLI::App& app);
 Subcommand add_remesh(CLI::App& app);
+Subcommand add_batch(CLI::App& app);
 
 /// Runs `f`, mapping every error to its exit code and one stderr line:
 /// "hquad: error: MESSAGE", or "hquad: internal error: MESSAGE" for exit 4.

@@ -11,6 +11,9 @@
 //   remesh_runs          all outputs written or none                     (api/remesh_runs.h)
 //   *_report           results -> the JSON of --report and --json        (api/report.h)
 //   Progress           stage and note callbacks; the library never prints (api/progress.h)
+//   collect_jobs, job_hash, results records, run_process_pool
+//                      batch runs: job lists, resume hashes, results.jsonl,
+//                      worker processes                                  (batch/)
 #include "hquad/api/constraints.h"
 #include "hquad/api/field.h"
 #include "hquad/api/load.h"
@@ -18,6 +21,10 @@
 #include "hquad/api/progress.h"
 #include "hquad/api/remesh_runs.h"
 #include "hquad/api/report.h"
+#include "hquad/batch/job_hash.h"
+#include "hquad/batch/job_list.h"
+#include "hquad/batch/process_pool.h"
+#include "hquad/batch/results_file.h"
 #include "hquad/errors.h"
 #include "hquad/io/constraint_file.h"
 #include "hquad/io/read_mesh.h"

@@ -1,0 +1,67 @@
+// The remesh options `hquad remesh` and `hquad batch` both register.
+#include "remesh_options.h"
+
+namespace hquad_cli {
+
+RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
+  RemeshOptionSet s;
+  auto keep = [&s](CLI::Option* o) {
+    s.all.push_back(o);
+    return o;
+  };
+  keep(cmd->add_option("--weld", a.weld,
+                       "Merge vertices closer than this fraction of the bounding-box diagonal (0 = off)"))
+      ->capture_default_str();
+  keep(cmd->add_option("-c,--constraints", a.constraints,
+                       "Constraint file (JSON; see README). Without it: automatic constraints (--auto)"));
+  s.spacing = keep(cmd->add_option(
+      "--spacing", a.spacing,
+      "Isotropic spacing h in model units; a list H1,H2,... writes one output per value ({} in OUT), "
+      "every one or, if a value fails, none"));
+  s.target_vertices = keep(
+      cmd->add_option("--target-vertices", a.target_vertices,
+                      "Choose h so the output has about N vertices (default 5000); a list N1,N2,... as for --spacing"));
+  keep(cmd->add_option("--field", a.field,
+                       "Use the field written by 'hquad field' for this mesh instead of solving it again"));
+  keep(cmd->add_option("--alpha", a.alpha, "Curvature sensitivity of the spacing (paper eq. 13); 0 = isotropic"))
+      ->capture_default_str();
+  keep(cmd->add_option("--tau", a.tau, "Lines stop closer than tau*h to a line of their family"))
+      ->capture_default_str();
+  keep(cmd->add_option("--weights", a.weights, "Laplacian weights: cotan or mean-value"))->capture_default_str();
+  keep(cmd->add_option("--feature-angle", a.feature_angle,
+                       "Input edges with a dihedral angle above DEG degrees are sharp features, kept as output edges"))
+      ->capture_default_str();
+  keep(cmd->add_flag("--no-features", a.no_features, "Do not keep sharp features"));
+  keep(cmd->add_flag("--conforming", a.conforming,
+                     "Conforming output of quads and triangles only: T-junctions resolved, larger polygons cut"));
+  keep(cmd->add_flag("--keep-t-junctions", a.keep_t_junctions,
+                     "Keep every stopped flow line as it stops (the paper's output); by default stopped lines that "
+                     "meet end to end across a few quads are carried on to each other"));
+  keep(cmd->add_flag("--triangulate", a.triangulate,
+                     "All-triangle output: each quad split along its shorter diagonal (after --conforming if given)"));
+  const std::size_t before = cmd->get_options().size();
+  add_auto(cmd, a.autoc);
+  const std::vector<CLI::Option*> opts = cmd->get_options();
+  for (std::size_t i = before; i < opts.size(); ++i) s.all.push_back(opts[i]);
+  return s;
+}
+
+std::vector<std::string> given_option_words(const RemeshOptionSet& set) {
+  std::vector<std::string> words;
+  for (const CLI::Option* o : set.all) {
+    if (o->count() == 0) continue;
+    // The long name ("--alpha"); every option here has one.
+    const std::string name = "--" + o->get_lnames().front();
+    if (o->get_expected_max() == 0) {  // a flag
+      words.push_back(name);
+      continue;
+    }
+    for (const std::string& v : o->results()) {
+      words.push_back(name);
+      words.push_back(v);
+    }
+  }
+  return words;
+}
+
+}  // namespace hquad_cli

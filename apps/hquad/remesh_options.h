@@ -1,0 +1,49 @@
+#pragma once
+// The options of a remesh that `hquad remesh` and `hquad batch` share: both
+// register them from here, so a new remesh option is one line and batch
+// passes it to its workers without knowing it.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "cli.h"
+
+namespace hquad_cli {
+
+/// Everything that chooses how one mesh is remeshed (not where it goes).
+struct RemeshOptionArgs {
+  AutoArgs autoc;
+  double weld = 1e-7;
+  std::string constraints;
+  std::string weights = "cotan";
+  std::string field;
+  std::string spacing;                   // one value or a comma-separated list
+  std::string target_vertices = "5000";  // likewise
+  double alpha = 1;
+  double tau = 0.5;
+  double feature_angle = 40;
+  bool no_features = false;
+  bool conforming = false;
+  bool triangulate = false;
+  bool keep_t_junctions = false;
+};
+
+/// The registered options, to tell which were given and to pass them on.
+struct RemeshOptionSet {
+  std::vector<CLI::Option*> all;
+  CLI::Option* spacing = nullptr;
+  CLI::Option* target_vertices = nullptr;
+};
+
+/// Registers --weld, -c, --spacing, --target-vertices, --field, --alpha,
+/// --tau, --weights, --feature-angle, --no-features, --conforming,
+/// --keep-t-junctions, --triangulate and the automatic-constraint options
+/// on `cmd`, storing into `a` (which must outlive the parse).
+RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a);
+
+/// The given options of `set` as command-line words ("--alpha", "0.5",
+/// "--conforming", ...), in registration order, each value as it was typed.
+std::vector<std::string> given_option_words(const RemeshOptionSet& set);
+
+}  // namespace hquad_cli
