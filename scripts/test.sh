@@ -5,6 +5,12 @@ cd "$(dirname "$0")/.."
 bash scripts/build.sh -DHQUAD_BUILD_TESTS=ON
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 
+# A sharded `hquad batch` on a real single-node Slurm (installed, started and
+# stopped by the script), checked against a local batch of the same jobs.
+stage_start=$SECONDS
+bash tests/slurm/run_slurm_test.sh build/hquad
+echo "test.sh: slurm test took $((SECONDS - stage_start)) s"
+
 # Stage 2: the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
 # (build-asan). Every sanitizer report aborts the process that made it, and is also
 # written to build-asan/sanitizer-logs/, so a report in a child process (the CLI
