@@ -245,7 +245,8 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
   tally.total = jobs.size();
   for (const hb::BatchJob& j : jobs) {
     const std::vector<std::string> words = job_option_words(global, j);
-    std::vector<std::string> hashed = {"remesh", j.input, j.output};
+    // A new hquad may make other outputs: its version is part of the hash.
+    std::vector<std::string> hashed = {std::string("hquad ") + hquad::version(), "remesh", j.input, j.output};
     hashed.insert(hashed.end(), words.begin(), words.end());
     const std::string hash = hb::job_hash(hashed, job_files(j, words));
     const auto it = last.find(j.output);
@@ -273,7 +274,9 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
     hb::ProcessSpec s;
     s.argv = todo[i].argv;
     s.stderr_path = todo[i].err;
-    s.env = {"OPENBLAS_NUM_THREADS=" + threads, "OMP_NUM_THREADS=" + threads};
+    // No OPENBLAS_NUM_THREADS / OMP_NUM_THREADS here: the BLAS thread count
+    // changes the field's last bits (and so the output), and a worker must
+    // write what `hquad remesh` run from the same shell writes.
     s.timeout_seconds = todo[i].job.timeout_seconds >= 0 ? todo[i].job.timeout_seconds : a.timeout;
     s.max_memory = max_memory;
     return s;

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -222,13 +223,19 @@ TEST_F(Batch, KilledBatchResumesToTheSameResults) {
   // Its worker dies with it (PR_SET_PDEATHSIG): no hquad remesh of this
   // folder is left running.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const int left = std::system(("pgrep -f 'remesh " + (dir_ / "in").string() + "/.*" + out.string() +
-                                "' >/dev/null").c_str());
-  EXPECT_NE(WEXITSTATUS(left), 0) << "a worker outlived its batch";
+  std::size_t left = 0;
+  for (const auto& p : fs::directory_iterator("/proc")) {
+    std::string cmdline = slurp(p.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    left += cmdline.find(" remesh ") != std::string::npos && cmdline.find(out.string() + "/") != std::string::npos;
+  }
+  EXPECT_EQ(left, 0u) << "a worker outlived its batch";
   // Every output there is whole: the same bytes as the uninterrupted run's.
-  for (const auto& e : fs::directory_iterator(out))
-    if (e.path().extension() == ".obj")
+  for (const auto& e : fs::directory_iterator(out)) {
+    if (e.path().extension() == ".obj") {
       EXPECT_EQ(slurp(e.path()), slurp(dir_ / "ref" / e.path().filename())) << e.path();
+    }
+  }
   const CmdResult r = run("batch " + (dir_ / "in").string() + " --out " + out.string() + opts.substr(0, opts.size() - 3));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find(std::to_string(recorded) + " up to date"), std::string::npos) << r.err;

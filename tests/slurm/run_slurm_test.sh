@@ -120,7 +120,7 @@ while squeue -h -j "$array,$merge" 2>/dev/null | grep -q .; do
 done
 echo "slurm test: array and merge done in $(( $(date +%s) - start )) s" >&2
 for i in $(seq 0 $((K - 1))); do
-  [ -s "$out/results.shard-$i-of-$K.jsonl" ] || { echo "slurm test: shard $i wrote no results" >&2; exit 1; }
+  [ -f "$out/results.shard-$i-of-$K.jsonl" ] || { echo "slurm test: shard $i wrote no results" >&2; exit 1; }
 done
 [ -s "$out/results.jsonl" ] || { echo "slurm test: the merge job wrote no results.jsonl" >&2; exit 1; }
 

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <fstream>
 
-#include "hquad/version.h"
 
 namespace hquad::batch {
 namespace {
@@ -33,7 +32,6 @@ void mix_item(std::uint64_t& h, const std::string& s) {
 
 std::string job_hash(const std::vector<std::string>& words, const std::vector<std::string>& files) {
   std::uint64_t h = kOffset;
-  mix_item(h, std::string("hquad ") + version());
   for (const std::string& w : words) mix_item(h, w);
   for (const std::string& f : files) {
     std::ifstream in(f, std::ios::binary);
