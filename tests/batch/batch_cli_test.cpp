@@ -197,8 +197,8 @@ TEST_F(Batch, ResumeSkipsDoneJobsAndForceRedoesThem) {
 }
 
 TEST_F(Batch, KilledBatchResumesToTheSameResults) {
-  for (int i = 0; i < 4; ++i) mesh("t" + std::to_string(i) + ".obj", shapes::torus(48 + 8 * i, 24));
-  const std::string opts = " --jobs 1 --target-vertices 1500 -q";
+  for (int i = 0; i < 4; ++i) mesh("t" + std::to_string(i) + ".obj", shapes::torus(160 + 8 * i, 80));  // about 1 s each
+  const std::string opts = " --jobs 1 --target-vertices 2500 -q";
   ASSERT_EQ(run("batch " + (dir_ / "in").string() + " --out " + (dir_ / "ref").string() + opts).code, 0);
   const fs::path out = dir_ / "out";
   const std::string cmd = std::string(HQUAD_CLI_PATH) + " batch " + (dir_ / "in").string() + " --out " +
