@@ -141,5 +141,7 @@ for x, y in zip(a, b):
     if x["status"] == "ok":
         pa, pb = os.path.join(slurm, x["name"]), os.path.join(local, y["name"])
         assert open(pa, "rb").read() == open(pb, "rb").read(), pa
-print(f"slurm test: {len(a)} jobs, merged results and outputs identical to the local batch", file=sys.stderr)
+ok = sum(x["status"] == "ok" for x in a)
+print(f"slurm test: {len(a)} jobs ({ok} ok), merged results and outputs identical to the local batch",
+      file=sys.stderr)
 PY
