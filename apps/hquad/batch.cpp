@@ -238,6 +238,7 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
     hb::BatchJob job;
     std::vector<std::string> argv;
     std::string hash, report, err;
+    std::uintmax_t size = 0;  // of the input, 0 when unreadable
   };
   std::vector<Pending> todo;
   std::vector<hb::Record> records = previous;
@@ -259,6 +260,8 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
     Pending p;
     p.job = j;
     p.hash = hash;
+    p.size = fs::file_size(j.input, ec);
+    if (ec) p.size = 0;
     const std::string id = std::to_string(todo.size());
     p.report = (scratch / (id + ".report.json")).string();
     p.err = (scratch / (id + ".stderr.txt")).string();
@@ -268,6 +271,11 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
     todo.push_back(std::move(p));
   }
 
+  // Largest inputs first: the pool then ends with short jobs instead of
+  // one long job on one core while the others idle (the batch's wall time
+  // stays near sum / slots + the longest job). Results do not depend on
+  // the order: the file is sorted at the end.
+  std::stable_sort(todo.begin(), todo.end(), [](const Pending& x, const Pending& y) { return x.size > y.size; });
   ProgressLine progress(a.quiet);
   hb::PoolCallbacks cb;
   cb.spec = [&](std::size_t i) {
