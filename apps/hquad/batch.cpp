@@ -1,7 +1,12 @@
 // hquad batch: many remeshes, each in its own worker process (this program's
 // `remesh`), with a results file, resume, shards for job arrays, and
 // `--merge` to join the shards' results.
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <set>
 
 #include <algorithm>
 #include <chrono>
@@ -120,6 +125,30 @@ std::vector<std::string> job_files(const hb::BatchJob& j, const std::vector<std:
   for (std::size_t i = 0; i + 1 < words.size(); ++i)
     if (words[i] == "--constraints" || words[i] == "--field") files.push_back(words[i + 1]);
   return files;
+}
+
+// Temporaries a killed worker left next to the outputs it was writing
+// (".NAME.stagePID-N", ".NAME.tmpPID-N": hquad's atomic writes): removed
+// when the batch starts again, when the process that made them is gone.
+// Each output folder is read once.
+void remove_stale_temporaries(const std::vector<std::string>& outputs) {
+  std::map<fs::path, std::set<std::string>> bases;
+  for (const std::string& o : outputs) {
+    const fs::path p(o);
+    bases[p.has_parent_path() ? p.parent_path() : fs::path(".")].insert("." + p.filename().string().substr(0, 160));
+  }
+  std::error_code ec;
+  for (const auto& [dir, names] : bases) {
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string f = e.path().filename().string();
+      for (const char* kind : {".stage", ".tmp"}) {
+        const std::size_t at = f.rfind(kind);
+        if (at == std::string::npos || !names.count(f.substr(0, at))) continue;
+        const long pid = std::strtol(f.c_str() + at + std::strlen(kind), nullptr, 10);
+        if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove(e.path(), ec);
+      }
+    }
+  }
 }
 
 int run_merge(const BatchArgs& a) {
@@ -271,6 +300,11 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
     todo.push_back(std::move(p));
   }
 
+  {
+    std::vector<std::string> outputs;
+    for (const hb::BatchJob& j : jobs) outputs.push_back(j.output);
+    remove_stale_temporaries(outputs);
+  }
   // Largest inputs first: the pool then ends with short jobs instead of
   // one long job on one core while the others idle (the batch's wall time
   // stays near sum / slots + the longest job). Results do not depend on

@@ -236,9 +236,15 @@ TEST_F(Batch, KilledBatchResumesToTheSameResults) {
       EXPECT_EQ(slurp(e.path()), slurp(dir_ / "ref" / e.path().filename())) << e.path();
     }
   }
+  // What a worker killed while writing leaves (its pid is long gone): the
+  // resumed batch removes it.
+  file("out/.t3.obj.stage999999999-0", "half a mesh");
   const CmdResult r = run("batch " + (dir_ / "in").string() + " --out " + out.string() + opts.substr(0, opts.size() - 3));
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find(std::to_string(recorded) + " up to date"), std::string::npos) << r.err;
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_NE(e.path().filename().string()[0], '.') << "left behind: " << e.path();
+  }
   const auto got = by_name(records(out / "results.jsonl")), want = by_name(records(dir_ / "ref" / "results.jsonl"));
   ASSERT_EQ(got.size(), 4u);
   for (const auto& [name, rec] : want) {
