@@ -275,6 +275,13 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
   tally.total = jobs.size();
   for (const hb::BatchJob& j : jobs) {
     const std::vector<std::string> words = job_option_words(global, j);
+    // A job writes one output: a list of values (remesh's "{}" outputs)
+    // would fail every job alike, so it is refused before any runs.
+    for (std::size_t i = 0; i + 1 < words.size(); ++i)
+      if ((words[i] == "--spacing" || words[i] == "--target-vertices") && words[i + 1].find(',') != std::string::npos)
+        throw hquad::OptionError(j.origin + ": " + words[i] + " " + words[i + 1] +
+                                 ": a batch job takes one value (give one manifest line per value, each with its "
+                                 "\"output\")");
     // A new hquad may make other outputs: its version is part of the hash.
     std::vector<std::string> hashed = {std::string("hquad ") + hquad::version(), "remesh", j.input, j.output};
     hashed.insert(hashed.end(), words.begin(), words.end());

@@ -340,4 +340,11 @@ TEST_F(Batch, UsageErrors) {
   EXPECT_EQ(run("batch --merge " + dir_.string() + " x.obj").code, 1);        // merge takes no inputs
   EXPECT_EQ(run("batch " + (dir_ / "none").string() + " --out " + (dir_ / "o").string()).code, 3);
   EXPECT_NE(run("batch --help").out.find("--target-vertices"), std::string::npos);
+  // One value per job: a list is refused before anything runs.
+  mesh("torus.obj", shapes::torus(32, 16));
+  const CmdResult r = run("batch " + (dir_ / "in").string() + " --out " + (dir_ / "o").string() +
+                          " --target-vertices 300,600");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("a batch job takes one value"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "results.jsonl"));
 }
