@@ -245,9 +245,6 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
   // one array sharing DIR never touch each other's files.
   const std::string results = (fs::path(a.out_dir) / hb::results_name(shard, shards)).string();
   const fs::path scratch = fs::path(a.out_dir) / ".hquad-batch" / (shards ? hb::results_name(shard, shards) : "all");
-  fs::remove_all(scratch, ec);
-  fs::create_directories(scratch, ec);
-  if (!fs::is_directory(scratch)) throw hquad::api::OutputError(scratch.string() + ": cannot create it");
 
   // Which jobs are up to date: an ok record with the same hash and the
   // output still there.
@@ -307,6 +304,10 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
     todo.push_back(std::move(p));
   }
 
+  // Made only now, so a job refused above leaves no scratch folder behind.
+  fs::remove_all(scratch, ec);
+  fs::create_directories(scratch, ec);
+  if (!fs::is_directory(scratch)) throw hquad::api::OutputError(scratch.string() + ": cannot create it");
   {
     std::vector<std::string> outputs;
     for (const hb::BatchJob& j : jobs) outputs.push_back(j.output);

@@ -347,4 +347,5 @@ TEST_F(Batch, UsageErrors) {
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("a batch job takes one value"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "o" / "results.jsonl"));
+  EXPECT_FALSE(fs::exists(dir_ / "o" / ".hquad-batch"));
 }
