@@ -94,28 +94,22 @@ std::string minutes_seconds(double s) {
 // manifest's overrides replacing the option of the same name (a flag set
 // to false removes it; --spacing and --target-vertices replace each other,
 // since a remesh takes one of them).
-std::vector<std::string> job_option_words(const std::vector<std::string>& global, const hb::BatchJob& j) {
-  std::vector<std::string> names;
+std::vector<std::string> job_option_words(const std::vector<hb::OptionWord>& global, const hb::BatchJob& j) {
+  std::set<std::string> replaced;
   for (const auto& [name, value] : j.overrides) {
-    names.push_back(name);
-    if (name == "--spacing") names.push_back("--target-vertices");
-    if (name == "--target-vertices") names.push_back("--spacing");
+    replaced.insert(name);
+    if (name == "--spacing") replaced.insert("--target-vertices");
+    if (name == "--target-vertices") replaced.insert("--spacing");
   }
   std::vector<std::string> words;
-  for (std::size_t i = 0; i < global.size(); ++i) {
-    const std::string& w = global[i];
-    const bool has_value = i + 1 < global.size() && global[i + 1].rfind("--", 0) != 0;
-    if (std::find(names.begin(), names.end(), w) != names.end()) {
-      if (has_value) ++i;
-      continue;
-    }
-    words.push_back(w);
-  }
-  for (const auto& [name, value] : j.overrides) {
-    if (value == "false") continue;
-    words.push_back(name);
-    if (!value.empty()) words.push_back(value);
-  }
+  const auto add = [&words](const hb::OptionWord& o) {
+    words.push_back(o.first);
+    if (!o.second.empty()) words.push_back(o.second);
+  };
+  for (const hb::OptionWord& o : global)
+    if (!replaced.count(o.first)) add(o);
+  for (const hb::OptionWord& o : j.overrides)
+    if (o.second != "false") add(o);
   return words;
 }
 
@@ -252,7 +246,7 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
   std::map<std::string, const hb::Record*> last;
   for (const hb::Record& r : previous) last[r["output"].get<std::string>()] = &r;
 
-  const std::vector<std::string> global = given_option_words(set);
+  const std::vector<hb::OptionWord> global = given_options(set);
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t slots = a.jobs > 0 ? a.jobs : cores;
   // Each worker gets its share of the cores; outputs do not depend on it.

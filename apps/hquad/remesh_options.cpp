@@ -46,22 +46,19 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
   return s;
 }
 
-std::vector<std::string> given_option_words(const RemeshOptionSet& set) {
-  std::vector<std::string> words;
+std::vector<std::pair<std::string, std::string>> given_options(const RemeshOptionSet& set) {
+  std::vector<std::pair<std::string, std::string>> given;
   for (const CLI::Option* o : set.all) {
     if (o->count() == 0) continue;
     // The long name ("--alpha"); every option here has one.
     const std::string name = "--" + o->get_lnames().front();
     if (o->get_expected_max() == 0) {  // a flag
-      words.push_back(name);
+      given.push_back({name, ""});
       continue;
     }
-    for (const std::string& v : o->results()) {
-      words.push_back(name);
-      words.push_back(v);
-    }
+    for (const std::string& v : o->results()) given.push_back({name, v});
   }
-  return words;
+  return given;
 }
 
 }  // namespace hquad_cli

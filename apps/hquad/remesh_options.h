@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli.h"
@@ -42,8 +43,9 @@ struct RemeshOptionSet {
 /// on `cmd`, storing into `a` (which must outlive the parse).
 RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a);
 
-/// The given options of `set` as command-line words ("--alpha", "0.5",
-/// "--conforming", ...), in registration order, each value as it was typed.
-std::vector<std::string> given_option_words(const RemeshOptionSet& set);
+/// The given options of `set` as (name, value) pairs: {"--alpha", "0.5"},
+/// {"--conforming", ""} for a flag; in registration order, each value as it
+/// was typed.
+std::vector<std::pair<std::string, std::string>> given_options(const RemeshOptionSet& set);
 
 }  // namespace hquad_cli
