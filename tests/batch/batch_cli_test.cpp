@@ -349,3 +349,17 @@ TEST_F(Batch, UsageErrors) {
   EXPECT_FALSE(fs::exists(dir_ / "o" / "results.jsonl"));
   EXPECT_FALSE(fs::exists(dir_ / "o" / ".hquad-batch"));
 }
+
+TEST_F(Batch, ManifestFlagFalseDropsTheBatchFlag) {
+  mesh("torus.obj", shapes::torus(32, 16));
+  const fs::path m = file("jobs.jsonl", "{\"input\": \"in/torus.obj\", \"output\": \"plain.obj\", \"conforming\": false}\n"
+                                        "{\"input\": \"in/torus.obj\", \"output\": \"conf.obj\"}\n");
+  ASSERT_EQ(run("batch --manifest " + m.string() + " --out " + (dir_ / "out").string() + " --conforming" + kQuick).code,
+            0);
+  const std::string in = (dir_ / "in" / "torus.obj").string();
+  ASSERT_EQ(run("remesh " + in + " " + (dir_ / "plain.obj").string() + kQuick).code, 0);
+  ASSERT_EQ(run("remesh " + in + " " + (dir_ / "conf.obj").string() + " --conforming" + kQuick).code, 0);
+  EXPECT_EQ(slurp(dir_ / "out" / "plain.obj"), slurp(dir_ / "plain.obj"));
+  EXPECT_EQ(slurp(dir_ / "out" / "conf.obj"), slurp(dir_ / "conf.obj"));
+  EXPECT_NE(slurp(dir_ / "plain.obj"), slurp(dir_ / "conf.obj"));
+}
