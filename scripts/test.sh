@@ -8,6 +8,12 @@ ctest --test-dir build --output-on-failure -j"$(nproc)"
 test -f build/python/hquad/__init__.py || { echo "test.sh: the Python module was not built" >&2; exit 1; }
 PYTHONPATH="$PWD/build/python" HQUAD_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
 
+# A sharded `hquad batch` on a real single-node Slurm (installed, started and
+# stopped by the script), checked against a local batch of the same jobs.
+stage_start=$SECONDS
+bash tests/slurm/run_slurm_test.sh build/hquad
+echo "test.sh: slurm test took $((SECONDS - stage_start)) s"
+
 # Stage 2: the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer
 # (build-asan). Every sanitizer report aborts the process that made it, and is also
 # written to build-asan/sanitizer-logs/, so a report in a child process (the CLI
