@@ -404,6 +404,18 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     // components, with those kept as their input triangles.
     std::vector<char> replace(failed->kept.size(), 0);
     for (std::size_t c = 0; c < replace.size(); ++c) replace[c] = !failed->kept[c];
+    // Only while most of the surface is remeshed: a net that fails on half
+    // the area or more (a field of noise) is no remesh, and an error says so.
+    double replaced_area = 0, total_area = 0;
+    for (std::size_t c = 0; c < replace.size(); ++c) {
+      total_area += component_area[c];
+      if (replace[c]) replaced_area += component_area[c];
+    }
+    if (replaced_area >= 0.5 * total_area) failed.reset();
+  }
+  if (!have && failed) {
+    std::vector<char> replace(failed->kept.size(), 0);
+    for (std::size_t c = 0; c < replace.size(); ++c) replace[c] = !failed->kept[c];
     ExtractResult& ex = failed->ex;
     substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
                                 ex.features.vertices.empty() ? nullptr : &ex.features.vertices);
@@ -424,6 +436,8 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       r.gradient_lines = failed->gradient_lines;
       r.isolines = failed->isolines;
       r.input_components_kept = failed->failing;
+      for (std::size_t c = 0; c < replace.size(); ++c)
+        if (replace[c] && !is_small(Index(c))) ++r.failed_components_kept;
       best_processed = false;
     }
   }
@@ -487,6 +501,11 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   check_options(options);
   const TriMesh& m = input.mesh;
   if (u.size() != m.num_vertices()) throw InternalError("remesh: field has the wrong size");
+  // A constant field has no gradient and no isolines: nothing to trace, and
+  // an empty net would pass every topology check of a closed genus-1 input.
+  if (!u.empty() && std::all_of(u.begin(), u.end(), [&](double x) { return x == u[0]; }))
+    throw OptionError("the field is constant (u = " + std::to_string(u[0]) +
+                      " at every vertex): it has no gradient lines to trace");
   if (options.refine_coarse_input) {
     // The isotropic first estimate of h (the curvature only makes it finer).
     double area = 0;

@@ -156,6 +156,9 @@ struct RemeshResult {
   std::size_t fold_refinements = 0;         ///< rounds made finer around faces left folded
   /// Input components written as their own input triangles (no net fitted them).
   std::size_t input_components_kept = 0;
+  /// Of those, components that are not small but whose net failed in every
+  /// round (a warning: the output is not remeshed there).
+  std::size_t failed_components_kept = 0;
   /// 1-to-4 splits of a coarse input before tracing (0: none).
   int input_subdivisions = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;

@@ -42,7 +42,12 @@ bool keeps_topology(const TriMesh& m, const std::vector<long>& want_chi, const P
                     const std::vector<SurfacePoint>& points, MeshCheck* check, std::vector<long>* chi) {
   const MeshCheck chk = check_mesh(mesh);
   std::vector<long> got = euler_per_input_component(m, mesh, points);
-  const bool ok = chk.manifold() && got == want_chi && chk.boundary_loops == m.boundary_loops().size();
+  // Every input component must have faces: an empty output (no line to
+  // trace) has the Euler characteristic of a torus and no boundary.
+  std::vector<char> covered(m.num_components(), 0);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) covered[component_of(m, points[mesh.face(f)[0]])] = 1;
+  const bool all_covered = std::find(covered.begin(), covered.end(), 0) == covered.end();
+  const bool ok = all_covered && chk.manifold() && got == want_chi && chk.boundary_loops == m.boundary_loops().size();
   if (check) *check = chk;
   if (chi) *chi = std::move(got);
   return ok;

@@ -12,6 +12,7 @@
 #include "hquad/field/resolve_constraints.h"
 #include "hquad/keep_input_components.h"
 #include "hquad/refine_coarse_input.h"
+#include "hquad/remesh_post_process.h"
 #include "remesh_checks.h"
 #include "shapes.h"
 
@@ -353,4 +354,19 @@ TEST(HardInputs, FeatureTriesAreBounded) {
   o.feature_retries = 5;
   o.max_topology_retries = 3;
   EXPECT_FALSE(remesh_with_field(pm, u, o).features_dropped);
+}
+
+// An output with no face on a component is no remesh of it, although an empty
+// mesh has the Euler characteristic of a torus and no boundary loop.
+TEST(HardInputs, EmptyOutputNeverKeepsTheTopology) {
+  const PreparedMesh pm = prepare_mesh(shapes::torus(24, 8).poly());
+  const std::vector<long> want_chi = {0};
+  EXPECT_FALSE(remesh_detail::keeps_topology(pm.mesh, want_chi, PolyMesh{}, {}));
+}
+
+// A constant field has nothing to trace: a clear error, not an empty output.
+TEST(HardInputs, ConstantFieldIsRefused) {
+  const PreparedMesh pm = prepare_mesh(shapes::torus(24, 8).poly());
+  const VertexData<double> u(pm.mesh.num_vertices(), 0.5);
+  EXPECT_THROW(remesh_with_field(pm, u, RemeshOptions{}), OptionError);
 }

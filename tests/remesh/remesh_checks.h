@@ -284,23 +284,33 @@ inline void expect_boundary_like_input(const PreparedMesh& pm, const PolyMesh& m
       << "output boundary loops differ from the input's (" << t.boundary_edges << " boundary edges)";
 }
 
-/// One output component per input component, matched by where its vertices
-/// are (the input component nearest to a sample of them), each with that
-/// component's Euler characteristic.
+/// One output component per input component, matched by where its faces
+/// are (the input component nearest to the centres of a sample of them),
+/// each with that component's Euler characteristic. Face centres, not
+/// vertices: where preparation cut a non-manifold edge, the sheets' vertices
+/// coincide with another component's, so a vertex's nearest triangle is a tie.
 inline void expect_euler_per_component(const PreparedMesh& pm, const PolyMesh& mesh) {
   const PolyTopology t = poly_topology(mesh);
   const std::size_t nin = pm.mesh.num_components(), nout = t.component_chi.size();
-  std::vector<std::vector<Index>> members(nout);
-  for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
-    if (t.vertex_component[v] != kInvalid) members[t.vertex_component[v]].push_back(Index(v));
+  std::vector<std::vector<std::size_t>> faces_of(nout);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Index c = t.vertex_component[mesh.face(f)[0]];
+    if (c != kInvalid) faces_of[c].push_back(f);
+  }
   std::vector<std::vector<std::size_t>> matched(nin);  // output components per input component
   std::ostringstream problems;
   const detail::NearestTriangle nearest(pm.mesh);
   for (std::size_t oc = 0; oc < nout; ++oc) {
     std::vector<std::size_t> votes(nin, 0);
-    const std::size_t stride = std::max<std::size_t>(1, members[oc].size() / 64);
-    for (std::size_t k = 0; k < members[oc].size(); k += stride)
-      ++votes[pm.mesh.face_component(nearest.face(mesh.positions[members[oc][k]] - pm.mesh.origin()))];
+    const std::size_t stride = std::max<std::size_t>(1, faces_of[oc].size() / 64);
+    for (std::size_t k = 0; k < faces_of[oc].size(); k += stride) {
+      const std::size_t f = faces_of[oc][k];
+      const std::size_t n = mesh.face_size(f);
+      Vec3 centre = Vec3::Zero();
+      for (std::size_t i = 0; i < n; ++i) centre += mesh.positions[mesh.face(f)[i]];
+      centre /= double(n);
+      ++votes[pm.mesh.face_component(nearest.face(centre - pm.mesh.origin()))];
+    }
     matched[std::max_element(votes.begin(), votes.end()) - votes.begin()].push_back(oc);
   }
   for (std::size_t ic = 0; ic < nin; ++ic) {

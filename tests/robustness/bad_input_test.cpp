@@ -730,5 +730,5 @@ TEST_F(Robustness, NoiseFieldIsAnInternalError) {
   for (double& x : u) x = 0.5;
   write_mesh(in("const.ply"), m, wo);
   fails("remesh " + in("t.obj") + " " + out("o.obj") + " --field " + in("const.ply") + " -q", 3,
-        err("spacing: h must be finite and > 0 (got 0.000000)"));
+        err("the field is constant (u = 0.500000 at every vertex): it has no gradient lines to trace"));
 }

@@ -109,6 +109,9 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
     RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
     if (rec.result.features_dropped)
       progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");
+    if (rec.result.failed_components_kept)
+      progress.report_note("warning: the flow-line net failed on " + std::to_string(rec.result.failed_components_kept) +
+                           " input components in every round; they are written as their input triangles");
     on_run(rec);
     out.runs.push_back(std::move(rec));
   }
