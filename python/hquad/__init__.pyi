@@ -56,7 +56,7 @@ class RemeshResult:
 
 def read_mesh(path: PathLike) -> Tuple[npt.NDArray[np.float64], Union[npt.NDArray[np.int64], List[npt.NDArray[np.int64]]]]: ...
 def write_mesh(path: PathLike, V: Vertices, faces: Faces) -> None: ...
-def info(V: Vertices, F: Faces, *, weld: float = ...) -> Dict[str, Any]: ...
+def info(V: Vertices, F: Faces, *, weld: float = ..., strict: bool = False) -> Dict[str, Any]: ...
 def field(
     V: Vertices,
     F: Faces,
@@ -67,6 +67,7 @@ def field(
     *,
     diameter: bool = False,
     weld: float = ...,
+    strict: bool = False,
     progress: Progress = None,
 ) -> Field: ...
 def auto_constraints(
@@ -77,6 +78,7 @@ def auto_constraints(
     *,
     diameter: bool = False,
     weld: float = ...,
+    strict: bool = False,
     progress: Progress = None,
 ) -> Dict[str, Any]: ...
 def remesh(
@@ -100,4 +102,5 @@ def remesh(
     cluster_radius: Optional[float] = None,
     diameter: bool = False,
     weld: float = ...,
+    strict: bool = False,
 ) -> RemeshResult: ...

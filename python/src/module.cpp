@@ -106,11 +106,13 @@ api::ConstraintRequest constraint_request(const py::object& constraints, const p
 }
 
 // Reads the arrays (GIL held), then prepares them (GIL released).
-api::LoadedMesh load(const py::handle& V, const py::handle& F, double weld, const api::Progress& progress) {
+api::LoadedMesh load(const py::handle& V, const py::handle& F, double weld, bool strict,
+                     const api::Progress& progress) {
   const std::vector<double> xyz = vertices_from_array(V, "V");
   const std::vector<std::vector<Index>> faces = faces_from_object(F, "F");
   api::LoadOptions lo;
   lo.weld = weld;
+  lo.strict = strict;
   py::gil_scoped_release release;
   return api::load_mesh(xyz, faces, kArraysName, lo, progress);
 }
@@ -132,19 +134,19 @@ void write_mesh_py(const py::object& path, const py::handle& V, const py::handle
   hquad::write_mesh(p, m);
 }
 
-py::object info_py(const py::handle& V, const py::handle& F, double weld) {
-  const api::LoadedMesh l = load(V, F, weld, {});
+py::object info_py(const py::handle& V, const py::handle& F, double weld, bool strict) {
+  const api::LoadedMesh l = load(V, F, weld, strict, {});
   return json_to_python(api::mesh_report(l));
 }
 
 FieldValue field_py(const py::handle& V, const py::handle& F, const py::object& constraints, const std::string& weights,
                     const py::object& auto_seed, const std::optional<double>& cluster_radius, bool diameter,
-                    double weld, const py::object& progress_cb) {
+                    double weld, bool strict, const py::object& progress_cb) {
   const api::Progress progress = python_progress(progress_cb);
   const api::ConstraintRequest request = constraint_request(constraints, auto_seed, cluster_radius, diameter);
   api::FieldOptions fo;
   fo.weights = api::parse_weights(weights);
-  const api::LoadedMesh l = load(V, F, weld, progress);
+  const api::LoadedMesh l = load(V, F, weld, strict, progress);
   api::ChosenConstraints chosen;
   api::FieldResult r;
   {
@@ -164,11 +166,11 @@ FieldValue field_py(const py::handle& V, const py::handle& F, const py::object& 
 }
 
 py::object auto_constraints_py(const py::handle& V, const py::handle& F, const py::object& auto_seed,
-                               const std::optional<double>& cluster_radius, bool diameter, double weld,
+                               const std::optional<double>& cluster_radius, bool diameter, double weld, bool strict,
                                const py::object& progress_cb) {
   const api::Progress progress = python_progress(progress_cb);
   const api::ConstraintRequest request = constraint_request(py::none(), auto_seed, cluster_radius, diameter);
-  const api::LoadedMesh l = load(V, F, weld, progress);
+  const api::LoadedMesh l = load(V, F, weld, strict, progress);
   std::string text;
   {
     py::gil_scoped_release release;
@@ -183,7 +185,7 @@ RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object
                       const std::optional<double>& spacing, double alpha, double tau, const std::string& weights,
                       bool features, double feature_angle, bool conforming, bool triangulate, bool keep_t_junctions,
                       const py::object& field, const py::object& progress_cb, const py::object& auto_seed,
-                      const std::optional<double>& cluster_radius, bool diameter, double weld) {
+                      const std::optional<double>& cluster_radius, bool diameter, double weld, bool strict) {
   const api::Progress progress = python_progress(progress_cb);
   api::RemeshRequest request;
   RemeshOptions& o = request.options;
@@ -208,7 +210,7 @@ RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object
       field_on_input = values_from_array(field, "field");
   }
   const std::vector<api::PlannedRun> plan = api::plan_memory_runs(request);
-  const api::LoadedMesh l = load(V, F, weld, progress);
+  const api::LoadedMesh l = load(V, F, weld, strict, progress);
   api::RemeshRunsResult result;
   api::Json report;
   {
@@ -259,16 +261,18 @@ PYBIND11_MODULE(_hquad, m) {
         "what `hquad remesh` writes for the same mesh. Raises InputError for bad arrays or extension,\n"
         "IoError when the file cannot be written.");
   m.def("info", &info_py, py::arg("V"), py::arg("F"), py::kw_only(), py::arg("weld") = default_weld,
-        "info(V, F, *, weld) -> dict\n\n"
+        py::arg("strict") = false,
+        "info(V, F, *, weld, strict=False) -> dict\n\n"
         "Prepares the mesh (welds vertices closer than weld times the bounding-box diagonal, repairs,\n"
-        "orients) and returns the dict of `hquad info --json`: counts before and after preparation,\n"
+        "orients; cuts non-manifold edges into sheets, or with strict=True raises TopologyError for\n"
+        "one) and returns the dict of `hquad info --json`: counts before and after preparation,\n"
         "components, boundary loops, Euler characteristic, genus, area, diagonal, repairs.");
   m.def("field", &field_py, py::arg("V"), py::arg("F"), py::arg("constraints") = py::none(),
         py::arg("weights") = default_weights, py::arg("auto_seed") = py::none(),
         py::arg("cluster_radius") = py::none(), py::kw_only(), py::arg("diameter") = false,
-        py::arg("weld") = default_weld, py::arg("progress") = py::none(),
+        py::arg("weld") = default_weld, py::arg("strict") = false, py::arg("progress") = py::none(),
         "field(V, F, constraints=None, weights='cotan', auto_seed=None, cluster_radius=None, *,\n"
-        "      diameter=False, weld, progress=None) -> Field\n\n"
+        "      diameter=False, weld, strict=False, progress=None) -> Field\n\n"
         "Solves the harmonic field (paper section 4) as `hquad field` does and classifies its critical\n"
         "points. constraints: the constraint file's dict, a path to one, or None for automatic\n"
         "constraints (diameter=True: a minimum and a maximum at the ends of each component's diameter).\n"
@@ -279,8 +283,8 @@ PYBIND11_MODULE(_hquad, m) {
         "constraints (dict), report (the dict of `hquad field --json`). Pass it to remesh(field=...).");
   m.def("auto_constraints", &auto_constraints_py, py::arg("V"), py::arg("F"), py::arg("auto_seed") = py::none(),
         py::arg("cluster_radius") = py::none(), py::kw_only(), py::arg("diameter") = false,
-        py::arg("weld") = default_weld, py::arg("progress") = py::none(),
-        "auto_constraints(V, F, auto_seed=None, cluster_radius=None, *, diameter=False, weld, progress=None) -> dict\n\n"
+        py::arg("weld") = default_weld, py::arg("strict") = false, py::arg("progress") = py::none(),
+        "auto_constraints(V, F, auto_seed=None, cluster_radius=None, *, diameter=False, weld, strict=False, progress=None) -> dict\n\n"
         "The automatic constraints (paper section 7.1, or the diameter ones) as the dict of the\n"
         "constraint file `hquad constraints` writes, in input vertex numbering: edit it and pass it to\n"
         "field() or remesh() as constraints.");
@@ -292,10 +296,11 @@ PYBIND11_MODULE(_hquad, m) {
         py::arg("keep_t_junctions") = !defaults.join_t_junctions, py::arg("field") = py::none(),
         py::arg("progress") = py::none(), py::kw_only(), py::arg("auto_seed") = py::none(),
         py::arg("cluster_radius") = py::none(), py::arg("diameter") = false, py::arg("weld") = default_weld,
+        py::arg("strict") = false,
         "remesh(V, F, constraints=None, target_vertices=5000, spacing=None, alpha=1, tau=0.5,\n"
         "       weights='cotan', features=True, feature_angle=40, conforming=False, triangulate=False,\n"
         "       keep_t_junctions=False, field=None, progress=None, *, auto_seed=None,\n"
-        "       cluster_radius=None, diameter=False, weld) -> RemeshResult\n\n"
+        "       cluster_radius=None, diameter=False, weld, strict=False) -> RemeshResult\n\n"
         "The quad-dominant remesh of `hquad remesh`, in memory. V: (n, 3) float32/float64; F: (m, 3)\n"
         "int32/int64 (or polygons, triangulated). Options as the CLI's: spacing h in model units, or\n"
         "target_vertices when spacing is None; alpha (curvature sensitivity), tau (stop distance),\n"

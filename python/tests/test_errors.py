@@ -66,11 +66,13 @@ def test_write_errors(tmp_path, tetra):
 
 
 def test_topology_error():
-    # Three triangles on one edge: non-manifold.
+    # Three triangles on one edge: cut into manifold sheets by default,
+    # refused with strict=True.
     V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]], dtype=float)
     F = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]])
-    with pytest.raises(hquad.TopologyError, match="edge"):
-        hquad.info(V, F)
+    assert hquad.info(V, F)["repairs"]["non_manifold_edges_split"] == 1
+    with pytest.raises(hquad.TopologyError, match="non-manifold edge between vertices 0 and 1"):
+        hquad.info(V, F, strict=True)
 
 
 def test_constraint_errors(tmp_path, sample):
@@ -164,5 +166,5 @@ def test_noise_field_is_an_internal_error():
     with pytest.raises(hquad.InternalError, match="no valid output mesh could be built"):
         hquad.remesh(V, F, field=u, target_vertices=300)
     # a constant field has no gradient: a bad option
-    with pytest.raises(hquad.OptionError, match="spacing"):
+    with pytest.raises(hquad.OptionError, match="the field is constant"):
         hquad.remesh(V, F, field=np.full(len(V), 0.5))
