@@ -1,18 +1,13 @@
 #include "hquad/io/write_mesh.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
-#include <system_error>
 
 #include "hquad/errors.h"
 #include "hquad/io/gltf_internal.h"
+#include "hquad/io/staged_output.h"
 
 namespace hquad {
 namespace {
@@ -206,10 +201,6 @@ std::string write_ply(const PolyMesh& mesh, const WriteOptions& options) {
   return out;
 }
 
-[[noreturn]] void throw_write_error(const std::string& path, int err) {
-  throw IoError("cannot write '" + path + "': " + std::generic_category().message(err));
-}
-
 }  // namespace
 
 std::string write_mesh_to_string(const PolyMesh& mesh, MeshFormat format, const WriteOptions& options) {
@@ -243,49 +234,11 @@ void write_mesh(const std::string& path, const PolyMesh& mesh, const WriteOption
 }
 
 void write_file_atomically(const std::string& path, std::string_view content) {
-  const std::size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-  if (base.empty() || base == "." || base == "..")
-    throw IoError("cannot write '" + path + "': the path names a folder, not a file");
-
-  // The temporary lives in the target's folder, so rename() stays on one file
-  // system and replaces the target atomically. Hidden and unique per process
-  // and call; the name is shortened so it stays within NAME_MAX.
-  static std::atomic<unsigned long> counter{0};
-  std::string tmp;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    tmp = dir + "." + base.substr(0, 160) + ".tmp" + std::to_string(::getpid()) + "-" +
-          std::to_string(counter.fetch_add(1));
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
-  }
-  if (fd < 0) throw_write_error(path, errno);
-
-  auto fail = [&](int err, bool close_fd) {
-    if (close_fd) ::close(fd);
-    ::unlink(tmp.c_str());
-    throw_write_error(path, err);
-  };
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    // Linux writes at most ~2 GiB per call; loop for partial writes.
-    const std::size_t chunk = std::min<std::size_t>(left, std::size_t{1} << 30);
-    const ssize_t n = ::write(fd, p, chunk);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail(errno, true);
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  // Flush before the rename, or a crash could leave the new name pointing at
-  // an empty or partial file.
-  if (::fsync(fd) != 0) fail(errno, true);
-  if (::close(fd) != 0) fail(errno, false);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail(errno, false);
+  // One file staged alone: the same temporary, flush and rename as a run's
+  // several outputs (io/staged_output.h).
+  StagedOutput out;
+  out.add(path, content);
+  out.commit();
 }
 
 }  // namespace hquad
