@@ -278,6 +278,27 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
   }
 }
 
+// The output kept, with faces still folded or degenerate: one more repair
+// that may also move a corner part of the way along an edge
+// (RepairFacesOptions::relocate_along_edges). It runs on the kept output
+// only, after every attempt was judged, so it never changes which attempt
+// is kept; an output without defects is left as it is.
+void finish_repair(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
+                   const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
+                   RemeshResult& r) {
+  if (!o.repair_faces || (r.repair.after.inverted.empty() && r.repair.after.degenerate.empty())) return;
+  RepairFacesOptions ro = o.repair;
+  ro.relocate_along_edges = true;
+  std::vector<char> marks;
+  if (features) marks = feature_marks(m, *features, r.vertex_points);
+  const RepairFacesStats st = repair_keeping_topology(m, want_chi, ro, grid, r.mesh, r.vertex_points,
+                                                      r.straight_vertices, features ? &marks : nullptr, r.check);
+  r.repair.splits += st.splits;
+  r.repair.collapses += st.collapses;
+  r.repair.relocations += st.relocations;
+  r.repair.after = st.after;
+}
+
 }  // namespace
 
 RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
@@ -518,6 +539,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                    (options.conforming ? std::string()
                                        : ", " + std::to_string(r.joined_t_junctions) + " stopped lines joined"));
   }
+  finish_repair(m, want_chi, options, skeleton, repair_grid(), r);
   r.u = std::move(u);
   return r;
 }

@@ -296,3 +296,62 @@ TEST(RepairFaces, FaceOverASharpRidgeIsInvertedWhenEitherSideFacesAway) {
   for (Vec3& q : m.positions) q.z() = 2.0;
   EXPECT_TRUE(find_face_defects(in, m).inverted.empty());
 }
+
+namespace {
+
+// A fan of six triangles around one interior vertex v whose link is an L
+// (its kernel, where v unfolds every triangle, is the corner square
+// [1, 1.8]^2). v lies right of the L's inner side, so the triangle on that
+// side is wound against the surface. The mean of v's neighbours lies outside
+// the kernel and so does the bad triangle's centre: moving towards either
+// leaves it folded (as a vertex ringing a part about as thin as the net);
+// a move half way towards the L's corner unfolds it.
+PolyMesh fan_around_an_l() {
+  PolyMesh m;
+  m.positions = {Vec3(1, 1, 0),     Vec3(3, 1, 0), Vec3(3, 1.8, 0), Vec3(1.8, 1.8, 0),
+                 Vec3(1.8, 3, 0),   Vec3(1, 3, 0), Vec3(2.0, 1.6, 0)};
+  const Index v = 6;
+  for (Index i = 0; i < 6; ++i) m.add_face({v, i, Index((i + 1) % 6)});
+  return m;
+}
+
+}  // namespace
+
+TEST(RepairFaces, VertexWhoseNeighboursMeanDoesNotUnfoldItMovesAlongAnEdge) {
+  const TriMesh in = flat_input();
+  const PolyMesh before = fan_around_an_l();
+  ASSERT_EQ(find_face_defects(in, before).inverted.size(), 1u);
+  RepairFacesOptions o;
+  o.split = false;
+  o.collapse = false;
+  o.relocate_along_edges = true;
+  // Without the moves along edges (the default) the relocation finds nothing.
+  {
+    PolyMesh m = before;
+    auto pts = tags(m);
+    std::vector<char> flags(m.num_vertices(), 0);
+    RepairFacesOptions plain = o;
+    plain.relocate_along_edges = RepairFacesOptions{}.relocate_along_edges;
+    ASSERT_FALSE(plain.relocate_along_edges);
+    const RepairFacesStats st = repair_faces(in, m, pts, flags, plain);
+    EXPECT_EQ(st.relocations, 0u);
+    EXPECT_EQ(st.after.inverted.size(), 1u);
+    EXPECT_EQ(m.positions, before.positions);
+  }
+  PolyMesh m = before;
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0);
+  const RepairFacesStats st = repair_faces(in, m, pts, flags, o);
+  EXPECT_GE(st.relocations, 1u);
+  EXPECT_TRUE(st.after.inverted.empty());
+  EXPECT_TRUE(st.after.degenerate.empty());
+  EXPECT_TRUE(find_face_defects(in, m).inverted.empty());
+  // Same faces; only v moved, into the kernel and onto the input surface.
+  EXPECT_EQ(m.face_vertices, before.face_vertices);
+  ASSERT_EQ(m.num_vertices(), before.num_vertices());
+  for (Index w = 0; w < 6; ++w) EXPECT_EQ(m.positions[w], before.positions[w]);
+  EXPECT_LT(m.positions[6].x(), 1.8);
+  EXPECT_LT(m.positions[6].y(), 1.8);
+  EXPECT_NEAR(m.positions[6].z(), 0.0, 1e-12);
+  EXPECT_NEAR((pts[6].position(in) + in.origin() - m.positions[6]).norm(), 0.0, 1e-12);
+}

@@ -223,6 +223,13 @@ class Repairer {
     }
     for (int pass = 0; pass < opt_.max_passes && !spent(); ++pass)
       if (!one_pass(st)) break;
+    // Faces left bad: passes with moves along the edges as well (see
+    // RepairFacesOptions::relocate_along_edges); none where all were repaired.
+    if (opt_.relocate && opt_.relocate_along_edges && bads_left_ > 0) {
+      along_edges_ = true;
+      for (int pass = 0; pass < opt_.max_passes && !spent(); ++pass)
+        if (!one_pass(st)) break;
+    }
     if (st.splits + st.collapses > 0) rebuild();
     st.after = defects();
     st.work = work_;
@@ -281,6 +288,8 @@ class Repairer {
     std::vector<Index> bads;
     for (Index f = 0; f < faces_.size(); ++f)
       if (bad(faces_[f])) bads.push_back(f);
+    // What an unchanged pass leaves (an upper bound after a pass that changed something).
+    bads_left_ = bads.size();
     if (bads.empty()) return false;
     std::vector<char> touched(nv, 0);
     bool changed = false;
@@ -547,8 +556,14 @@ class Repairer {
         before += bad0[k];
         ang0[k] = min_angle(faces_[aff[k]]);
       }
+      std::vector<std::pair<Vec3, double>> targets;
       for (const Vec3& target : {mean, centre})
-        for (double t : {1.0, 0.5, 0.25}) {
+        for (double t : {1.0, 0.5, 0.25}) targets.emplace_back(target, t);
+      if (along_edges_)
+        for (Index w : nb)
+          for (double t : {0.5, 0.25}) targets.emplace_back(mesh_.positions[w], t);
+      for (const auto& [target, t] : targets) {
+        {
           SurfacePoint sp;
           Vec3 np = Vec3::Zero();
           if (!project(v, p0 + t * (target - p0), sp, np)) continue;
@@ -589,6 +604,7 @@ class Repairer {
           op.cost = (np - p0).norm();
           if (op.better(best)) best = op;
         }
+      }
     }
   }
 
@@ -634,6 +650,8 @@ class Repairer {
   std::unordered_map<std::uint64_t, int> uses_;
   std::vector<char> boundary_;
   std::size_t budget_ = 0;
+  std::size_t bads_left_ = 0;  // bad faces the last pass found
+  bool along_edges_ = false;   // the passes after the first ones (relocate_along_edges)
   mutable std::size_t work_ = 0;  // counted in const queries too (bad, project)
 };
 

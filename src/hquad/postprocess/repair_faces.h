@@ -20,7 +20,8 @@
 //    input surface close to it (the closest surface point, found by a local
 //    walk from its current surface point, to a point towards the mean of its
 //    neighbours or the bad face's centre), when no corner angle of a touched
-//    face becomes too small.
+//    face becomes too small; where faces stay bad after that, also a part
+//    of the way towards each neighbour.
 // An operation is kept only when the faces it touches have fewer bad faces
 // afterwards than before (and, for a relocation, no touched face turns bad).
 #include <functional>
@@ -54,6 +55,16 @@ struct RepairFacesOptions {
   /// centre). Boundary vertices, feature vertices and flagged vertices are
   /// never moved. Default true.
   bool relocate = true;
+  /// When faces are still bad after the passes above, run passes once more
+  /// that also try moving a corner part of the way (a half, a quarter)
+  /// towards each of its neighbours. Where a part is about as thin as the
+  /// net (a tentacle tip ringed by three vertices), the mean of the
+  /// neighbours lies inside the part and the face centre beside it, while a
+  /// short move along one edge turns the ring the right way. Only a repair
+  /// that left bad faces runs these passes. Default false: the remesher
+  /// turns it on for one last repair of the output it keeps (so which
+  /// attempt is kept, judged by the repair without it, does not change).
+  bool relocate_along_edges = false;
   /// A relocation is refused when it leaves a corner angle of a touched face
   /// below this (degrees) and below what that corner had. Default 10.
   double min_corner_angle_deg = 10.0;
