@@ -539,7 +539,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
                    (options.conforming ? std::string()
                                        : ", " + std::to_string(r.joined_t_junctions) + " stopped lines joined"));
   }
-  finish_repair(m, want_chi, options, skeleton, repair_grid(), r);
+  if (options.repair_faces) finish_repair(m, want_chi, options, skeleton, repair_grid(), r);
   r.u = std::move(u);
   return r;
 }
