@@ -451,6 +451,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
                    (options.conforming ? std::string()
                                        : ", " + std::to_string(r.joined_t_junctions) + " stopped lines joined"));
   }
+  if (options.repair_faces) finish_repair(m, want_chi, options, skeleton, repair_grid(), r);
   r.u = std::move(u);
   return r;
 }

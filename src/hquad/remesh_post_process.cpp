@@ -143,4 +143,20 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
   }
 }
 
+void finish_repair(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
+                   const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
+                   RemeshResult& r) {
+  if (!o.repair_faces || (r.repair.after.inverted.empty() && r.repair.after.degenerate.empty())) return;
+  RepairFacesOptions ro = o.repair;
+  ro.relocate_along_edges = true;
+  std::vector<char> marks;
+  if (features) marks = feature_marks(m, *features, r.vertex_points);
+  const RepairFacesStats st = repair_keeping_topology(m, want_chi, ro, grid, r.mesh, r.vertex_points,
+                                                      r.straight_vertices, features ? &marks : nullptr, r.check);
+  r.repair.splits += st.splits;
+  r.repair.collapses += st.collapses;
+  r.repair.relocations += st.relocations;
+  r.repair.after = st.after;
+}
+
 }  // namespace hquad::remesh_detail

@@ -38,4 +38,13 @@ void post_process(const TriMesh& m, const std::vector<long>& want_chi, const Rem
                   const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
                   RemeshResult& r);
 
+/// The output kept, with faces still folded or degenerate: one more repair
+/// that may also move a corner part of the way along an edge
+/// (RepairFacesOptions::relocate_along_edges). It runs on the kept output
+/// only, after every attempt was judged, so it never changes which attempt
+/// is kept; an output without defects is left as it is.
+void finish_repair(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
+                   const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
+                   RemeshResult& r);
+
 }  // namespace hquad::remesh_detail
