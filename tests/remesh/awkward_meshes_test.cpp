@@ -47,6 +47,5 @@ void remesh_awkward(const std::string& name) {
 TEST(AwkwardMeshes, CowWithAPinchedVertex) { remesh_awkward("cow"); }
 TEST(AwkwardMeshes, BunnyWithHolesAndUnreferencedVertices) { remesh_awkward("stanford-bunny"); }
 TEST(AwkwardMeshes, OgreOf44Components) { remesh_awkward("ogre"); }
-// Non-manifold edges: passes once prepare_mesh cuts them (issue 12, the
-// preparation side); until then prepare_mesh refuses it with a TopologyError.
+// Non-manifold edges, cut into manifold sheets by prepare_mesh.
 TEST(AwkwardMeshes, BeetleWithNonManifoldEdges) { remesh_awkward("beetle"); }

@@ -153,6 +153,9 @@ TEST(SharedAwkward, RepairedAndRemeshedOrRefused) {
     SCOPED_TRACE(c.name);
     const PreparedMesh pm = prepare_mesh(read_mesh((dir / (std::string(c.name) + ".obj")).string()));
     c.check(pm);
+    // ogre's remesh (44 parts, the slowest of the suite under ASan) is
+    // AwkwardMeshes.OgreOf44Components, with the CLI's defaults.
+    if (std::string(c.name) == "ogre") continue;
     const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints);
     expect_valid(pm, r);
   }
