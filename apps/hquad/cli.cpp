@@ -12,9 +12,9 @@
 namespace hquad_cli {
 
 const char* const kExitCodesHelp =
-    "Exit codes: 0 success; 1 usage error; 2 bad input file (unreadable, malformed, non-manifold);\n"
-    "3 bad constraints or options (including an unwritable output path); 4 internal failure;\n"
-    "5 (batch) finished, but some jobs failed (see DIR/results.jsonl).";
+    "Exit codes: 0 success; 1 usage error; 2 bad input file (unreadable, malformed, non-orientable,\n"
+    "non-manifold with --strict); 3 bad constraints or options (including an unwritable output path);\n"
+    "4 internal failure; 5 (batch) finished, but some jobs failed (see DIR/results.jsonl).";
 
 void add_common(CLI::App* cmd, CommonArgs& a) {
   cmd->add_option("input", a.input, "Input mesh (.obj, .off, .ply, .stl, .gltf, .glb)")->required();
