@@ -399,10 +399,11 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     if (err <= 0.04) break;
     if (!correct_spacing(total, fixed, refinements == 0)) break;
   }
+  // Every round failed somewhere: the round that failed on the fewest
+  // components, with those kept as their input triangles.
+  std::vector<char> replace;
   if (!have && failed) {
-    // Every round failed somewhere: the round that failed on the fewest
-    // components, with those kept as their input triangles.
-    std::vector<char> replace(failed->kept.size(), 0);
+    replace.assign(failed->kept.size(), 0);
     for (std::size_t c = 0; c < replace.size(); ++c) replace[c] = !failed->kept[c];
     // Only while most of the surface is remeshed: a net that fails on half
     // the area or more (a field of noise) is no remesh, and an error says so.
@@ -414,8 +415,6 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     if (replaced_area >= 0.5 * total_area) failed.reset();
   }
   if (!have && failed) {
-    std::vector<char> replace(failed->kept.size(), 0);
-    for (std::size_t c = 0; c < replace.size(); ++c) replace[c] = !failed->kept[c];
     ExtractResult& ex = failed->ex;
     substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
                                 ex.features.vertices.empty() ? nullptr : &ex.features.vertices);

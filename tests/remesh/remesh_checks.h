@@ -129,9 +129,37 @@ class NearestTriangle {
   /// to p (mesh coordinates): one, unless p lies where components touch or
   /// coincide (sheets cut apart at a non-manifold edge share positions).
   std::vector<Index> nearest_components(const Vec3& p, double tol) const {
+    std::vector<std::pair<double, Index>> found;  // (distance, face)
+    const double best = scan(p, tol, [&](Index f, double d) { found.push_back({d, f}); });
+    std::vector<Index> comps;
+    for (const auto& [d, f] : found)
+      if (d <= best + tol) comps.push_back(m_.face_component(f));
+    std::sort(comps.begin(), comps.end());
+    comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
+    return comps;
+  }
+
+  /// The input face nearest to p (mesh coordinates).
+  Index face(const Vec3& p) const {
+    double best = std::numeric_limits<double>::infinity();
+    Index best_face = kInvalid;
+    scan(p, 0.0, [&](Index f, double d) {
+      if (d < best) {
+        best = d;
+        best_face = f;
+      }
+    });
+    return best_face;
+  }
+
+ private:
+  // Visits (face, distance to p) ring by ring of cells around p's cell, until
+  // every face within `slack` of the nearest found has been visited; returns
+  // that nearest distance.
+  template <class Visit>
+  double scan(const Vec3& p, double slack, Visit&& visit) const {
     const auto c = cell_of(p);
     double best = std::numeric_limits<double>::infinity();
-    std::vector<std::pair<double, Index>> found;  // (distance, face)
     const int max_ring = std::max({n_[0], n_[1], n_[2]});
     for (int r = 0; r <= max_ring; ++r) {
       for (int x = c[0] - r; x <= c[0] + r; ++x)
@@ -145,50 +173,16 @@ class NearestTriangle {
               const Vec3 q = w[0] * m_.position(t[0]) + w[1] * m_.position(t[1]) + w[2] * m_.position(t[2]);
               const double d = (q - p).norm();
               best = std::min(best, d);
-              found.push_back({d, f});
-            }
-          }
-      if (!found.empty() && best + tol <= double(r) * cell_ - outside(p)) break;
-    }
-    std::vector<Index> comps;
-    for (const auto& [d, f] : found)
-      if (d <= best + tol) comps.push_back(m_.face_component(f));
-    std::sort(comps.begin(), comps.end());
-    comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
-    return comps;
-  }
-
-  /// The input face nearest to p (mesh coordinates).
-  Index face(const Vec3& p) const {
-    const auto c = cell_of(p);
-    double best = std::numeric_limits<double>::infinity();
-    Index best_face = kInvalid;
-    const int max_ring = std::max({n_[0], n_[1], n_[2]});
-    for (int r = 0; r <= max_ring; ++r) {
-      for (int x = c[0] - r; x <= c[0] + r; ++x)
-        for (int y = c[1] - r; y <= c[1] + r; ++y)
-          for (int z = c[2] - r; z <= c[2] + r; ++z) {
-            if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r) continue;
-            if (x < 0 || y < 0 || z < 0 || x >= n_[0] || y >= n_[1] || z >= n_[2]) continue;
-            for (Index f : bins_[index(x, y, z)]) {
-              const Triangle& t = m_.triangle(f);
-              const Vec3 w = closest_point_on_triangle(p, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
-              const Vec3 q = w[0] * m_.position(t[0]) + w[1] * m_.position(t[1]) + w[2] * m_.position(t[2]);
-              const double d = (q - p).norm();
-              if (d < best) {
-                best = d;
-                best_face = f;
-              }
+              visit(f, d);
             }
           }
       // Everything in ring r + 1 and beyond is at least r cells away (p may
       // lie outside the grid: then its clamped cell bounds it less tightly).
-      if (best_face != kInvalid && best <= double(r) * cell_ - outside(p)) break;
+      if (best + slack <= double(r) * cell_ - outside(p)) break;
     }
-    return best_face;
+    return best;
   }
 
- private:
   std::array<int, 3> cell_of(const Vec3& p) const {
     std::array<int, 3> c;
     for (int k = 0; k < 3; ++k) c[k] = std::clamp(int(std::floor((p[k] - lo_[k]) / cell_)), 0, n_[k] - 1);
