@@ -18,7 +18,6 @@
 #include <map>
 #include <memory>
 #include <sstream>
-#include <thread>
 
 #include "cli.h"
 #include "remesh_options.h"
@@ -247,10 +246,10 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
   for (const hb::Record& r : previous) last[r["output"].get<std::string>()] = &r;
 
   const std::vector<hb::OptionWord> global = given_options(set);
-  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t slots = a.jobs > 0 ? a.jobs : cores;
-  // Each worker gets its share of the cores; outputs do not depend on it.
-  const std::string threads = std::to_string(std::max<std::size_t>(1, cores / slots));
+  // `hquad --threads N batch` bounds the whole batch, not each worker.
+  const hb::WorkerPlan plan = hb::plan_workers(hb::usable_cores(), a.jobs);
+  const std::size_t slots = plan.workers;
+  const std::string threads = std::to_string(plan.threads_per_worker);
   std::string exe = fs::read_symlink("/proc/self/exe", ec).string();
   if (ec || exe.empty()) exe = "/proc/self/exe";
 
@@ -313,6 +312,9 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
   // the order: the file is sorted at the end.
   std::stable_sort(todo.begin(), todo.end(), [](const Pending& x, const Pending& y) { return x.size > y.size; });
   ProgressLine progress(a.quiet);
+  if (!a.quiet)
+    std::fprintf(stderr, "hquad: batch: %zu jobs to run, %zu up to date; %zu workers at once, %zu threads each\n",
+                 todo.size(), tally.skipped, slots, plan.threads_per_worker);
   hb::PoolCallbacks cb;
   cb.spec = [&](std::size_t i) {
     hb::ProcessSpec s;
@@ -401,7 +403,7 @@ Subcommand add_batch(CLI::App& app) {
   b->add_option("--out", a.out_dir, "Output folder: outputs DIR/<name>.obj and DIR/results.jsonl");
   b->add_option("--manifest", a.manifest,
                 "JSON Lines, one job a line: {\"input\": ..., \"output\": ..., \"target_vertices\": ..., ...}");
-  b->add_option("--jobs,-j", a.jobs, "Worker processes at once (default: the number of cores)");
+  b->add_option("--jobs,-j", a.jobs, "Worker processes at once (default: the cores this process may use, or hquad --threads T)");
   b->add_option("--timeout", a.timeout, "Kill a job after S seconds of wall time (default 0 = no limit)");
   b->add_option("--max-memory", a.max_memory, "Address-space limit per job: 2G, 512M, ... (default: none)");
   b->add_flag("--force", a.force, "Redo jobs that results.jsonl records as done");

@@ -25,6 +25,7 @@
 #include "hquad/batch/job_list.h"
 #include "hquad/batch/process_pool.h"
 #include "hquad/batch/results_file.h"
+#include "hquad/batch/worker_plan.h"
 #include "hquad/errors.h"
 #include "hquad/io/constraint_file.h"
 #include "hquad/io/read_mesh.h"

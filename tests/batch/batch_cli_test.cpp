@@ -363,3 +363,21 @@ TEST_F(Batch, ManifestFlagFalseDropsTheBatchFlag) {
   EXPECT_EQ(slurp(dir_ / "out" / "conf.obj"), slurp(dir_ / "conf.obj"));
   EXPECT_NE(slurp(dir_ / "plain.obj"), slurp(dir_ / "conf.obj"));
 }
+
+TEST_F(Batch, ThreadsOptionBoundsTheWorkers) {
+  good_corpus();
+  // `hquad --threads 1 batch` runs one worker of one thread, whatever the
+  // machine has, and says so; --jobs overrides the worker count.
+  const CmdResult one = run("--threads 1 batch " + (dir_ / "in").string() + " --out " + (dir_ / "out").string() +
+                            " --target-vertices 400");
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_NE(one.err.find("3 jobs to run, 0 up to date; 1 workers at once, 1 threads each"), std::string::npos)
+      << one.err;
+  const CmdResult two = run("--threads 4 batch " + (dir_ / "in").string() + " --out " + (dir_ / "out2").string() +
+                            " --jobs 2 --target-vertices 400");
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_NE(two.err.find("2 workers at once, 2 threads each"), std::string::npos) << two.err;
+  // Same outputs whatever the split.
+  for (const char* f : {"torus.obj", "sphere.obj", "tube.obj"})
+    EXPECT_EQ(slurp(dir_ / "out" / f), slurp(dir_ / "out2" / f)) << f;
+}

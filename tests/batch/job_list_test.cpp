@@ -9,6 +9,7 @@
 #include "hquad/batch/job_hash.h"
 #include "hquad/batch/job_list.h"
 #include "hquad/batch/results_file.h"
+#include "hquad/batch/worker_plan.h"
 #include "hquad/errors.h"
 
 using namespace hquad::batch;
@@ -217,4 +218,18 @@ TEST_F(BatchLib, MergeNeedsEveryShard) {
   append_record((dir_ / results_name(0, 3)).string(), make_record(o));
   EXPECT_THROW(merge_shards(dir_.string()), hquad::OptionError);  // K = 2 and 3
   EXPECT_THROW(merge_shards((dir_ / "nope").string()), hquad::OptionError);
+}
+
+TEST(WorkerPlan, ThreadsBoundTheWholeBatch) {
+  // One worker per core by default, each single-threaded.
+  EXPECT_EQ(plan_workers(8, 0).workers, 8u);
+  EXPECT_EQ(plan_workers(8, 0).threads_per_worker, 1u);
+  // --jobs shares the cores out.
+  EXPECT_EQ(plan_workers(8, 2).workers, 2u);
+  EXPECT_EQ(plan_workers(8, 2).threads_per_worker, 4u);
+  EXPECT_EQ(plan_workers(8, 3).threads_per_worker, 2u);
+  // More workers than cores: each still gets a thread.
+  EXPECT_EQ(plan_workers(2, 5).workers, 5u);
+  EXPECT_EQ(plan_workers(2, 5).threads_per_worker, 1u);
+  EXPECT_EQ(plan_workers(0, 0).workers, 1u);
 }
