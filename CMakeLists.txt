@@ -95,13 +95,20 @@ target_include_directories(hquad_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hquad_core PUBLIC hquad_batch hquad_postprocess hquad_extract hquad_trace hquad_spacing hquad_field hquad_io hquad_mesh nlohmann_json::nlohmann_json)
 add_library(hquad::hquad ALIAS hquad_core)
 
-file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/hquad/*.cpp)
+file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/hquad/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/apps/hquad/server/*.cpp)
 add_executable(hquad_cli ${_cli_src})
 set_target_properties(hquad_cli PROPERTIES OUTPUT_NAME hquad RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(hquad_cli PRIVATE hquad::hquad nlohmann_json::nlohmann_json TBB::tbb)
 if(TARGET CLI11::CLI11)
   target_link_libraries(hquad_cli PRIVATE CLI11::CLI11)
 endif()
+# `hquad serve`: Debian's cpp-httplib, a compiled library whose pkg-config
+# flags (its TLS and compression options) must match how it was built.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(Threads REQUIRED)
+target_link_libraries(hquad_cli PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 
 if(HQUAD_BUILD_TESTS)
   enable_testing()

@@ -5,6 +5,7 @@ packages=(
   cmake make g++ pkg-config
   libeigen3-dev libsuitesparse-dev libopenblas-dev libmetis-dev
   libtbb-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev
+  libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev
   libgtest-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib

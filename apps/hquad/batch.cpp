@@ -223,10 +223,9 @@ int run_batch(const BatchArgs& a, const RemeshOptionSet& set) {
   hb::JobListOptions lo;
   lo.out_dir = a.out_dir;
   lo.manifest = a.manifest;
-  for (const CLI::Option* o : set.all) {
-    lo.option_names.push_back(o->get_lnames().front());
-    if (o->get_expected_max() == 0) lo.flag_names.push_back(o->get_lnames().front());
-  }
+  const hquad::batch::OptionNames names = option_names(set);
+  lo.option_names = names.options;
+  lo.flag_names = names.flags;
   std::vector<hb::BatchJob> jobs = hb::collect_jobs(a.inputs, lo);
   if (shards > 0) jobs = hb::shard_jobs(jobs, shard, shards);
 

@@ -74,6 +74,7 @@ Subcommand add_field(CLI::App& app);
 Subcommand add_constraints(CLI::App& app);
 Subcommand add_remesh(CLI::App& app);
 Subcommand add_batch(CLI::App& app);
+Subcommand add_serve(CLI::App& app);
 
 /// Runs `f`, mapping every error to its exit code and one stderr line:
 /// "hquad: error: MESSAGE", or "hquad: internal error: MESSAGE" for exit 4.

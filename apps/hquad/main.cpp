@@ -1,5 +1,5 @@
 // The hquad command line: the subcommands (info.cpp, field.cpp,
-// constraints.cpp, remesh.cpp, batch.cpp), the app-wide options and the dispatch.
+// constraints.cpp, remesh.cpp, batch.cpp, serve.cpp), the app-wide options and the dispatch.
 #include <tbb/global_control.h>
 
 #include <memory>
@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "Worker threads (default: all cores); the output does not depend on it")
       ->check(CLI::Range(0, 1024));
   app.require_subcommand(1);
-  const Subcommand commands[] = {add_info(app), add_field(app), add_constraints(app), add_remesh(app), add_batch(app)};
+  const Subcommand commands[] = {add_info(app), add_field(app), add_constraints(app), add_remesh(app), add_batch(app),
+                                 add_serve(app)};
 
   try {
     app.parse(argc, argv);

@@ -21,29 +21,12 @@ struct RemeshArgs {
 int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   namespace api = hquad::api;
   const api::Progress progress = stderr_progress(a.quiet);
-  if (spacing_given && target_given) throw hquad::OptionError("give --spacing or --target-vertices, not both");
-  api::RemeshRequest request;
+  api::RemeshRequest request = remesh_request_of(a.opt, spacing_given, target_given);
   request.output = a.output;
   request.report = a.report;
-  hquad::RemeshOptions& o = request.options;
-  o.weights = api::parse_weights(a.opt.weights);
-  o.alpha = a.opt.alpha;
-  o.tau = a.opt.tau;
-  o.features = !a.opt.no_features;
-  o.feature_angle_deg = a.opt.feature_angle;
-  o.conforming = a.opt.conforming;
-  o.triangulate = a.opt.triangulate;
-  o.join_t_junctions = !a.opt.keep_t_junctions;
-  request.vary = spacing_given ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
-  request.values = spacing_given ? parse_number_list(a.opt.spacing, "--spacing")
-                                 : parse_number_list(a.opt.target_vertices, "--target-vertices");
-  request.field_file = a.opt.field;
-  request.weld = a.opt.weld;
   // The constraint options (and the file's name) are checked against --field
   // with every output path before any work; the file is read next, before
   // the mesh, so a typo there fails fast.
-  request.constraints = constraint_request(a.opt.autoc, "");
-  request.constraints.spec_name = a.opt.constraints;
   const std::vector<api::PlannedRun> plan = api::plan_runs(request);
   api::read_constraint_file(request.constraints, a.opt.constraints);
   api::LoadOptions lo;

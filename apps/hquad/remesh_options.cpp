@@ -63,4 +63,36 @@ std::vector<std::pair<std::string, std::string>> given_options(const RemeshOptio
   return given;
 }
 
+hquad::batch::OptionNames option_names(const RemeshOptionSet& set) {
+  hquad::batch::OptionNames names;
+  for (const CLI::Option* o : set.all) {
+    names.options.push_back(o->get_lnames().front());
+    if (o->get_expected_max() == 0) names.flags.push_back(o->get_lnames().front());
+  }
+  return names;
+}
+
+hquad::api::RemeshRequest remesh_request_of(const RemeshOptionArgs& a, bool spacing_given, bool target_given) {
+  namespace api = hquad::api;
+  if (spacing_given && target_given) throw hquad::OptionError("give --spacing or --target-vertices, not both");
+  api::RemeshRequest request;
+  hquad::RemeshOptions& o = request.options;
+  o.weights = api::parse_weights(a.weights);
+  o.alpha = a.alpha;
+  o.tau = a.tau;
+  o.features = !a.no_features;
+  o.feature_angle_deg = a.feature_angle;
+  o.conforming = a.conforming;
+  o.triangulate = a.triangulate;
+  o.join_t_junctions = !a.keep_t_junctions;
+  request.vary = spacing_given ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
+  request.values = spacing_given ? parse_number_list(a.spacing, "--spacing")
+                                 : parse_number_list(a.target_vertices, "--target-vertices");
+  request.field_file = a.field;
+  request.weld = a.weld;
+  request.constraints = constraint_request(a.autoc, "");
+  request.constraints.spec_name = a.constraints;
+  return request;
+}
+
 }  // namespace hquad_cli

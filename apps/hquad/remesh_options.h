@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "hquad/batch/option_words.h"
 
 namespace hquad_cli {
 
@@ -48,5 +49,17 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a);
 /// {"--conforming", ""} for a flag; in registration order, each value as it
 /// was typed.
 std::vector<std::pair<std::string, std::string>> given_options(const RemeshOptionSet& set);
+
+/// The names of `set`'s options for JSON keys (batch manifests, the
+/// server's remesh options): long names, and which are flags.
+hquad::batch::OptionNames option_names(const RemeshOptionSet& set);
+
+/// The remesh request these options give (no output or report paths): the
+/// options, the values of --spacing or --target-vertices (whichever was
+/// given; `spacing_given` and `target_given` say which, both is an
+/// OptionError), the field file, the weld and the constraint options with
+/// the file's name (not read yet). Throws UsageError for a value list item
+/// that is not a number.
+hquad::api::RemeshRequest remesh_request_of(const RemeshOptionArgs& a, bool spacing_given, bool target_given);
 
 }  // namespace hquad_cli

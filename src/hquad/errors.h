@@ -50,6 +50,14 @@ class SolverError : public Error {
   using Error::Error;
 };
 
+/// The caller cancelled a running computation (RemeshOptions::cancelled
+/// returned true at a stage or attempt boundary). Not a failure of the
+/// input or of hquad: front ends that offer cancelling catch it.
+class Cancelled : public Error {
+ public:
+  using Error::Error;
+};
+
 /// An internal invariant broke: a bug in hquad, never the user's fault.
 class InternalError : public Error {
  public:

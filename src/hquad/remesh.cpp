@@ -26,6 +26,26 @@ namespace {
 using namespace remesh_detail;
 using Clock = std::chrono::steady_clock;
 
+// Throws Cancelled when the caller asked to stop (RemeshOptions::cancelled).
+void check_cancelled(const RemeshOptions& o) {
+  if (o.cancelled && o.cancelled()) throw Cancelled("the remesh was cancelled");
+}
+
+// The net's lines as polylines in model coordinates (the viewer's overlay).
+std::vector<TracedLine> traced_lines(const TriMesh& m, const FlowNet& net) {
+  std::vector<TracedLine> lines;
+  lines.reserve(net.gradient.size() + net.isolines.size());
+  for (const std::vector<FlowLine>* family : {&net.gradient, &net.isolines})
+    for (const FlowLine& line : *family) {
+      TracedLine t;
+      t.family = family == &net.gradient ? 0 : 1;
+      t.points.reserve(line.points.size());
+      for (const SurfacePoint& p : line.points) t.points.push_back(p.position(m) + m.origin());
+      lines.push_back(std::move(t));
+    }
+  return lines;
+}
+
 class StageTimer {
  public:
   StageTimer(RemeshResult& r, const RemeshOptions& o) : r_(r), o_(o) {}
@@ -39,6 +59,7 @@ class StageTimer {
       }
     if (!found) r_.stage_seconds.emplace_back(stage, s);
     if (o_.progress) o_.progress(stage, s, detail);
+    check_cancelled(o_);
     t_ = Clock::now();
   }
 
@@ -208,6 +229,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     return true;
   };
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
+    check_cancelled(options);
     ++r.attempts;
     const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale, &local_scale);
     const VertexData<double>& hv = sf.h1;
@@ -389,6 +411,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       r.gradient_lines = net.gradient.size();
       r.isolines = net.isolines.size();
       r.input_components_kept = kept_components;
+      if (options.keep_flow_lines) r.flow_lines = traced_lines(m, net);
     }
     if (refine) {
       ++refinements;
@@ -527,6 +550,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
 RemeshField solve_remesh_field(const PreparedMesh& input, const VertexConstraints& constraints,
                                const RemeshOptions& options) {
   check_options(options);
+  check_cancelled(options);
   const auto t0 = Clock::now();
   RemeshField rf;
   HarmonicOptions ho;

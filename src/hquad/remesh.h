@@ -132,6 +132,21 @@ struct RemeshOptions {
   ChainSimplifyOptions chain_simplify;
   /// Called after each stage with its name and seconds (the CLI prints these).
   std::function<void(const std::string& stage, double seconds, const std::string& detail)> progress;
+  /// Asked at every stage boundary and before every tracing round; when it
+  /// returns true the remesh stops by throwing Cancelled (a front end that
+  /// replaces a running remesh by a newer one). Empty: never. The output of
+  /// a run that is not cancelled does not depend on it.
+  std::function<bool()> cancelled;
+  /// Keep the flow lines of the net the output was built from in
+  /// RemeshResult::flow_lines (a viewer's overlay). Default false: they cost
+  /// memory and nothing else reads them.
+  bool keep_flow_lines = false;
+};
+
+/// One traced flow line as a polyline, for display.
+struct TracedLine {
+  int family = 0;                ///< 0 = gradient line, 1 = isoline
+  std::vector<Vec3> points;      ///< model coordinates, in tracing order
 };
 
 struct RemeshResult {
@@ -165,6 +180,9 @@ struct RemeshResult {
   VertexData<double> u;                     ///< the field on the input mesh
   LaplacianWeights weights_used = LaplacianWeights::Cotan;
   Index spurious_extrema = 0;               ///< unconstrained extrema of the first (cotan) field
+  /// The net of the output kept (with RemeshOptions::keep_flow_lines; empty
+  /// otherwise, and for the rare output completed from a failed round).
+  std::vector<TracedLine> flow_lines;
 };
 
 /// The harmonic field as remesh() computes it: with options.weights, and

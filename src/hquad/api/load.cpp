@@ -33,6 +33,13 @@ LoadedMesh load_mesh(const std::string& path, const LoadOptions& options, const 
   return prepare(path, std::move(input), options, progress, clock);
 }
 
+LoadedMesh load_mesh_from_buffer(std::string_view data, const std::string& name, const LoadOptions& options,
+                                 const Progress& progress) {
+  StageClock clock;
+  PolyMesh input = read_mesh_from_buffer(data, format_from_path(name), name);
+  return prepare(name, std::move(input), options, progress, clock);
+}
+
 PolyMesh mesh_from_arrays(const std::vector<double>& xyz, const std::vector<std::vector<Index>>& faces,
                           const std::string& name) {
   if (xyz.size() % 3 != 0)

@@ -2,6 +2,7 @@
 // Load and prepare: a mesh file (or arrays) in, the prepared triangle mesh
 // and what preparation repaired out.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hquad/api/progress.h"
@@ -28,6 +29,13 @@ struct LoadedMesh {
 /// "read" and "prepare". Throws InputError / IoError for the file,
 /// TopologyError when it cannot be made a manifold, OptionError for a bad weld.
 LoadedMesh load_mesh(const std::string& path, const LoadOptions& options = {}, const Progress& progress = {});
+
+/// Reads a whole mesh file held in memory (an upload); `name` is the file's
+/// name: its extension picks the format and it stands for the file in
+/// messages and reports. glTF can use only embedded buffers. Throws as
+/// load_mesh(path), InputError for an extension no reader has.
+LoadedMesh load_mesh_from_buffer(std::string_view data, const std::string& name, const LoadOptions& options = {},
+                                 const Progress& progress = {});
 
 /// Prepares a mesh given as arrays: `xyz` holds 3 coordinates per vertex,
 /// each face is a list of at least 3 vertex indices (0-based; polygons are

@@ -17,6 +17,9 @@ struct Progress {
   std::function<void(const std::string& stage, double seconds, const std::string& detail)> stage;
   /// A remark that is not a stage, e.g. "automatic constraints: ...".
   std::function<void(const std::string& text)> note;
+  /// Asked between stages (RemeshOptions::cancelled, which it is passed
+  /// to): true stops the run with hquad::Cancelled. Empty: never.
+  std::function<bool()> cancelled;
 
   void report_stage(const std::string& name, double seconds, const std::string& detail = "") const {
     if (stage) stage(name, seconds, detail);

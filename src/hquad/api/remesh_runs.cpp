@@ -76,6 +76,7 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
   const PreparedMesh& pm = mesh.prepared;
   RemeshOptions base = request.options;
   base.progress = progress.stage;
+  base.cancelled = progress.cancelled;
   if (!request.field_values.empty()) {
     const std::size_t n = pm.mesh.num_vertices();
     if (request.field_values.size() != n)
@@ -106,6 +107,7 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
   for (const PlannedRun& run : plan) {
     RemeshOptions o = run.options;
     o.progress = progress.stage;
+    o.cancelled = progress.cancelled;
     RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
     if (rec.result.features_dropped)
       progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");

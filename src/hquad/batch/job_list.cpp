@@ -49,14 +49,6 @@ std::string manifest_path(const fs::path& manifest_dir, const std::string& p) {
   return path.is_absolute() ? p : (manifest_dir / path).lexically_normal().string();
 }
 
-// A manifest value as the word the command line takes: numbers as JSON
-// writes them ("5000", "0.01"), strings as they are.
-std::string option_value(const nlohmann::json& v, const std::string& where, const std::string& key) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number()) return v.dump();
-  throw OptionError(where + ": '" + key + "' must be a string or a number");
-}
-
 std::vector<BatchJob> manifest_jobs(const JobListOptions& o) {
   std::ifstream in(o.manifest, std::ios::binary);
   if (!in) throw OptionError(o.manifest + ": cannot read the manifest");
@@ -93,21 +85,14 @@ std::vector<BatchJob> manifest_jobs(const JobListOptions& o) {
         continue;
       }
       // Manifest keys are option names with '_' for '-': target_vertices.
-      std::string name = key;
-      std::replace(name.begin(), name.end(), '_', '-');
-      if (std::find(o.option_names.begin(), o.option_names.end(), name) == o.option_names.end())
-        throw OptionError(where + ": unknown key '" + key +
-                          "' (keys: input, output, timeout and the remesh options, e.g. target_vertices)");
-      const bool flag = std::find(o.flag_names.begin(), o.flag_names.end(), name) != o.flag_names.end();
-      if (flag) {
-        if (!value.is_boolean()) throw OptionError(where + ": '" + key + "' is a flag: true or false");
-        job.overrides.push_back({"--" + name, value.get<bool>() ? "" : "false"});
-        continue;
-      }
-      std::string word = option_value(value, where, key);
-      if (std::find(o.path_options.begin(), o.path_options.end(), name) != o.path_options.end() && !word.empty())
-        word = manifest_path(dir, word);
-      job.overrides.push_back({"--" + name, word});
+      OptionWord word = json_option_word(
+          key, value, {o.option_names, o.flag_names}, where,
+          "(keys: input, output, timeout and the remesh options, e.g. target_vertices)");
+      const std::string name = word.first.substr(2);
+      if (std::find(o.path_options.begin(), o.path_options.end(), name) != o.path_options.end() &&
+          !word.second.empty())
+        word.second = manifest_path(dir, word.second);
+      job.overrides.push_back(std::move(word));
     }
     if (job.output.empty()) job.output = output_for(fs::path(job.input).filename(), o);
     jobs.push_back(std::move(job));

@@ -8,11 +8,10 @@
 #include <utility>
 #include <vector>
 
+#include "hquad/batch/option_words.h"
+
 namespace hquad::batch {
 
-/// One option of a job as command-line words: {"--target-vertices", "2000"},
-/// or {"--conforming", ""} for a flag.
-using OptionWord = std::pair<std::string, std::string>;
 
 /// One remesh to run.
 struct BatchJob {
