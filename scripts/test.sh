@@ -7,6 +7,8 @@ ctest --test-dir build --output-on-failure -j"$(nproc)"
 # The Python module's tests against that build; no module built is a failure.
 test -f build/python/hquad/__init__.py || { echo "test.sh: the Python module was not built" >&2; exit 1; }
 PYTHONPATH="$PWD/build/python" HQUAD_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
+# `hquad serve` through a real HTTP client: every endpoint and bad request (docs/SERVER.md).
+HQUAD_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/serve
 
 # A sharded `hquad batch` on a real single-node Slurm (installed, started and
 # stopped by the script), checked against a local batch of the same jobs.

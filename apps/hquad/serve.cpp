@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -54,18 +55,33 @@ void open_browser(const std::string& url) {
   posix_spawn_file_actions_destroy(&actions);
 }
 
-int run_serve(const ServeArgs& a) {
-  // SIGINT and SIGTERM are blocked in every thread (this one, before any
-  // other starts, and so in all it starts) and taken by one thread with
-  // sigwait, which may call the server's stop(): no code runs in a signal
-  // handler. A dead browser connection must not kill the server either.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-  ::signal(SIGPIPE, SIG_IGN);
+// SIGINT and SIGTERM write one byte to this pipe (write() is
+// async-signal-safe); a thread reading it calls the server's stop(). No
+// other code runs in the handler. Blocking the signals instead is not
+// enough: threads made before main (OpenBLAS's pool) would still take them.
+int g_stop_pipe[2] = {-1, -1};
 
+extern "C" void on_stop_signal(int) {
+  const int saved = errno;
+  const char byte = 1;
+  [[maybe_unused]] const ssize_t n = ::write(g_stop_pipe[1], &byte, 1);
+  errno = saved;
+}
+
+void install_stop_handlers() {
+  if (::pipe(g_stop_pipe) != 0) throw hquad::IoError("hquad serve: cannot create a pipe for its signal handler");
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  // A browser that closes its connection mid-answer must not kill the server.
+  ::signal(SIGPIPE, SIG_IGN);
+}
+
+int run_serve(const ServeArgs& a) {
+  install_stop_handlers();
   if (!(a.max_upload_mb > 0 && a.max_upload_mb <= 1 << 20))
     throw hquad::OptionError("--max-upload-mb must be a positive number of megabytes (at most 1048576)");
   server::SessionOptions so;
@@ -107,13 +123,17 @@ int run_serve(const ServeArgs& a) {
 
   std::atomic<bool> signalled{false};
   std::thread waiter([&] {
-    int sig = 0;
-    sigwait(&stop_signals, &sig);
-    signalled = true;
+    char byte = 0;
+    while (::read(g_stop_pipe[0], &byte, 1) < 0 && errno == EINTR) {
+    }
+    if (byte == 1) signalled = true;
     http.stop();
   });
   const bool ok = http.listen_after_bind();
-  if (!signalled) pthread_kill(waiter.native_handle(), SIGTERM);  // wakes the waiter's sigwait
+  if (!signalled) {  // the socket failed: wake the waiter
+    const char byte = 2;
+    [[maybe_unused]] const ssize_t n = ::write(g_stop_pipe[1], &byte, 1);
+  }
   waiter.join();
   if (!a.quiet) std::fprintf(stderr, "hquad: serve: stopped\n");
   if (!ok && !signalled) throw hquad::IoError("the server stopped: its socket failed");

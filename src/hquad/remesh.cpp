@@ -520,6 +520,8 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
 
 }  // namespace
 
+void check_remesh_options(const RemeshOptions& options) { check_options(options); }
+
 RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
   check_options(options);
   const TriMesh& m = input.mesh;

@@ -197,6 +197,11 @@ struct RemeshField {
 RemeshField solve_remesh_field(const PreparedMesh& input, const VertexConstraints& constraints,
                                const RemeshOptions& options = {});
 
+/// Throws OptionError for options remesh() refuses (spacing, target count,
+/// alpha, tau, feature angle, ... out of range), before any work: what a
+/// front end checks when it accepts a request and runs it later.
+void check_remesh_options(const RemeshOptions& options);
+
 /// Remeshes the prepared input under the given constraints (already resolved
 /// to mesh vertices; see resolve_constraints / diameter_constraints).
 /// Throws OptionError on bad options, ConstraintError / SolverError from the

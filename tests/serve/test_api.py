@@ -200,8 +200,10 @@ def test_a_new_remesh_supersedes_the_running_one(server):
 
 def test_a_failed_job_reports_its_error(server):
     mesh = server.upload(SAMPLE)
-    # A constant field has nothing to trace: the library refuses it.
+    # Two constraints of one value: found when the job solves its field (the
+    # request itself is well formed), so the job fails with the library's message.
     r = server.json("POST", "/api/remesh", {"mesh": mesh["id"], "constraints": {
         "points": [{"vertex": 0, "value": 0.5}, {"vertex": 1000, "value": 0.5}]}, "options": {}}, expect=202)
     s = server.wait_job(r["job"])
-    assert s["state"] == "failed" and "constant" in s["error"], s
+    assert s["state"] == "failed" and "two distinct constraint values" in s["error"], s
+    assert "report" not in s

@@ -229,7 +229,8 @@ std::string Session::start_remesh(const std::string& mesh_id, const Json& constr
   job->request.constraints.spec = spec.spec;
   job->request.constraints.spec_name = "constraints";
   job->request.options.keep_flow_lines = true;
-  api::plan_memory_runs(job->request);  // bad values are the request's fault: 400 now
+  // Bad values are the request's fault: 400 now, not a failed job later.
+  for (const api::PlannedRun& run : api::plan_memory_runs(job->request)) hquad::check_remesh_options(run.options);
   // Constraints given by vertex are resolved now, so a vertex out of range
   // is a 400 of this request, not a failed job.
   if (!job->request.constraints.spec.empty()) api::choose_constraints(job->request.constraints, ms->mesh, 1.0);
