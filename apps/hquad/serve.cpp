@@ -162,6 +162,12 @@ Subcommand add_serve(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--strict", a.strict, "Refuse non-manifold edges instead of cutting them into manifold sheets");
   cmd->add_flag("-q,--quiet", a.quiet, "No messages on stderr");
+  cmd->footer(
+      "Runs until Ctrl-C or SIGTERM (then exit 0, its temporary folder removed). The API (docs/SERVER.md):\n"
+      "  GET /api/state, POST /api/mesh?name=FILE.EXT (the file's bytes), GET /api/mesh/geometry,\n"
+      "  POST /api/field {mesh, constraints, weights}, GET /api/field/ID, POST /api/constraints/auto,\n"
+      "  POST /api/remesh {mesh, constraints, options: {target_vertices, conforming, ...}} -> job,\n"
+      "  GET /api/remesh/JOB[/mesh|/lines|/report|/download?format=obj|ply|off|gltf|glb]");
   return {cmd, [args] { return run_serve(*args); }};
 }
 

@@ -17,6 +17,8 @@ def test_help_names_every_option():
     out = subprocess.run([str(BUILD / "hquad"), "serve", "--help"], capture_output=True, text=True, check=True).stdout
     for opt in ("--port", "--host", "--open", "--max-upload-mb", "--web-dir", "--weld", "--strict", "--quiet"):
         assert opt in out, opt
+    for endpoint in ("/api/state", "/api/mesh", "/api/field", "/api/constraints/auto", "/api/remesh", "SIGTERM"):
+        assert endpoint in out, endpoint
     top = subprocess.run([str(BUILD / "hquad"), "--help"], capture_output=True, text=True, check=True).stdout
     assert "serve" in top
 
