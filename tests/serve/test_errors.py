@@ -140,3 +140,18 @@ def test_results_before_done_are_409_and_bad_format_400(server, mesh):
 def test_auto_constraints_method_must_be_known(server, mesh):
     status, msg = server.error("POST", "/api/constraints/auto", {"mesh": mesh["id"], "method": "random"})
     assert status == 400 and "random" in msg
+
+
+def test_any_content_type_is_taken_as_the_body(server):
+    # curl sends --data-binary as x-www-form-urlencoded, which httplib's own
+    # body reading caps at 8 KB: the routes read bodies themselves.
+    form = {"Content-Type": "application/x-www-form-urlencoded"}
+    status, _, data = server.request("POST", "/api/mesh?name=sample.obj", SAMPLE.read_bytes(), form)
+    assert status == 200, data[:300]
+    mesh = json.loads(data)
+    body = json.dumps({"mesh": mesh["id"], "constraints": json.loads(SAMPLE_CONSTRAINTS.read_text())}) + " " * 20000
+    status, _, data = server.request("POST", "/api/field", body, form)
+    assert status == 200, data[:300]
+    status, msg = server.error("POST", "/api/mesh?name=sample.obj", "--x\r\n\r\nabc\r\n--x--\r\n",
+                               {"Content-Type": "multipart/form-data; boundary=x"})
+    assert status == 400 and "multipart" in msg

@@ -74,17 +74,45 @@ int nesting_depth(const std::string& s) {
   return deepest;
 }
 
+// The whole body, read through a content reader rather than httplib's own
+// body reading, which caps bodies of type x-www-form-urlencoded (what curl
+// sends by default) at 8 KB. At most `limit` bytes, else 413.
+std::string read_body(const httplib::Request& req, const httplib::ContentReader& reader, std::size_t limit,
+                      const char* what) {
+  if (req.is_multipart_form_data())
+    throw HttpError(400, std::string("send the ") + what + " as the request body, not as a multipart form");
+  const auto too_large = [&] {
+    return HttpError(413, std::string("the ") + what + " is larger than the limit of " + std::to_string(limit) +
+                              " bytes");
+  };
+  // Refused before a byte is read when the length is announced.
+  const std::string length = req.get_header_value("Content-Length");
+  if (!length.empty() && (length.size() > 19 || std::stoull("0" + length) > limit)) throw too_large();
+  std::string body;
+  bool over = false;
+  const bool read = reader([&](const char* data, std::size_t n) {
+    if (body.size() + n > limit) {
+      over = true;
+      return false;
+    }
+    body.append(data, n);
+    return true;
+  });
+  if (over) throw too_large();
+  if (!read) throw HttpError(400, std::string("the ") + what + " could not be read (the upload broke off?)");
+  return body;
+}
+
 // The request's JSON object, checked: size, depth, syntax, and only the
 // keys `allowed` (an unknown key is a 400 naming it).
-Json json_body(const httplib::Request& req, const RouteOptions& o, const std::set<std::string>& allowed) {
-  if (req.body.size() > o.json_bytes)
-    throw HttpError(413, "the JSON body has " + std::to_string(req.body.size()) + " bytes; at most " +
-                             std::to_string(o.json_bytes) + " are accepted");
-  if (nesting_depth(req.body) > o.json_depth)
+Json json_body(const httplib::Request& req, const httplib::ContentReader& reader, const RouteOptions& o,
+               const std::set<std::string>& allowed) {
+  const std::string body = read_body(req, reader, o.json_bytes, "JSON body");
+  if (nesting_depth(body) > o.json_depth)
     throw HttpError(400, "the JSON body is nested deeper than " + std::to_string(o.json_depth) + " levels");
   Json j;
   try {
-    j = Json::parse(req.body);
+    j = Json::parse(body);
   } catch (const Json::parse_error& e) {
     throw HttpError(400, std::string("malformed JSON: ") + e.what());
   }
@@ -140,8 +168,12 @@ void add_routes(httplib::Server& server, Session& session, const RouteOptions& o
   server.Get("/api/state", [&s](const httplib::Request&, httplib::Response& res) {
     guarded(res, [&] { send_json(res, s.state()); });
   });
-  server.Post("/api/mesh", [&s](const httplib::Request& req, httplib::Response& res) {
-    guarded(res, [&] { send_json(res, s.load_mesh(req.body, req.get_param_value("name"))->info); });
+  server.Post("/api/mesh", [&s](const httplib::Request& req, httplib::Response& res,
+                                 const httplib::ContentReader& reader) {
+    guarded(res, [&] {
+      const std::string bytes = read_body(req, reader, s.options().upload_bytes, "mesh file (hquad serve --max-upload-mb)");
+      send_json(res, s.load_mesh(bytes, req.get_param_value("name"))->info);
+    });
   });
   server.Get("/api/mesh/geometry", [&s](const httplib::Request&, httplib::Response& res) {
     guarded(res, [&] {
@@ -150,9 +182,10 @@ void add_routes(httplib::Server& server, Session& session, const RouteOptions& o
       send_binary(res, m->geometry);
     });
   });
-  server.Post("/api/field", [&s, o](const httplib::Request& req, httplib::Response& res) {
+  server.Post("/api/field", [&s, o](const httplib::Request& req, httplib::Response& res,
+                                    const httplib::ContentReader& reader) {
     guarded(res, [&] {
-      const Json j = json_body(req, o, {"mesh", "constraints", "weights"});
+      const Json j = json_body(req, reader, o, {"mesh", "constraints", "weights"});
       send_json(res, s.solve_field(string_key(j, "mesh", true), object_key(j, "constraints"),
                                    string_key(j, "weights", false, "cotan")));
     });
@@ -164,15 +197,17 @@ void add_routes(httplib::Server& server, Session& session, const RouteOptions& o
       send_binary(res, f->values);
     });
   });
-  server.Post("/api/constraints/auto", [&s, o](const httplib::Request& req, httplib::Response& res) {
+  server.Post("/api/constraints/auto", [&s, o](const httplib::Request& req, httplib::Response& res,
+                                               const httplib::ContentReader& reader) {
     guarded(res, [&] {
-      const Json j = json_body(req, o, {"mesh", "method"});
+      const Json j = json_body(req, reader, o, {"mesh", "method"});
       send_json(res, s.auto_constraints(string_key(j, "mesh", true), string_key(j, "method", false, "auto")));
     });
   });
-  server.Post("/api/remesh", [&s, o](const httplib::Request& req, httplib::Response& res) {
+  server.Post("/api/remesh", [&s, o](const httplib::Request& req, httplib::Response& res,
+                                     const httplib::ContentReader& reader) {
     guarded(res, [&] {
-      const Json j = json_body(req, o, {"mesh", "constraints", "options"});
+      const Json j = json_body(req, reader, o, {"mesh", "constraints", "options"});
       const std::string id =
           s.start_remesh(string_key(j, "mesh", true), object_key(j, "constraints"), object_key(j, "options"));
       send_json(res, {{"job", id}}, 202);
