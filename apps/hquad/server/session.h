@@ -4,7 +4,6 @@
 // own temporary folder. Thread-safe: the HTTP server calls it from its pool.
 // Everything it computes goes through the API of src/hquad/api.
 #include <atomic>
-#include <condition_variable>
 #include <deque>
 #include <map>
 #include <memory>
