@@ -110,6 +110,7 @@ int run_serve(const ServeArgs& a) {
   if (port < 0)
     throw hquad::OptionError("cannot listen on " + a.host + ":" + std::to_string(a.port) +
                              " (in use, or not an address of this machine); try --port 0 for a free port");
+  server::add_origin_check(http, a.host, port);
   const std::string host = a.host.find(':') != std::string::npos ? "[" + a.host + "]" : a.host;
   const std::string url = "http://" + host + ":" + std::to_string(port) + "/";
   std::cout << url << std::endl;  // the first line, flushed: scripts read the port from it

@@ -155,3 +155,18 @@ def test_any_content_type_is_taken_as_the_body(server):
     status, msg = server.error("POST", "/api/mesh?name=sample.obj", "--x\r\n\r\nabc\r\n--x--\r\n",
                                {"Content-Type": "multipart/form-data; boundary=x"})
     assert status == 400 and "multipart" in msg
+
+
+def test_requests_another_site_made_the_browser_send_are_403(server):
+    # DNS rebinding: a page on evil.example whose name now points at 127.0.0.1.
+    status, msg = server.error("GET", "/api/state", headers={"Host": f"evil.example:{server.port}"})
+    assert status == 403 and "evil.example" in msg
+    # A cross-site form POST carries its site's Origin.
+    status, msg = server.error("POST", "/api/mesh?name=x.obj", "v 0 0 0\n",
+                               {"Origin": "http://evil.example", "Content-Type": "text/plain"})
+    assert status == 403 and "Origin" in msg
+    # The page itself (same origin, by either loopback name) is served.
+    for name in ("127.0.0.1", "localhost"):
+        status, _, _ = server.request("GET", "/api/state", headers={
+            "Host": f"{name}:{server.port}", "Origin": f"http://{name}:{server.port}"})
+        assert status == 200, name

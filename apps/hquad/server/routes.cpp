@@ -163,6 +163,28 @@ bool is_api_path(const std::string& p) {
 
 }  // namespace
 
+void add_origin_check(httplib::Server& server, const std::string& host, int port) {
+  const std::string p = ":" + std::to_string(port);
+  const bool loopback = host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+  std::set<std::string> hosts = {"127.0.0.1" + p, "localhost" + p, "[::1]" + p};
+  hosts.insert((host.find(':') != std::string::npos ? "[" + host + "]" : host) + p);
+  server.set_pre_routing_handler([hosts, loopback](const httplib::Request& req, httplib::Response& res) {
+    const std::string h = req.get_header_value("Host");
+    if (loopback && !hosts.count(h)) {
+      send_error(res, 403, "Host '" + h + "' is not this server's address (open it as http://127.0.0.1:PORT/)");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const std::string origin = req.get_header_value("Origin");
+    const std::string prefix = "http://";
+    if (!origin.empty() &&
+        !(origin.rfind(prefix, 0) == 0 && (hosts.count(origin.substr(prefix.size())) || origin.substr(prefix.size()) == h))) {
+      send_error(res, 403, "requests from another site (Origin '" + origin + "') are refused");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+}
+
 void add_routes(httplib::Server& server, Session& session, const RouteOptions& o) {
   Session& s = session;
   server.Get("/api/state", [&s](const httplib::Request&, httplib::Response& res) {

@@ -22,6 +22,13 @@ struct RouteOptions {
   int json_depth = 32;
 };
 
+/// Refuses (403, JSON) requests that a web page elsewhere made the browser
+/// send: with a loopback `host` (the default), a Host header other than
+/// this server's loopback names with `port` (DNS rebinding); whatever the
+/// host, an Origin header of another site (a cross-site form POST).
+/// Call once the port is known, before listening.
+void add_origin_check(httplib::Server& server, const std::string& host, int port);
+
 /// Registers every route of the API and the static files on `server`,
 /// answering from `session` (which must outlive the server).
 void add_routes(httplib::Server& server, Session& session, const RouteOptions& options);
