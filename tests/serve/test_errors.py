@@ -170,3 +170,13 @@ def test_requests_another_site_made_the_browser_send_are_403(server):
         status, _, _ = server.request("GET", "/api/state", headers={
             "Host": f"{name}:{server.port}", "Origin": f"http://{name}:{server.port}"})
         assert status == 200, name
+
+
+def test_bytes_that_are_not_utf8_still_get_a_json_400(server):
+    # The parser's and readers' messages quote the input; the answer must
+    # stay JSON (a found case: 500 "invalid UTF-8 byte" from the JSON dump).
+    junk = bytes([0xf5, 0x83, 0x92, 0x60, 0x2d, 0x27, 0x40, 0x6d, 0x37, 0xf1]) * 20
+    for path in ("/api/field", "/api/remesh", "/api/constraints/auto", "/api/mesh?name=a.glb",
+                 "/api/mesh?name=a.obj", "/api/mesh?name=a.ply"):
+        status, msg = server.error("POST", path, junk)
+        assert status == 400, (path, status, msg)

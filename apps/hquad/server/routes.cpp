@@ -19,14 +19,21 @@ namespace {
 
 namespace api = hquad::api;
 
+// JSON text of `j`. Messages may quote the request (a reader's error
+// quoting a malformed file, a file name): bytes that are not UTF-8 become
+// U+FFFD instead of failing the answer.
+std::string dump(const Json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
+
 void send_error(httplib::Response& res, int status, const std::string& message) {
   res.status = status;
-  res.set_content(Json({{"error", message}}).dump(), "application/json");
+  res.set_content(dump(Json({{"error", message}})), "application/json");
 }
 
 void send_json(httplib::Response& res, const Json& j, int status = 200) {
   res.status = status;
-  res.set_content(j.dump(), "application/json");
+  res.set_content(dump(j), "application/json");
 }
 
 // Runs a handler, mapping what it throws to a status: the request's fault
@@ -263,7 +270,7 @@ void add_routes(httplib::Server& server, Session& session, const RouteOptions& o
     guarded(res, [&] {
       const auto job = done_job(s, req.matches[1]);
       res.set_header("Content-Disposition", "attachment; filename=\"report.json\"");
-      res.set_content(job->report.dump(2) + "\n", "application/json");
+      res.set_content(dump(job->report, 2) + "\n", "application/json");
     });
   });
 
