@@ -16,6 +16,16 @@ option(HQUAD_STRICT "Treat warnings as errors" OFF)
 option(HQUAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HQUAD_BUILD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
 option(HQUAD_BUILD_PYTHON "Build the Python module (python/) when Python 3 and pybind11 are found" ON)
+# The viewer's web page (web/, built with npm and esbuild) for `hquad serve`;
+# on by default where npm and node are found.
+find_program(HQUAD_NPM npm)
+find_program(HQUAD_NODE NAMES node nodejs)
+if(HQUAD_NPM AND HQUAD_NODE)
+  set(_hquad_web_default ON)
+else()
+  set(_hquad_web_default OFF)
+endif()
+option(HQUAD_BUILD_WEB "Build the viewer's web page (web/) with npm; needs node and npm" ${_hquad_web_default})
 
 add_compile_options(-Wall -Wextra -Wshadow)
 if(HQUAD_STRICT)
@@ -101,6 +111,13 @@ set_target_properties(hquad_cli PROPERTIES OUTPUT_NAME hquad RUNTIME_OUTPUT_DIRE
 target_link_libraries(hquad_cli PRIVATE hquad::hquad nlohmann_json::nlohmann_json TBB::tbb)
 if(TARGET CLI11::CLI11)
   target_link_libraries(hquad_cli PRIVATE CLI11::CLI11)
+endif()
+
+if(HQUAD_BUILD_WEB)
+  if(NOT HQUAD_NPM OR NOT HQUAD_NODE)
+    message(FATAL_ERROR "HQUAD_BUILD_WEB needs node and npm (scripts/install-deps.sh installs them)")
+  endif()
+  include(web)
 endif()
 
 if(HQUAD_BUILD_TESTS)

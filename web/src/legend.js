@@ -1,0 +1,27 @@
+// The legend over the view (colour ramp of u, marker and line keys) and the
+// critical-point panel: counts of the field's minima, maxima and saddles.
+import { colormapCss } from './field_material.js';
+
+const $ = (id) => document.getElementById(id);
+
+export function initLegend() {
+  $('legend-ramp').style.background = colormapCss();
+}
+
+/** Shows or hides the legend's parts: the field ramp, the line keys. */
+export function updateLegend({ visible, lines }) {
+  $('legend').hidden = !visible;
+  for (const li of document.querySelectorAll('.lines-key')) li.hidden = !lines;
+}
+
+/** field: a POST /api/field answer, or null while none is shown. */
+export function renderCritical(field) {
+  const count = (k) => (field ? String(field.critical?.[k]?.length ?? 0) : '–');
+  $('crit-minima').textContent = count('minima');
+  $('crit-maxima').textContent = count('maxima');
+  $('crit-saddles').textContent = count('saddles');
+  $('crit-morse').textContent = field ? (field.morse_ok ? 'ok' : 'failed') : '–';
+  $('crit-morse').title = field && !field.morse_ok ? 'minima - saddles + maxima differs from the Euler characteristic' : '';
+  $('field-time').textContent = field ? `${(field.solve_seconds * 1000).toFixed(0)} ms (${field.weights})` : '–';
+  $('critical-panel').dataset.field = field ? field.field : '';
+}
