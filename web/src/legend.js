@@ -9,8 +9,9 @@ export function initLegend() {
 }
 
 /** Shows or hides the legend's parts: the field ramp, the line keys. */
-export function updateLegend({ visible, lines }) {
+export function updateLegend({ visible, ramp, lines }) {
   $('legend').hidden = !visible;
+  document.querySelector('.legend-bar').hidden = !ramp;
   for (const li of document.querySelectorAll('.lines-key')) li.hidden = !lines;
 }
 

@@ -147,8 +147,8 @@ async function updateField() {
       const field = await api.solveField(input.meshId, constraintFile(), optionsPanel.weights());
       const u = await api.getFieldValues(field.field);
       if (state.input !== input || state.fieldAgain) continue;
-      input.setField($('show-field').checked ? u : null);
       input.fieldValues = u;
+      applyViewToggles();
       state.field = field;
       markers.setCriticalPoints(field.points);
       renderCritical(field);
@@ -161,7 +161,8 @@ async function updateField() {
     // The list stays as the user made it (so it can be fixed); the view
     // shows no field rather than one that does not belong to the list.
     state.field = null;
-    state.input?.setField(null);
+    if (state.input) state.input.fieldValues = null;
+    applyViewToggles();
     markers.setCriticalPoints([]);
     renderCritical(null);
     document.body.dataset.fieldState = 'error';
@@ -314,8 +315,10 @@ function applyViewToggles() {
   markers.group.visible = $('show-markers').checked;
   result.meshGroup.visible = resultShown;
   result.linesGroup.visible = $('show-lines').checked && !!result.mesh;
+  const fieldShown = !!input && $('show-input').checked && $('show-field').checked && !!input.fieldValues;
   updateLegend({
-    visible: !!input && (($('show-input').checked && $('show-field').checked) || $('show-markers').checked || result.linesGroup.visible),
+    visible: !!input && (fieldShown || $('show-markers').checked || result.linesGroup.visible),
+    ramp: fieldShown,
     lines: result.linesGroup.visible,
   });
   viewport.requestRender();
@@ -392,6 +395,7 @@ $('remesh').addEventListener('click', async () => {
     // surfaces do not fight for the same pixels (the toggles bring it back).
     $('show-input').checked = false;
     applyViewToggles();
+    $('result-section').scrollIntoView({ block: 'nearest' });
     document.body.dataset.result = done.job;
     status(`Remeshed: ${done.report.vertices} vertices, ${done.report.faces} faces.`);
   } catch (err) {

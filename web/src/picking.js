@@ -5,6 +5,7 @@
 import * as THREE from 'three';
 
 const CLICK_SLOP_PX = 4; // a press that moves less than this is a click, not an orbit
+const JITTER_PX = [[0, 0], [0.5, 0], [-0.5, 0], [0, 0.5], [0, -0.5]];
 
 export class SurfacePicker {
   /**
@@ -38,9 +39,15 @@ export class SurfacePicker {
   surfaceAt(event) {
     const input = this.getInput();
     if (!input || !input.surface.visible) return null;
-    const hit = this.ray(event).intersectObject(input.surface, false)[0];
-    if (!hit) return null;
-    return { vertex: input.nearestVertexOfHit(hit.faceIndex, hit.point), point: hit.point };
+    // A ray through a vertex or along an edge can slip between the
+    // triangles' own tests (rounding), so a miss is retried half a pixel
+    // away before the click counts as off the surface.
+    for (const [dx, dy] of JITTER_PX) {
+      const e = { clientX: event.clientX + dx, clientY: event.clientY + dy };
+      const hit = this.ray(e).intersectObject(input.surface, false)[0];
+      if (hit) return { vertex: input.nearestVertexOfHit(hit.faceIndex, hit.point), point: hit.point };
+    }
+    return null;
   }
 
   down(event) {
