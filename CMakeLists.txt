@@ -133,3 +133,8 @@ endif()
 if(HQUAD_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+# `cmake --install`: the program into bin/ and, with HQUAD_BUILD_WEB, its page
+# into share/hquad/web (cmake/web.cmake), where `hquad serve` looks for it
+# beside the installed binary.
+install(TARGETS hquad_cli RUNTIME DESTINATION bin)

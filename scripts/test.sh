@@ -8,6 +8,13 @@ ctest --test-dir build --output-on-failure -j"$(nproc)"
 test -f build/python/hquad/__init__.py || { echo "test.sh: the Python module was not built" >&2; exit 1; }
 PYTHONPATH="$PWD/build/python" HQUAD_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
 
+# The viewer (issue 14): the built page in Debian's headless chromium against
+# a real `hquad serve` on the sample mesh (tests/web/; screenshots go to
+# build/test-artifacts/).
+stage_start=$SECONDS
+node --test tests/web/
+echo "test.sh: browser test took $((SECONDS - stage_start)) s"
+
 # A sharded `hquad batch` on a real single-node Slurm (installed, started and
 # stopped by the script), checked against a local batch of the same jobs.
 stage_start=$SECONDS
