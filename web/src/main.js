@@ -105,6 +105,7 @@ async function showMesh(meshInfo) {
   applyViewToggles();
   refreshConstraints();
   document.body.dataset.mesh = meshInfo.id;
+  document.title = `${meshInfo.name} — hquad viewer`;
   await updateField();
 }
 
@@ -256,9 +257,21 @@ new SurfacePicker(viewport, () => state.input, markers, {
     if (!item || item.anchors[pick.anchor].vertex === vertex) return;
     item.anchors[pick.anchor] = { vertex, position: null };
     refreshConstraints();
+    // The field follows the pin while it moves: solves are coalesced, so
+    // this asks for at most one more solve after the one under way.
+    if (item !== state.pending) updateField();
   },
   onDragEnd: (pick, moved) => {
     if (moved && state.pending?.id !== pick.id) updateField();
+  },
+  onHover: (hit) => {
+    const el = $('hover');
+    if (!hit || !state.input) {
+      el.textContent = '';
+      return;
+    }
+    const u = state.input.fieldValues?.[hit.vertex];
+    el.textContent = `vertex ${state.input.inputVertex[hit.vertex]}` + (u === undefined ? '' : ` · u = ${u.toFixed(3)}`);
   },
 });
 

@@ -10,7 +10,8 @@ const JITTER_PX = [[0, 0], [0.5, 0], [-0.5, 0], [0, 0.5], [0, -0.5]];
 export class SurfacePicker {
   /**
    * viewport: the Viewport; getInput(): the InputMesh or null; markers: Markers.
-   * handlers: {onClick(vertex, point, event), onPinDown(pick), onDrag(pick, vertex), onDragEnd(pick, moved)}.
+   * handlers: {onClick(vertex, point, event), onPinDown(pick), onDrag(pick, vertex), onDragEnd(pick, moved),
+   *   onHover({vertex, point} | null)}.
    */
   constructor(viewport, getInput, markers, handlers) {
     this.viewport = viewport;
@@ -71,10 +72,24 @@ export class SurfacePicker {
       }
       return;
     }
-    if (!this.press && this.getInput()) {
-      const overPin = this.markers.constraints.visible && this.markers.pickConstraint(this.ray(event)).length > 0;
+    if (!this.press && this.getInput()) this.hoverSoon(event);
+  }
+
+  // Hover feedback (the cursor over a pin, the vertex and u under the
+  // pointer) once per frame at most: a ray cast per mouse event would lag on
+  // a large mesh.
+  hoverSoon(event) {
+    const had = this.hoverEvent;
+    this.hoverEvent = { clientX: event.clientX, clientY: event.clientY };
+    if (had) return;
+    requestAnimationFrame(() => {
+      const e = this.hoverEvent;
+      this.hoverEvent = null;
+      if (this.press || !this.getInput()) return;
+      const overPin = this.markers.constraints.visible && this.markers.pickConstraint(this.ray(e)).length > 0;
       this.viewport.canvas.style.cursor = overPin ? 'grab' : 'crosshair';
-    }
+      this.handlers.onHover?.(this.surfaceAt(e));
+    });
   }
 
   up(event) {
