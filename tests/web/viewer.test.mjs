@@ -169,7 +169,8 @@ test('the viewer places a minimum and a maximum, remeshes, and its OBJ is a clos
   assert.match(await text('stat-vertices'), /% of 3,000/);
   await page.screenshot({ path: path.join(artifacts, 'viewer_result.png') });
   await page.click('#show-lines');
-  await page.screenshot({ path: path.join(artifacts, 'viewer_result_lines.png') });
+  await page.click('#show-beside');
+  await page.screenshot({ path: path.join(artifacts, 'viewer_beside_lines.png') });
 
   // The downloaded OBJ passes the project's own checks: closed, manifold,
   // oriented (--strict refuses anything else), the input's Euler characteristic.

@@ -16,12 +16,22 @@ async function check(response) {
   throw err;
 }
 
+// fetch() rejects only when the server cannot be reached at all (stopped,
+// or the network is down): say so in words a user can act on.
+async function request(path, init) {
+  try {
+    return await fetch(path, init);
+  } catch (err) {
+    throw new Error(`cannot reach the hquad server (${err.message}): is \`hquad serve\` still running?`);
+  }
+}
+
 async function getJson(path) {
-  return (await check(await fetch(path))).json();
+  return (await check(await request(path))).json();
 }
 
 async function postJson(path, body) {
-  const response = await fetch(path, {
+  const response = await request(path, {
     method: 'POST',
     headers: { 'Content-Type': 'application/json' },
     body: JSON.stringify(body),
@@ -30,7 +40,7 @@ async function postJson(path, body) {
 }
 
 async function getBinary(path) {
-  return (await check(await fetch(path))).arrayBuffer();
+  return (await check(await request(path))).arrayBuffer();
 }
 
 // Reads `count` little-endian uint32 / float32 from `buffer` at byte `offset`.
@@ -53,7 +63,7 @@ export function getState() {
 
 /** POST /api/mesh?name=... with the file's bytes -> MESHINFO. */
 export async function uploadMesh(file) {
-  const response = await fetch(`/api/mesh?name=${encodeURIComponent(file.name)}`, {
+  const response = await request(`/api/mesh?name=${encodeURIComponent(file.name)}`, {
     method: 'POST',
     headers: { 'Content-Type': 'application/octet-stream' },
     body: file,
@@ -66,7 +76,7 @@ export async function uploadMesh(file) {
  * triangles: Uint32Array(3nt), inputVertex: Uint32Array(nv)} of the PREPARED mesh.
  */
 export async function getGeometry() {
-  const response = await check(await fetch('/api/mesh/geometry'));
+  const response = await check(await request('/api/mesh/geometry'));
   const meshId = response.headers.get('X-Hquad-Mesh');
   const buffer = await response.arrayBuffer();
   const [nv, nt] = u32(buffer, 0, 2);

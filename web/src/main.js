@@ -89,8 +89,8 @@ async function showMesh(meshInfo) {
   result.clear();
   setResultDownloads(null);
   $('result-section').hidden = true;
-  $('show-result').disabled = $('show-lines').disabled = true;
-  $('show-result').checked = $('show-lines').checked = false;
+  $('show-result').disabled = $('show-lines').disabled = $('show-beside').disabled = true;
+  $('show-result').checked = $('show-lines').checked = $('show-beside').checked = false;
   $('show-input').checked = true;
   viewport.scene.add(state.input.group);
   markers.setScale(meshInfo.diagonal);
@@ -318,6 +318,12 @@ bindFilePicker('open-mesh', 'mesh-file', openMeshFile);
 function applyViewToggles() {
   const input = state.input;
   const resultShown = $('show-result').checked && !!result.mesh;
+  // Beside: the result moved right by the input's width and a gap, the input
+  // shown, so the two can be compared at once.
+  const beside = $('show-beside').checked && resultShown && !!state.meshInfo;
+  if (beside) $('show-input').checked = true;
+  const [lo, hi] = state.meshInfo?.bbox ?? [[0, 0, 0], [0, 0, 0]];
+  result.group.position.x = beside ? (hi[0] - lo[0]) * 1.15 : 0;
   if (input) {
     input.surface.visible = $('show-input').checked;
     input.wireframe.visible = $('show-wireframe').checked && $('show-input').checked;
@@ -337,9 +343,15 @@ function applyViewToggles() {
   viewport.requestRender();
 }
 
-for (const id of ['show-input', 'show-field', 'show-wireframe', 'show-markers', 'show-result', 'show-lines', 'isoline-count']) {
+for (const id of ['show-input', 'show-field', 'show-wireframe', 'show-markers', 'show-result', 'show-lines', 'show-beside', 'isoline-count']) {
   $(id).addEventListener(id === 'isoline-count' ? 'input' : 'change', applyViewToggles);
 }
+$('show-beside').addEventListener('change', () => {
+  if (!state.meshInfo) return;
+  const [lo, hi] = state.meshInfo.bbox;
+  const shift = $('show-beside').checked ? (hi[0] - lo[0]) * 1.15 : 0;
+  viewport.fit([lo, [hi[0] + shift, hi[1], hi[2]]]);
+});
 $('opt-weights').addEventListener('change', () => updateField());
 $('reset-view').addEventListener('click', () => viewport.resetView());
 
@@ -402,7 +414,7 @@ $('remesh').addEventListener('click', async () => {
     renderStats(done.report, result.meshStats(), target);
     setResultDownloads(done.job);
     $('result-section').hidden = false;
-    $('show-result').disabled = $('show-lines').disabled = false;
+    $('show-result').disabled = $('show-lines').disabled = $('show-beside').disabled = false;
     $('show-result').checked = true;
     // The result is drawn where the input is: hide the input so the two
     // surfaces do not fight for the same pixels (the toggles bring it back).

@@ -16,6 +16,8 @@ export class OptionsPanel {
 
   syncSizeBy() {
     const bySpacing = document.querySelector('input[name="size-by"]:checked').value === 'spacing';
+    // Switching to a spacing starts from the suggestion rather than an empty field.
+    if (bySpacing && !$('opt-spacing').value) $('opt-spacing').value = $('opt-spacing').placeholder;
     $('opt-spacing').disabled = !bySpacing;
     $('opt-target').disabled = bySpacing;
   }

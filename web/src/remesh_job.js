@@ -36,6 +36,8 @@ export class RemeshRunner {
    */
   async run(meshId, constraints, options) {
     this.showProgress(0, 'starting…', false);
+    const started = performance.now();
+    const elapsed = () => `${((performance.now() - started) / 1000).toFixed(1)} s`;
     const { job } = await api.startRemesh(meshId, constraints, options);
     this.current = job;
     for (;;) {
@@ -45,11 +47,11 @@ export class RemeshRunner {
       if (this.current !== job) return null;
       if (s.state === 'running') {
         const done = (s.stages_done ?? []).length;
-        this.showProgress(s.fraction ?? 0, `${stageName(s.stage)}… (${done} stage${done === 1 ? '' : 's'} done)`, false);
+        this.showProgress(s.fraction ?? 0, `${stageName(s.stage)}… (${done} stage${done === 1 ? '' : 's'} done, ${elapsed()})`, false);
         continue;
       }
       if (s.state === 'done') {
-        this.showProgress(1, 'done', false);
+        this.showProgress(1, `done in ${elapsed()}`, false);
         return s;
       }
       if (s.state === 'cancelled') return null;
