@@ -106,7 +106,11 @@ after(async () => {
   if (server && server.exitCode === null) {
     const exited = new Promise((r) => server.once('exit', (code, signal) => r({ code, signal })));
     server.kill('SIGINT');
-    const { code } = await exited;
+    // A server that does not stop is a failure, not a hung test run.
+    const timer = setTimeout(() => server.kill('SIGKILL'), 10000);
+    const { code, signal } = await exited;
+    clearTimeout(timer);
+    assert.equal(signal, null, 'hquad serve stops on SIGINT within 10 s');
     assert.equal(code, 0, 'hquad serve exits 0 on SIGINT');
   }
 });
