@@ -170,7 +170,8 @@ test('the viewer places a minimum and a maximum, remeshes, and its OBJ is a clos
   await page.waitForFunction(() => !!document.body.dataset.result, { timeout: 45000 });
   const vertices = Number(await page.$eval('#stats', (e) => e.dataset.vertices));
   assert.ok(Math.abs(vertices - TARGET) <= 0.1 * TARGET, `${vertices} vertices for a target of ${TARGET}`);
-  assert.match(await text('stat-vertices'), /% of 3,000/);
+  assert.equal(await text('stat-target'), '3,000');
+  assert.match(await text('stat-vertices'), /^[\d,]+ \([+−]\d+\.\d%\)$/);
   await page.screenshot({ path: path.join(artifacts, 'viewer_result.png') });
   await page.click('#show-lines');
   await page.click('#show-beside');

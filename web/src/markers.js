@@ -41,7 +41,7 @@ export class Markers {
 
   /** Marker sizes follow the model: a fraction of its bounding-box diagonal. */
   setScale(diagonal) {
-    this.radius = diagonal * 0.007;
+    this.radius = diagonal * 0.009;
   }
 
   clearGroup(group) {

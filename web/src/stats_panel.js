@@ -2,6 +2,9 @@
 // writes) and from the mesh itself (faces by size, irregular vertices).
 const $ = (id) => document.getElementById(id);
 
+const PIPELINE_ORDER = ['read', 'prepare', 'field', 'gradient', 'spacing', 'features', 'tracing', 'extraction',
+  't-junctions', 'conforming', 'triangulate', 'write'];
+
 function fmt(x, digits = 3) {
   if (typeof x !== 'number') return String(x ?? '–');
   return Number.isInteger(x) ? x.toLocaleString('en-US') : x.toPrecision(digits);
@@ -13,8 +16,9 @@ export function renderStats(report, meshStats, target) {
   const row = (name, value, id) => rows.push([name, value, id]);
   const head = (name) => rows.push([name, null, null, true]);
   const vertices = report.vertices ?? meshStats?.vertices;
-  const off = target ? ` (${vertices >= target ? '+' : ''}${(((vertices - target) / target) * 100).toFixed(1)}% of ${fmt(target)})` : '';
+  const off = target ? ` (${vertices >= target ? '+' : '−'}${Math.abs(((vertices - target) / target) * 100).toFixed(1)}%)` : '';
   row('Vertices', `${fmt(vertices)}${off}`, 'stat-vertices');
+  if (target) row('Target', fmt(target), 'stat-target');
   row('Faces', fmt(report.faces ?? meshStats?.faces), 'stat-faces');
   const bySize = report.faces_by_size ?? meshStats?.bySize ?? {};
   const total = Object.values(bySize).reduce((a, b) => a + b, 0);
@@ -27,7 +31,7 @@ export function renderStats(report, meshStats, target) {
   }
   head('Layout');
   if (meshStats) row('Irregular vertices', fmt(meshStats.irregular), 'stat-irregular');
-  row('Singularities (min / max / saddle)', `${fmt(report.minima)} / ${fmt(report.maxima)} / ${fmt(report.saddles)}`);
+  row('Critical points (min/max/saddle)', `${fmt(report.minima)} / ${fmt(report.maxima)} / ${fmt(report.saddles)}`);
   if ('t_junctions' in report) row('T-junctions', fmt(report.t_junctions));
   row('Gradient lines / isolines', `${fmt(report.gradient_lines)} / ${fmt(report.isolines)}`);
   row('Spacing', fmt(report.spacing));
@@ -37,7 +41,13 @@ export function renderStats(report, meshStats, target) {
   if (report.stages) {
     const total = Object.values(report.stages).reduce((a, b) => a + b, 0);
     head(`Stage times (${total.toFixed(2)} s)`);
-    for (const [stage, seconds] of Object.entries(report.stages)) row(`  ${stage}`, `${seconds.toFixed(3)} s`);
+    // In the pipeline's order (the report's object is sorted by name).
+    const rank = (stage) => {
+      const i = PIPELINE_ORDER.indexOf(stage);
+      return i < 0 ? PIPELINE_ORDER.length : i;
+    };
+    const stages = Object.entries(report.stages).sort((a, b) => rank(a[0]) - rank(b[0]));
+    for (const [stage, seconds] of stages) row(`  ${stage}`, `${seconds.toFixed(3)} s`);
   }
   const table = $('stats');
   table.replaceChildren();
