@@ -173,8 +173,9 @@ test('the viewer places a minimum and a maximum, remeshes, and its OBJ is a clos
   assert.equal(await text('stat-target'), '3,000');
   assert.match(await text('stat-vertices'), /^[\d,]+ \([+−]\d+\.\d%\)$/);
   await page.screenshot({ path: path.join(artifacts, 'viewer_result.png') });
-  await page.click('#show-lines');
   await page.click('#show-beside');
+  await page.screenshot({ path: path.join(artifacts, 'viewer_beside.png') });
+  await page.click('#show-lines');
   await page.screenshot({ path: path.join(artifacts, 'viewer_beside_lines.png') });
 
   // The downloaded OBJ passes the project's own checks: closed, manifold,

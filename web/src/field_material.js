@@ -84,8 +84,12 @@ void main() {
     // Distance to the nearest level k / isolines, in pixels (fwidth): lines
     // one pixel wide at any zoom, anti-aliased.
     float s = vU * isolines;
-    float d = abs(fract(s + 0.5) - 0.5) / max(fwidth(s), 1e-6);
-    float line = 1.0 - smoothstep(0.5, 1.5, d);
+    float w = fwidth(s);
+    float d = abs(fract(s + 0.5) - 0.5) / max(w, 1e-6);
+    // A plateau (a constraint curve's triangles, all at one value) has no
+    // gradient: a level equal to its value would paint it solid, so lines
+    // are drawn only where u changes; the plateau's border still shows one.
+    float line = w < 1e-5 ? 0.0 : 1.0 - smoothstep(0.5, 1.5, d);
     color = mix(color, vec3(0.08), 0.8 * line);
   }
   gl_FragColor = vec4(color, 1.0);

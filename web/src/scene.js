@@ -63,11 +63,24 @@ export class Viewport {
     const max = new THREE.Vector3(...bbox[1]);
     const center = min.clone().add(max).multiplyScalar(0.5);
     this.diagonal = Math.max(max.distanceTo(min), 1e-9);
-    const radius = this.diagonal / 2;
-    const distance = radius / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2)) * 1.05;
     const direction = new THREE.Vector3(0.35, 0.3, 1).normalize();
+    // The nearest distance from which every corner of the box is in view
+    // (with a 5% margin): a corner at (x, y) across and z towards the camera
+    // needs d - z >= |x| / tan(hfov/2) and >= |y| / tan(vfov/2). Tighter than
+    // the bounding sphere for long or wide boxes (the result beside the input).
+    const right = new THREE.Vector3(0, 1, 0).cross(direction).normalize();
+    const up = direction.clone().cross(right);
+    const tanV = Math.tan(THREE.MathUtils.degToRad(this.camera.fov / 2)) / 1.05;
+    const tanH = tanV * this.camera.aspect;
+    let distance = 0;
+    for (let k = 0; k < 8; ++k) {
+      const c = new THREE.Vector3(k & 1 ? max.x : min.x, k & 2 ? max.y : min.y, k & 4 ? max.z : min.z).sub(center);
+      const z = c.dot(direction);
+      distance = Math.max(distance, z + Math.abs(c.dot(right)) / tanH, z + Math.abs(c.dot(up)) / tanV);
+    }
+    distance = Math.max(distance, this.diagonal * 0.05);
     this.camera.near = distance / 100;
-    this.camera.far = distance * 10;
+    this.camera.far = distance + this.diagonal * 10;
     this.camera.position.copy(center).addScaledVector(direction, distance);
     this.camera.up.set(0, 1, 0);
     this.camera.updateProjectionMatrix();
