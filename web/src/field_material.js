@@ -89,7 +89,12 @@ void main() {
     // A plateau (a constraint curve's triangles, all at one value) has no
     // gradient: a level equal to its value would paint it solid, so lines
     // are drawn only where u changes; the plateau's border still shows one.
-    float line = w < 1e-5 ? 0.0 : 1.0 - smoothstep(0.5, 1.5, d);
+    // Levels 0 and 1 are the extremes themselves (the constrained minima and
+    // maxima), not isolines: drawn, they smear over the triangles around a
+    // constrained loop.
+    float level = floor(s + 0.5);
+    bool inner = level > 0.5 && level < isolines - 0.5;
+    float line = (w < 1e-5 || !inner) ? 0.0 : 1.0 - smoothstep(0.5, 1.5, d);
     color = mix(color, vec3(0.08), 0.8 * line);
   }
   gl_FragColor = vec4(color, 1.0);

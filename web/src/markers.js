@@ -82,25 +82,34 @@ export class Markers {
     for (const item of all) {
       const isSelected = item.id === selected || item === pending;
       const color = isSelected ? new THREE.Color(SELECTED_COLOR) : valueColor(item.value);
+      const isPoint = item.shape === 'point';
       item.anchors.forEach((a, k) => {
         const { base, head } = place(a);
-        const pin = outlined(octahedron, color, this.radius * 1.1);
-        pin.position.copy(head);
+        // A point is a pin on a stick (it stands clear of the extremum's
+        // sphere); the points of a curve or loop are small beads on the
+        // surface, so a loop of many points stays a readable line.
+        const pin = outlined(octahedron, color, this.radius * (isPoint ? 1.1 : 0.6));
+        pin.position.copy(isPoint ? head : base);
         pin.userData.pick = { id: item.id, anchor: k };
         this.constraints.add(pin);
-        const stick = new THREE.Line(
-          new THREE.BufferGeometry().setFromPoints([base, head]),
-          new THREE.LineBasicMaterial({ color: 0x111111 }),
-        );
-        this.constraints.add(stick);
+        if (isPoint) {
+          const stick = new THREE.Line(
+            new THREE.BufferGeometry().setFromPoints([base, head]),
+            new THREE.LineBasicMaterial({ color: 0x111111 }),
+          );
+          this.constraints.add(stick);
+        }
       });
-      if (item.shape !== 'point' && item.anchors.length > 1) {
-        // The server joins the points by shortest edge paths; the straight
-        // chords between the pin heads show the order the points were given.
-        const heads = item.anchors.map((a) => place(a).head);
-        if (item.shape === 'loop' && item !== pending) heads.push(heads[0]);
+      if (!isPoint && item.anchors.length > 1) {
+        // The server joins the points by shortest edge paths; straight chords
+        // between them, lifted a little off the surface, show their order.
+        const pts = item.anchors.map((a) => {
+          const { base, head } = place(a);
+          return base.lerp(head, 0.15);
+        });
+        if (item.shape === 'loop' && item !== pending) pts.push(pts[0]);
         const line = new THREE.Line(
-          new THREE.BufferGeometry().setFromPoints(heads),
+          new THREE.BufferGeometry().setFromPoints(pts),
           new THREE.LineBasicMaterial({ color: isSelected ? SELECTED_COLOR : 0xffffff }),
         );
         this.constraints.add(line);

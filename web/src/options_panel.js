@@ -33,25 +33,30 @@ export class OptionsPanel {
 
   /** The options object of POST /api/remesh; throws an Error naming a bad field. */
   options() {
-    const number = (id, name, { min = -Infinity, max = Infinity, integer = false } = {}) => {
+    // above: the value must be greater than this; min / max: inclusive bounds.
+    const number = (id, name, { above = -Infinity, min = -Infinity, max = Infinity, integer = false } = {}) => {
       const el = $(id);
       const x = Number(el.value);
-      if (el.value.trim() === '' || !Number.isFinite(x) || x < min || x > max || (integer && !Number.isInteger(x))) {
+      if (el.value.trim() === '' || !Number.isFinite(x) || x <= above || x < min || x > max || (integer && !Number.isInteger(x))) {
         el.focus();
+        const bounds = [];
+        if (Number.isFinite(above)) bounds.push(`greater than ${above}`);
+        if (Number.isFinite(min)) bounds.push(`at least ${min}`);
+        if (Number.isFinite(max)) bounds.push(`at most ${max}`);
         throw new Error(`${name}: "${el.value}" is not ${integer ? 'a whole number' : 'a number'}` +
-          (Number.isFinite(min) ? ` of at least ${min}` : '') + (Number.isFinite(max) ? ` and at most ${max}` : ''));
+          (bounds.length ? ` ${bounds.join(' and ')}` : ''));
       }
       return x;
     };
     const o = {};
     if (document.querySelector('input[name="size-by"]:checked').value === 'spacing') {
-      o.spacing = number('opt-spacing', 'Spacing', { min: Number.MIN_VALUE });
+      o.spacing = number('opt-spacing', 'Spacing', { above: 0 });
     } else {
       o.target_vertices = number('opt-target', 'Target vertices', { min: 4, integer: true });
     }
     const alpha = number('opt-alpha', 'Alpha', { min: 0 });
     if (alpha !== 1) o.alpha = alpha;
-    const tau = number('opt-tau', 'Tau', { min: Number.MIN_VALUE, max: 1 });
+    const tau = number('opt-tau', 'Tau', { above: 0, max: 1 });
     if (tau !== 0.5) o.tau = tau;
     if (this.weights() !== 'cotan') o.weights = this.weights();
     if ($('opt-no-features').checked) o.no_features = true;
