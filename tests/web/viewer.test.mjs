@@ -165,9 +165,18 @@ test('the viewer places a minimum and a maximum, remeshes, and its OBJ is a clos
   });
   assert.deepEqual(saved, { points: [{ vertex: inputVertex[0], value: 'min' }, { vertex: inputVertex[1], value: 'max' }] });
 
+  // A first remesh for another target, superseded at once by the second.
+  await page.$eval('#opt-target', (e) => (e.value = '1500'));
+  await page.click('#remesh');
+  await page.waitForFunction(() => !!window.hquadViewer.runner.current);
+  const first = await page.evaluate(() => window.hquadViewer.runner.current);
   await page.$eval('#opt-target', (e, t) => (e.value = String(t)), TARGET);
   await page.click('#remesh');
+  await page.waitForFunction((j) => (window.hquadViewer.runner.current ?? j) !== j, {}, first);
   await page.waitForFunction(() => !!document.body.dataset.result, { timeout: 45000 });
+  const second = await page.evaluate(() => window.hquadViewer.runner.current);
+  assert.equal(await page.evaluate(() => document.body.dataset.result), second, 'the result shown is the second remesh');
+  assert.match(await text('progress-text'), /^done in /);
   const vertices = Number(await page.$eval('#stats', (e) => e.dataset.vertices));
   assert.ok(Math.abs(vertices - TARGET) <= 0.1 * TARGET, `${vertices} vertices for a target of ${TARGET}`);
   assert.equal(await text('stat-target'), '3,000');

@@ -433,6 +433,7 @@ $('remesh').addEventListener('click', async () => {
 window.hquadViewer = {
   state,
   viewport,
+  runner,
   /** Client coordinates of prepared vertex v, and whether the surface shows it there. */
   clientPointOfVertex(v) {
     const p = state.input.position(v);

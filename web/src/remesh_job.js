@@ -19,6 +19,8 @@ const STAGE_NAMES = {
   't-junctions': 'joining T-junctions',
   conforming: 'conforming',
   write: 'writing',
+  constraints: 'constraints',
+  finishing: 'finishing',
 };
 
 export function stageName(stage) {
@@ -45,16 +47,18 @@ export class RemeshRunner {
       if (this.current !== job) return null;
       const s = await api.getJob(job);
       if (this.current !== job) return null;
-      if (s.state === 'running') {
-        const done = (s.stages_done ?? []).length;
-        this.showProgress(s.fraction ?? 0, `${stageName(s.stage)}… (${done} stage${done === 1 ? '' : 's'} done, ${elapsed()})`, false);
-        continue;
-      }
       if (s.state === 'done') {
         this.showProgress(1, `done in ${elapsed()}`, false);
         return s;
       }
       if (s.state === 'cancelled') return null;
+      if (s.state !== 'failed') {
+        // running, or queued behind a superseded job that is stopping.
+        const done = (s.stages_done ?? []).length;
+        const what = s.state === 'running' ? `${stageName(s.stage)}…` : `${s.state}…`;
+        this.showProgress(s.fraction ?? 0, `${what} (${done} stage${done === 1 ? '' : 's'} done, ${elapsed()})`, false);
+        continue;
+      }
       this.showProgress(1, `failed: ${s.error ?? 'unknown error'}`, true);
       const err = new Error(s.error ?? 'the remesh failed');
       err.shown = true;
