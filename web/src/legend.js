@@ -23,6 +23,10 @@ export function renderCritical(field) {
   $('crit-saddles').textContent = count('saddles');
   $('crit-morse').textContent = field ? (field.morse_ok ? 'ok' : 'failed') : '–';
   $('crit-morse').title = field && !field.morse_ok ? 'minima - saddles + maxima differs from the Euler characteristic' : '';
-  $('field-time').textContent = field ? `${(field.solve_seconds * 1000).toFixed(0)} ms (${field.weights})` : '–';
+  const t = field?.timing;
+  $('field-time').textContent = field
+    ? `${(field.solve_seconds * 1000).toFixed(0)}` + (t ? ` / ${t.on_screen_ms.toFixed(0)}` : '') + ' ms'
+    : '–';
+  $('field-time').title = field ? `solve on the server (${field.weights} weights); from the edit to the new field drawn` : '';
   $('critical-panel').dataset.field = field ? field.field : '';
 }

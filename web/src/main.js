@@ -145,13 +145,19 @@ async function updateField() {
     do {
       state.fieldAgain = false;
       const input = state.input;
+      const started = performance.now();
       const field = await api.solveField(input.meshId, constraintFile(), optionsPanel.weights());
+      const solved = performance.now();
       const u = await api.getFieldValues(field.field);
       if (state.input !== input || state.fieldAgain) continue;
       input.fieldValues = u;
       applyViewToggles();
       state.field = field;
       markers.setCriticalPoints(field.points);
+      // Time from the edit to the new field on screen (the frame after the
+      // upload to the GPU), shown beside the server's solve time.
+      await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+      field.timing = { request_ms: solved - started, on_screen_ms: performance.now() - started };
       renderCritical(field);
       const c = field.critical;
       status(`Field: ${c.minima.length} minima, ${c.maxima.length} maxima, ${c.saddles.length} saddles` +
