@@ -339,7 +339,7 @@ function applyViewToggles() {
   }
   markers.group.visible = $('show-markers').checked;
   result.meshGroup.visible = resultShown;
-  result.linesGroup.visible = $('show-lines').checked && !!result.mesh;
+  result.setLinesVisible($('show-lines').checked && !!result.mesh);
   const fieldShown = !!input && $('show-input').checked && $('show-field').checked && !!input.fieldValues;
   updateLegend({
     visible: !!input && (fieldShown || $('show-markers').checked || result.linesGroup.visible),

@@ -70,8 +70,15 @@ export class ResultView {
     const eg = new THREE.BufferGeometry();
     eg.setAttribute('position', new THREE.BufferAttribute(positions, 3));
     eg.setIndex(edges);
-    const wire = new THREE.LineSegments(eg, new THREE.LineBasicMaterial({ color: 0x202020 }));
+    const wire = new THREE.LineSegments(eg, new THREE.LineBasicMaterial({ color: 0x202020, transparent: true }));
+    this.wire = wire;
     this.meshGroup.add(surface, wire);
+  }
+
+  /** Shows the traced lines; the polygon edges (mostly the same curves) fade under them. */
+  setLinesVisible(visible) {
+    this.linesGroup.visible = visible;
+    if (this.wire) this.wire.material.opacity = visible ? 0.3 : 1;
   }
 
   /** lines: the decoded GET /api/remesh/ID/lines answer. */
