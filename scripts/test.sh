@@ -10,6 +10,13 @@ PYTHONPATH="$PWD/build/python" HQUAD_BUILD_DIR="$PWD/build" /usr/bin/python3 -m 
 # `hquad serve` through a real HTTP client: every endpoint and bad request (docs/SERVER.md).
 HQUAD_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/serve
 
+# The viewer (issue 14): the built page in Debian's headless chromium against
+# a real `hquad serve` on the sample mesh (tests/web/; screenshots go to
+# build/test-artifacts/).
+stage_start=$SECONDS
+node --test tests/web/
+echo "test.sh: browser test took $((SECONDS - stage_start)) s"
+
 # A sharded `hquad batch` on a real single-node Slurm (installed, started and
 # stopped by the script), checked against a local batch of the same jobs.
 stage_start=$SECONDS
