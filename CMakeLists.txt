@@ -83,6 +83,8 @@ hquad_add_module(spacing hquad_field TBB::tbb)
 hquad_add_module(trace hquad_mesh TBB::tbb)
 hquad_add_module(extract hquad_trace)
 hquad_add_module(postprocess hquad_extract)
+# Mirror symmetry: the cut by a plane, the mirror and weld, the mirror distance.
+hquad_add_module(symmetry hquad_mesh)
 # Batch runs (job lists, results files, the worker process pool): no pipeline code.
 hquad_add_module(batch hquad_io nlohmann_json::nlohmann_json)
 
@@ -92,7 +94,7 @@ file(GLOB _top_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/hquad/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/hquad/api/*.cpp)
 add_library(hquad_core STATIC ${_top_src})
 target_include_directories(hquad_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(hquad_core PUBLIC hquad_batch hquad_postprocess hquad_extract hquad_trace hquad_spacing hquad_field hquad_io hquad_mesh nlohmann_json::nlohmann_json)
+target_link_libraries(hquad_core PUBLIC hquad_batch hquad_symmetry hquad_postprocess hquad_extract hquad_trace hquad_spacing hquad_field hquad_io hquad_mesh nlohmann_json::nlohmann_json)
 add_library(hquad::hquad ALIAS hquad_core)
 
 file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/hquad/*.cpp)

@@ -39,6 +39,7 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
                                  : parse_number_list(a.opt.target_vertices, "--target-vertices");
   request.field_file = a.opt.field;
   request.weld = a.opt.weld;
+  request.symmetry = symmetry_options(a.opt);
   // The constraint options (and the file's name) are checked against --field
   // with every output path before any work; the file is read next, before
   // the mesh, so a typo there fails fast.

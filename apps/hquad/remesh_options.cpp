@@ -41,10 +41,29 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
                      "meet end to end across a few quads are carried on to each other"));
   keep(cmd->add_flag("--triangulate", a.triangulate,
                      "All-triangle output: each quad split along its shorter diagonal (after --conforming if given)"));
+  keep(cmd->add_option("--symmetry", a.symmetry,
+                       "Mirror-symmetric output about the plane x, y or z through the centre of the bounding box "
+                       "(several: x,y): one part is remeshed, mirrored and welded along the plane"));
+  keep(cmd->add_option("--symmetry-plane", a.symmetry_plane,
+                       "Mirror-symmetric output about the plane nx*x + ny*y + nz*z = d, given as nx,ny,nz,d "
+                       "(the side the normal points to is remeshed)"));
+  keep(cmd->add_option("--symmetry-tolerance", a.symmetry_tolerance,
+                       "Warn when the input's mirror image strays farther than this fraction of the bounding-box "
+                       "diagonal from it"))
+      ->capture_default_str();
   const std::size_t before = cmd->get_options().size();
   add_auto(cmd, a.autoc);
   const std::vector<CLI::Option*> opts = cmd->get_options();
   for (std::size_t i = before; i < opts.size(); ++i) s.all.push_back(opts[i]);
+  return s;
+}
+
+hquad::SymmetryOptions symmetry_options(const RemeshOptionArgs& a) {
+  hquad::SymmetryOptions s;
+  s.axes = a.symmetry;
+  s.tolerance = a.symmetry_tolerance;
+  if (!a.symmetry_plane.empty()) hquad::parse_symmetry_plane(a.symmetry_plane, s);
+  hquad::check_symmetry_options(s);
   return s;
 }
 

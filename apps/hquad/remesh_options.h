@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "hquad/symmetry/symmetry_plane.h"
 
 namespace hquad_cli {
 
@@ -29,7 +30,13 @@ struct RemeshOptionArgs {
   bool conforming = false;
   bool triangulate = false;
   bool keep_t_junctions = false;
+  std::string symmetry;        // x, y, z or a list x,y
+  std::string symmetry_plane;  // nx,ny,nz,d
+  double symmetry_tolerance = 1e-3;
 };
+
+/// The symmetry options of `a` for a RemeshRequest. Throws OptionError.
+hquad::SymmetryOptions symmetry_options(const RemeshOptionArgs& a);
 
 /// The registered options, to tell which were given and to pass them on.
 struct RemeshOptionSet {
@@ -40,7 +47,8 @@ struct RemeshOptionSet {
 
 /// Registers --weld, --strict, -c, --spacing, --target-vertices, --field, --alpha,
 /// --tau, --weights, --feature-angle, --no-features, --conforming,
-/// --keep-t-junctions, --triangulate and the automatic-constraint options
+/// --keep-t-junctions, --triangulate, --symmetry, --symmetry-plane,
+/// --symmetry-tolerance and the automatic-constraint options
 /// on `cmd`, storing into `a` (which must outlive the parse).
 RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a);
 

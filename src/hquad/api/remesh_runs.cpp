@@ -65,6 +65,59 @@ void check_field_source(const RemeshRequest& request) {
 }
 
 
+// The default cluster radius is 5 h, with h estimated from the area for a
+// target count (the spacing the first run will start from).
+double h_estimate(const PreparedMesh& pm, const std::vector<PlannedRun>& plan) {
+  double area = 0;
+  for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
+  const RemeshOptions& o0 = plan.front().options;
+  return o0.spacing > 0 ? o0.spacing : std::sqrt(1.08 * area / double(o0.target_vertices));
+}
+
+void warn_about(const RemeshResult& r, const Progress& progress) {
+  if (r.features_dropped)
+    progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");
+  if (r.failed_components_kept)
+    progress.report_note("warning: the flow-line net failed on " + std::to_string(r.failed_components_kept) +
+                         " input components in every round; they are written as their input triangles");
+}
+
+// run_all with symmetry: the part on the kept side of the planes gets the
+// constraints (chosen on it, or a file's and the diameter's moved onto it)
+// and the field; each run remeshes it and mirrors it back.
+template <class OnRun>
+RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& request,
+                               const std::vector<PlannedRun>& plan, const Progress& progress,
+                               const RemeshOptions& base, OnRun on_run) {
+  if (!request.field_values.empty() || !request.field_file.empty())
+    throw OptionError("--symmetry solves the field on the part it keeps, so it cannot take a given field (--field)");
+  RemeshRunsResult out;
+  out.symmetric = true;
+  SymmetricPart part = cut_for_symmetry(mesh, request.symmetry, progress);
+  out.symmetry = part.report;
+  const PreparedMesh& pm = part.part.prepared;
+  const double h = h_estimate(mesh.prepared, plan);
+  const ConstraintRequest& cr = request.constraints;
+  if (!cr.spec.empty() || cr.diameter) {
+    // A file names input vertices, and the diameter is the whole input's.
+    out.constraints = choose_constraints(cr, mesh, 5.0 * h, progress);
+    out.constraints.vertex = constraints_on_part(part, mesh, out.constraints.vertex);
+  } else {
+    out.constraints = choose_constraints(request_on_part(part, mesh, cr), part.part, 5.0 * h, progress);
+    out.constraints.automatic = summary_on_input(part, mesh, out.constraints.automatic);
+  }
+  out.field = solve_remesh_field(pm, out.constraints.vertex, base);
+  for (const PlannedRun& run : plan) {
+    RemeshOptions o = part_options(part, run.options);
+    o.progress = progress.stage;
+    RemeshRunRecord rec{run, mirror_part_result(part, remesh_with_field(pm, out.field.u, o)), 0};
+    warn_about(rec.result, progress);
+    on_run(rec);
+    out.runs.push_back(std::move(rec));
+  }
+  return out;
+}
+
 // Solves (or reads, or takes) the one field of every run, then computes the
 // runs in order, handing each to `on_run` (which stages its file) before the
 // next, so progress lines keep their order.
@@ -73,9 +126,10 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
                          const Progress& progress, OnRun on_run) {
   HQUAD_ASSERT(!plan.empty(), "remesh_runs needs at least one planned run");
   RemeshRunsResult out;
-  const PreparedMesh& pm = mesh.prepared;
   RemeshOptions base = request.options;
   base.progress = progress.stage;
+  if (request.symmetry.enabled()) return run_symmetric(mesh, request, plan, progress, base, on_run);
+  const PreparedMesh& pm = mesh.prepared;
   if (!request.field_values.empty()) {
     const std::size_t n = pm.mesh.num_vertices();
     if (request.field_values.size() != n)
@@ -94,24 +148,14 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
     progress.report_stage("field", out.field.seconds, "read from " + request.field_file);
     out.constraints.method = ConstraintMethod::FieldFile;
   } else {
-    // The default cluster radius is 5 h, with h estimated from the area for a
-    // target count (the spacing the first run will start from).
-    double area = 0;
-    for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
-    const RemeshOptions& o0 = plan.front().options;
-    const double h_estimate = o0.spacing > 0 ? o0.spacing : std::sqrt(1.08 * area / double(o0.target_vertices));
-    out.constraints = choose_constraints(request.constraints, mesh, 5.0 * h_estimate, progress);
+    out.constraints = choose_constraints(request.constraints, mesh, 5.0 * h_estimate(pm, plan), progress);
     out.field = solve_remesh_field(pm, out.constraints.vertex, base);
   }
   for (const PlannedRun& run : plan) {
     RemeshOptions o = run.options;
     o.progress = progress.stage;
     RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
-    if (rec.result.features_dropped)
-      progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");
-    if (rec.result.failed_components_kept)
-      progress.report_note("warning: the flow-line net failed on " + std::to_string(rec.result.failed_components_kept) +
-                           " input components in every round; they are written as their input triangles");
+    warn_about(rec.result, progress);
     on_run(rec);
     out.runs.push_back(std::move(rec));
   }
@@ -135,6 +179,7 @@ std::vector<PlannedRun> plan_runs(const RemeshRequest& request) {
     }
   }
   check_field_source(request);
+  check_symmetry_options(request.symmetry);
   return runs;
 }
 
@@ -143,6 +188,7 @@ std::vector<PlannedRun> plan_memory_runs(const RemeshRequest& request) {
     throw OptionError("runs kept in memory write no files; leave the output and report paths empty");
   std::vector<PlannedRun> runs = plan_values(request);
   check_field_source(request);
+  check_symmetry_options(request.symmetry);
   return runs;
 }
 

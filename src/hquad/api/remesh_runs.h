@@ -10,6 +10,7 @@
 #include "hquad/api/constraints.h"
 #include "hquad/api/load.h"
 #include "hquad/api/progress.h"
+#include "hquad/api/symmetric_remesh.h"
 #include "hquad/remesh.h"
 
 namespace hquad::api {
@@ -49,6 +50,11 @@ struct RemeshRequest {
   /// field_from_input), used instead of solving; empty = solve. Not with
   /// field_file or constraints options.
   VertexData<double> field_values;
+  /// Mirror symmetry (`--symmetry`, `--symmetry-plane`): each run remeshes
+  /// the part on the kept side of the planes and mirrors it back
+  /// (symmetric_remesh.h). Not with field_file or field_values (the field
+  /// is solved on the part). Default off.
+  SymmetryOptions symmetry;
   /// The weld the mesh was loaded with (the report gives it).
   double weld = LoadOptions().weld;
 };
@@ -83,6 +89,11 @@ struct RemeshRunsResult {
   ChosenConstraints constraints;  ///< method FieldFile with a field file
   RemeshField field;              ///< the one field every run used
   std::vector<RemeshRunRecord> runs;
+  /// With symmetry: the planes and the input's mirror distances; the field
+  /// and constraints above are then those of the part (constraints' summary
+  /// in input numbering).
+  bool symmetric = false;
+  SymmetryReport symmetry;
 };
 
 /// Computes every planned run on `mesh`, then writes every output and report

@@ -170,6 +170,27 @@ Json constraints_report(const std::string& output, const ChosenConstraints& cons
   return j;
 }
 
+Json symmetry_report(const SymmetryReport& s) {
+  Json planes = Json::array();
+  double worst = 0;
+  for (const SymmetryPlaneReport& p : s.planes) {
+    const double d = p.input_distance.max_distance;
+    worst = std::max(worst, d);
+    planes.push_back({{"plane", {p.plane.normal.x(), p.plane.normal.y(), p.plane.normal.z(), p.plane.offset}},
+                      {"axis", p.plane.axis >= 0 ? Json(std::string(1, "xyz"[p.plane.axis])) : Json(nullptr)},
+                      {"max_mirror_distance", d},
+                      {"max_mirror_distance_relative", s.diagonal > 0 ? d / s.diagonal : 0.0},
+                      {"mean_mirror_distance", p.input_distance.mean_distance},
+                      {"cut_vertices", p.new_vertices},
+                      {"snapped_vertices", p.snapped_vertices}});
+  }
+  return {{"planes", planes},
+          {"max_mirror_distance", worst},
+          {"max_mirror_distance_relative", s.diagonal > 0 ? worst / s.diagonal : 0.0},
+          {"tolerance", s.tolerance},
+          {"input_symmetric", s.input_symmetric}};
+}
+
 Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const RemeshRunsResult& result,
                    std::size_t k) {
   const RemeshRunRecord& rec = result.runs.at(k);
@@ -222,6 +243,7 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"spurious_cotan_extrema", result.field.spurious_extrema},
               {"repairs", repairs_report(mesh.prepared.repairs)}};
   add_constraint_method(rep, result.constraints);
+  if (result.symmetric) rep["symmetry"] = symmetry_report(result.symmetry);
   Json repair = Json::object();
   for (const FaceRepairRow& row : kFaceRepairRows) repair[row.key] = row.value(r.repair);
   rep["repair"] = repair;

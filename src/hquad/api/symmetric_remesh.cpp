@@ -1,0 +1,245 @@
+#include "hquad/api/symmetric_remesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+#include "hquad/errors.h"
+#include "hquad/postprocess/check_mesh.h"
+#include "hquad/symmetry/cut_by_plane.h"
+#include "hquad/symmetry/mirror_and_weld.h"
+
+namespace hquad::api {
+namespace {
+
+PolyMesh model_triangles(const TriMesh& m) {
+  PolyMesh p;
+  p.positions.reserve(m.num_vertices());
+  for (Index v = 0; v < m.num_vertices(); ++v) p.positions.push_back(m.position(v) + m.origin());
+  for (Index f = 0; f < m.num_faces(); ++f) p.add_face({m.triangle(f)[0], m.triangle(f)[1], m.triangle(f)[2]});
+  return p;
+}
+
+Index nearest_vertex(const TriMesh& m, const Vec3& model_point) {
+  const Vec3 q = model_point - m.origin();
+  Index best = kInvalid;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    const double d = (m.position(v) - q).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = v;
+    }
+  }
+  return best;
+}
+
+// A point carried onto the kept side of every plane (mirrored where it is
+// on the other side), so it lands on the part.
+Vec3 onto_kept_side(const std::vector<SymmetryPlaneReport>& planes, Vec3 p) {
+  for (const SymmetryPlaneReport& r : planes)
+    if (r.plane.signed_distance(p) < 0) p = r.plane.mirror(p);
+  return p;
+}
+
+// The planes each output vertex lies on, from its place on the part: a
+// vertex or an edge of the part's boundary whose ends lie on the plane.
+std::vector<std::uint8_t> output_on_planes(const SymmetricPart& part, const RemeshResult& r) {
+  const PreparedMesh& pm = part.part.prepared;
+  const TriMesh& m = pm.mesh;
+  auto flags_of = [&](Index v) { return part.on_planes[pm.mesh_to_input[v]]; };
+  std::vector<std::uint8_t> out(r.mesh.num_vertices(), 0);
+  HQUAD_ASSERT(r.vertex_points.size() == r.mesh.num_vertices(), "symmetric remesh: one surface point per vertex");
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    const SurfacePoint& sp = r.vertex_points[v];
+    if (sp.kind == SurfacePoint::Kind::Vertex) {
+      if (m.is_boundary_vertex(sp.element)) out[v] = flags_of(sp.element);
+    } else if (sp.kind == SurfacePoint::Kind::Edge) {
+      const Index h = sp.element;
+      if (m.is_boundary_halfedge(h))  // edge points sit on the canonical halfedge, the boundary one here
+        out[v] = flags_of(m.from(h)) & flags_of(m.to(h));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+SymmetricPart cut_for_symmetry(const LoadedMesh& mesh, const SymmetryOptions& options, const Progress& progress) {
+  StageClock clock;
+  const TriMesh& full = mesh.prepared.mesh;
+  Vec3 lo = full.position(0), hi = lo;
+  for (const Vec3& p : full.positions()) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const std::vector<SymmetryPlane> planes = symmetry_planes(options, lo + full.origin(), hi + full.origin());
+  HQUAD_ASSERT(!planes.empty(), "cut_for_symmetry: symmetry is off");
+  SymmetricPart out;
+  out.report.diagonal = full.bbox_diagonal();
+  out.report.tolerance = options.tolerance;
+
+  PolyMesh cut = model_triangles(full);
+  std::vector<std::uint8_t> flags;
+  std::vector<Index> to_full(full.num_vertices());
+  for (Index v = 0; v < full.num_vertices(); ++v) to_full[v] = v;
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    SymmetryPlaneReport pr;
+    pr.plane = planes[k];
+    pr.input_distance = mirror_distance(full, planes[k]);
+    CutMesh c = cut_by_plane(cut, flags, planes[k], int(k));
+    pr.new_vertices = c.new_vertices;
+    pr.snapped_vertices = c.snapped_vertices;
+    std::vector<Index> next(c.source.size(), kInvalid);
+    for (std::size_t v = 0; v < c.source.size(); ++v)
+      if (c.source[v] != kInvalid) next[v] = to_full[c.source[v]];
+    to_full = std::move(next);
+    cut = std::move(c.mesh);
+    flags = std::move(c.on_planes);
+    out.report.planes.push_back(pr);
+  }
+  out.on_planes = flags;
+  out.to_input.resize(to_full.size(), kInvalid);
+  for (std::size_t v = 0; v < to_full.size(); ++v)
+    if (to_full[v] != kInvalid) out.to_input[v] = mesh.prepared.mesh_to_input[to_full[v]];
+
+  out.part.source = mesh.source;
+  out.part.input = cut;
+  PrepareOptions po;
+  po.weld_tolerance = 0;  // the whole input was welded; the cut shares its points by index
+  out.part.prepared = prepare_mesh(cut, po);
+
+  const TriMesh& pm = out.part.prepared.mesh;
+  for (Index f = 0; f < pm.num_faces(); ++f) out.part_area += pm.face_area(f);
+  out.seam_lengths.assign(planes.size(), 0.0);
+  for (Index h = 0; h < pm.num_halfedges(); ++h) {
+    if (!pm.is_boundary_halfedge(h)) continue;
+    const std::uint8_t both = out.on_planes[out.part.prepared.mesh_to_input[pm.from(h)]] &
+                              out.on_planes[out.part.prepared.mesh_to_input[pm.to(h)]];
+    for (std::size_t k = 0; k < planes.size(); ++k)
+      if (both & (1u << k)) out.seam_lengths[k] += (pm.position(pm.to(h)) - pm.position(pm.from(h))).norm();
+  }
+
+  double worst = 0;
+  for (const SymmetryPlaneReport& pr : out.report.planes) worst = std::max(worst, pr.input_distance.max_distance);
+  out.report.input_symmetric = worst <= options.tolerance * out.report.diagonal;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%zu plane(s), part of %u vertices", planes.size(), unsigned(pm.num_vertices()));
+  progress.report_stage("symmetry", clock.lap(), buf);
+  if (!out.report.input_symmetric) {
+    for (const SymmetryPlaneReport& pr : out.report.planes) {
+      if (pr.input_distance.max_distance <= options.tolerance * out.report.diagonal) continue;
+      std::snprintf(buf, sizeof buf, "%.3g (%.3g%% of the diagonal)", pr.input_distance.max_distance,
+                    100.0 * pr.input_distance.max_distance / out.report.diagonal);
+      progress.report_note("warning: the input is not symmetric about " + pr.plane.describe() +
+                           ": its mirror image lies up to " + buf +
+                           " from it; the output is made symmetric from the kept side");
+    }
+  }
+  return out;
+}
+
+VertexConstraints constraints_on_part(const SymmetricPart& part, const LoadedMesh& mesh,
+                                      const VertexConstraints& constraints) {
+  const TriMesh& full = mesh.prepared.mesh;
+  const TriMesh& pm = part.part.prepared.mesh;
+  VertexConstraints out;
+  std::map<Index, std::size_t> taken;
+  auto add = [&](std::size_t k, bool kept_side) {
+    const Vec3 p = full.position(constraints.vertices[k]) + full.origin();
+    bool on_kept = true;
+    for (const SymmetryPlaneReport& r : part.report.planes) on_kept = on_kept && r.plane.signed_distance(p) >= 0;
+    if (on_kept != kept_side) return;
+    const Index v = nearest_vertex(pm, onto_kept_side(part.report.planes, p));
+    if (taken.emplace(v, k).second) {
+      out.vertices.push_back(v);
+      out.values.push_back(constraints.values[k]);
+    }
+  };
+  for (std::size_t k = 0; k < constraints.vertices.size(); ++k) add(k, true);
+  for (std::size_t k = 0; k < constraints.vertices.size(); ++k) add(k, false);
+  return out;
+}
+
+ConstraintRequest request_on_part(const SymmetricPart& part, const LoadedMesh& mesh, ConstraintRequest request) {
+  const std::string& seed = request.auto_seed;
+  if (seed.empty() || seed.find(',') != std::string::npos) {
+    if (!seed.empty()) {
+      // x,y,z: carried to the kept side. A malformed one is left for
+      // choose_constraints to refuse with its own message.
+      double x = 0, y = 0, z = 0;
+      char tail = 0;
+      if (std::sscanf(seed.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) == 3) {
+        const Vec3 p = onto_kept_side(part.report.planes, Vec3(x, y, z));
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g", p.x(), p.y(), p.z());
+        request.auto_seed = buf;
+      }
+    }
+    return request;
+  }
+  std::size_t used = 0;
+  unsigned long long idx = 0;
+  try {
+    idx = std::stoull(seed, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != seed.size() || idx >= mesh.prepared.input_to_mesh.size() ||
+      mesh.prepared.input_to_mesh[idx] == kInvalid)
+    return request;  // choose_constraints on the part refuses it by the same rules
+  const TriMesh& full = mesh.prepared.mesh;
+  const Vec3 p = onto_kept_side(part.report.planes, full.position(mesh.prepared.input_to_mesh[idx]) + full.origin());
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g", p.x(), p.y(), p.z());
+  request.auto_seed = buf;
+  return request;
+}
+
+AutoConstraintSummary summary_on_input(const SymmetricPart& part, const LoadedMesh&,
+                                       const AutoConstraintSummary& on_part) {
+  AutoConstraintSummary s = on_part;
+  s.seeds.clear();
+  s.maxima.clear();
+  for (Index v : on_part.seeds)
+    if (v < part.to_input.size() && part.to_input[v] != kInvalid) s.seeds.push_back(part.to_input[v]);
+  for (const auto& [v, value] : on_part.maxima)
+    if (v < part.to_input.size() && part.to_input[v] != kInvalid) s.maxima.emplace_back(part.to_input[v], value);
+  return s;
+}
+
+RemeshOptions part_options(const SymmetricPart& part, RemeshOptions options) {
+  if (options.spacing > 0) return options;
+  const double copies = double(1u << part.report.planes.size());
+  // The spacing the pipeline starts from for the whole output (its area
+  // estimate), and the vertices each seam shares between two copies.
+  const double area = copies * part.part_area;
+  const double h = std::sqrt(1.08 * area / double(options.target_vertices));
+  double seam = 0;
+  for (double l : part.seam_lengths) seam += l / (2.0 * h);
+  const double target = double(options.target_vertices) / copies + seam;
+  options.target_vertices = std::size_t(std::max(4.0, std::round(target)));
+  return options;
+}
+
+RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part) {
+  std::vector<std::uint8_t> flags = output_on_planes(part, on_part);
+  PolyMesh mesh = std::move(on_part.mesh);
+  std::vector<char> straight = std::move(on_part.straight_vertices);
+  for (std::size_t k = part.report.planes.size(); k-- > 0;) {
+    MirroredMesh m = mirror_and_weld(mesh, flags, straight, part.report.planes[k].plane, int(k));
+    mesh = std::move(m.mesh);
+    flags = std::move(m.on_planes);
+    straight = std::move(m.straight_vertices);
+  }
+  RemeshResult r = std::move(on_part);
+  r.mesh = std::move(mesh);
+  r.straight_vertices = std::move(straight);
+  r.vertex_points.clear();
+  r.check = check_mesh(r.mesh);
+  return r;
+}
+
+}  // namespace hquad::api
