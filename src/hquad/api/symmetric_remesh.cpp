@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
 
@@ -52,14 +53,61 @@ std::vector<std::uint8_t> output_on_planes(const SymmetricPart& part, const Reme
   auto flags_of = [&](Index v) { return part.on_planes[pm.mesh_to_input[v]]; };
   std::vector<std::uint8_t> out(r.mesh.num_vertices(), 0);
   HQUAD_ASSERT(r.vertex_points.size() == r.mesh.num_vertices(), "symmetric remesh: one surface point per vertex");
+  auto at_vertex = [&](Index w) -> std::uint8_t { return m.is_boundary_vertex(w) ? flags_of(w) : 0; };
+  auto on_edge = [&](Index h, double t) -> std::uint8_t {
+    if (t == 0) return at_vertex(m.from(h));
+    if (t == 1) return at_vertex(m.to(h));
+    // Edge points sit on the canonical halfedge, the boundary one here.
+    return m.is_boundary_halfedge(h) ? std::uint8_t(flags_of(m.from(h)) & flags_of(m.to(h))) : 0;
+  };
   for (std::size_t v = 0; v < out.size(); ++v) {
     const SurfacePoint& sp = r.vertex_points[v];
     if (sp.kind == SurfacePoint::Kind::Vertex) {
-      if (m.is_boundary_vertex(sp.element)) out[v] = flags_of(sp.element);
+      out[v] = at_vertex(sp.element);
     } else if (sp.kind == SurfacePoint::Kind::Edge) {
-      const Index h = sp.element;
-      if (m.is_boundary_halfedge(h))  // edge points sit on the canonical halfedge, the boundary one here
+      out[v] = on_edge(sp.element, sp.t);
+    } else {
+      // A face point the post-processes placed on a side of its face (a zero
+      // barycentric coordinate) lies on that side's edge or corner.
+      for (int i = 0; i < 3; ++i) {
+        if (sp.bary[i] != 0) continue;
+        const Index h = 3 * sp.element + Index((i + 1) % 3);  // the side opposite corner i
+        const double w = sp.bary[(i + 2) % 3];
+        out[v] |= on_edge(h, w);
+      }
+    }
+  }
+  // A vertex on the output's boundary whose point is not exactly on the
+  // part's boundary (a post-process placed it by a closest-point query, a
+  // rounding or a fraction of a cell inside a face) still ends a seam edge:
+  // it takes the flags of the nearest boundary side of its face (then
+  // mirror_and_weld moves it onto the plane).
+  std::vector<char> on_boundary(out.size(), 0);
+  {
+    std::map<std::pair<Index, Index>, int> uses;
+    for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) {
+      const Index* c = r.mesh.face(f);
+      const Index n = r.mesh.face_size(f);
+      for (Index i = 0; i < n; ++i) ++uses[std::minmax(c[i], c[(i + 1) % n])];
+    }
+    for (const auto& [e, k] : uses)
+      if (k == 1) on_boundary[e.first] = on_boundary[e.second] = 1;
+  }
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    if (out[v] || !on_boundary[v]) continue;
+    const SurfacePoint& sp = r.vertex_points[v];
+    if (sp.kind == SurfacePoint::Kind::Face) {
+      int side = -1;
+      for (int i = 0; i < 3; ++i)
+        if (m.is_boundary_halfedge(3 * sp.element + Index((i + 1) % 3)) && (side < 0 || sp.bary[i] < sp.bary[side]))
+          side = i;
+      if (side >= 0) {
+        const Index h = 3 * sp.element + Index((side + 1) % 3);
         out[v] = flags_of(m.from(h)) & flags_of(m.to(h));
+      }
+    } else if (sp.kind == SurfacePoint::Kind::Edge) {
+      const Index a = m.from(sp.element), b = m.to(sp.element);
+      if (m.is_boundary_vertex(a) && m.is_boundary_vertex(b)) out[v] = flags_of(a) & flags_of(b);
     }
   }
   return out;
@@ -79,6 +127,7 @@ SymmetricPart cut_for_symmetry(const LoadedMesh& mesh, const SymmetryOptions& op
   HQUAD_ASSERT(!planes.empty(), "cut_for_symmetry: symmetry is off");
   SymmetricPart out;
   out.report.diagonal = full.bbox_diagonal();
+  out.input_boundary_loops = Index(full.boundary_loops().size());
   out.report.tolerance = options.tolerance;
 
   PolyMesh cut = model_triangles(full);
@@ -239,6 +288,13 @@ RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part)
   r.straight_vertices = std::move(straight);
   r.vertex_points.clear();
   r.check = check_mesh(r.mesh);
+  // The part kept its topology; the weld along whole seams keeps the input's.
+  if (!r.check.manifold() || r.check.boundary_loops != part.input_boundary_loops)
+    throw InternalError("symmetric remesh: the mirrored output is not a manifold with the input's " +
+                        std::to_string(part.input_boundary_loops) + " boundary loops (" +
+                        std::to_string(r.check.nonmanifold_edges + r.check.nonmanifold_vertices) +
+                        " non-manifold edges and vertices, " + std::to_string(r.check.boundary_loops) +
+                        " boundary loops); the seam was not welded whole");
   return r;
 }
 

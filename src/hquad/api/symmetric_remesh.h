@@ -52,6 +52,7 @@ struct SymmetricPart {
   /// for the share of the target count its seam takes.
   std::vector<double> seam_lengths;
   double part_area = 0;  ///< of the part, model units squared
+  Index input_boundary_loops = 0;  ///< of the whole input (the output must have as many)
 };
 
 /// Measures the input's mirror distance to each plane and cuts it by each
