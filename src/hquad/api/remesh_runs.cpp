@@ -1,5 +1,6 @@
 #include "hquad/api/remesh_runs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -110,7 +111,30 @@ RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& requ
   for (const PlannedRun& run : plan) {
     RemeshOptions o = part_options(part, run.options);
     o.progress = progress.stage;
-    RemeshRunRecord rec{run, mirror_part_result(part, remesh_with_field(pm, out.field.u, o)), 0};
+    RemeshResult r = mirror_part_result(part, remesh_with_field(pm, out.field.u, o));
+    // The part hits its own count; the seam estimate can leave the whole
+    // off. Once more for a part target scaled by the miss, the nearer kept.
+    const double want = double(run.options.target_vertices);
+    auto miss = [&](const RemeshResult& x) { return std::abs(double(x.mesh.num_vertices()) - want) / want; };
+    // Where the count jumps with the target (the conforming step's strips
+    // reaching the cut), a third run goes between two that bracket it.
+    if (run.options.spacing == 0 && miss(r) > 0.08) {
+      RemeshOptions o2 = o;
+      const double n1 = double(r.mesh.num_vertices());
+      o2.target_vertices = std::size_t(std::max(4.0, std::round(double(o.target_vertices) * want / n1)));
+      RemeshResult again = mirror_part_result(part, remesh_with_field(pm, out.field.u, o2));
+      const double n2 = double(again.mesh.num_vertices());
+      const bool bracket = (n1 - want) * (n2 - want) < 0 && n1 != n2;
+      if (miss(again) < miss(r)) r = std::move(again);
+      if (bracket && miss(r) > 0.08) {
+        const double t1 = double(o.target_vertices), t2 = double(o2.target_vertices);
+        RemeshOptions o3 = o;
+        o3.target_vertices = std::size_t(std::max(4.0, std::round(t1 + (want - n1) * (t2 - t1) / (n2 - n1))));
+        RemeshResult third = mirror_part_result(part, remesh_with_field(pm, out.field.u, o3));
+        if (miss(third) < miss(r)) r = std::move(third);
+      }
+    }
+    RemeshRunRecord rec{run, std::move(r), 0};
     warn_about(rec.result, progress);
     on_run(rec);
     out.runs.push_back(std::move(rec));

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <map>
 
@@ -94,6 +93,11 @@ std::vector<std::uint8_t> output_on_planes(const SymmetricPart& part, const Reme
       if (k == 1) on_boundary[e.first] = on_boundary[e.second] = 1;
   }
   for (std::size_t v = 0; v < out.size(); ++v) {
+    // The seam is the output's boundary on the cut: a vertex inside the
+    // output that lies on the cut (a net node next to a corner of the cut,
+    // where a feature chain meets it) is no seam vertex; its mirror image
+    // is a vertex of its own.
+    if (!on_boundary[v]) out[v] = 0;
     if (out[v] || !on_boundary[v]) continue;
     const SurfacePoint& sp = r.vertex_points[v];
     if (sp.kind == SurfacePoint::Kind::Face) {

@@ -8,12 +8,58 @@
 
 namespace hquad {
 
-MirroredMesh mirror_and_weld(const PolyMesh& half, const std::vector<std::uint8_t>& on_planes,
-                             const std::vector<char>& straight_vertices, const SymmetryPlane& plane, int plane_bit) {
-  const std::size_t nv = half.num_vertices();
-  HQUAD_ASSERT(on_planes.size() == nv, "mirror_and_weld: one plane flag per vertex");
-  HQUAD_ASSERT(straight_vertices.empty() || straight_vertices.size() == nv,
+namespace {
+
+// `mesh` without the faces whose corners all lie on the seam: such a face
+// lies in the plane (an ear of the net at the cut), where it and its mirror
+// image would cover each other; its edge across the part becomes seam.
+// Vertices no face uses any more are dropped; `keep` maps old to new.
+PolyMesh without_faces_in_plane(const PolyMesh& mesh, const std::vector<char>& on_seam, std::vector<Index>& keep,
+                                Index& dropped_faces) {
+  PolyMesh out;
+  std::vector<char> used(mesh.num_vertices(), 0);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Index* c = mesh.face(f);
+    bool all = true;
+    for (Index i = 0; i < mesh.face_size(f); ++i) all = all && on_seam[c[i]];
+    if (all) {
+      ++dropped_faces;
+      continue;
+    }
+    for (Index i = 0; i < mesh.face_size(f); ++i) used[c[i]] = 1;
+    out.add_face(c, mesh.face_size(f));
+  }
+  keep.assign(mesh.num_vertices(), kInvalid);
+  for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
+    if (used[v]) {
+      keep[v] = Index(out.positions.size());
+      out.positions.push_back(mesh.positions[v]);
+    }
+  for (Index& v : out.face_vertices) v = keep[v];
+  return out;
+}
+
+}  // namespace
+
+MirroredMesh mirror_and_weld(const PolyMesh& input_half, const std::vector<std::uint8_t>& input_on_planes,
+                             const std::vector<char>& input_straight, const SymmetryPlane& plane, int plane_bit) {
+  HQUAD_ASSERT(input_on_planes.size() == input_half.num_vertices(), "mirror_and_weld: one plane flag per vertex");
+  HQUAD_ASSERT(input_straight.empty() || input_straight.size() == input_half.num_vertices(),
                "mirror_and_weld: one straight-vertex flag per vertex");
+  const std::uint8_t seam_bit = std::uint8_t(1u << plane_bit);
+  std::vector<char> seam(input_half.num_vertices(), 0);
+  for (std::size_t v = 0; v < seam.size(); ++v) seam[v] = (input_on_planes[v] & seam_bit) != 0;
+  std::vector<Index> keep;
+  Index dropped_faces = 0;
+  const PolyMesh half = without_faces_in_plane(input_half, seam, keep, dropped_faces);
+  std::vector<std::uint8_t> on_planes(half.num_vertices(), 0);
+  std::vector<char> straight_vertices(input_straight.empty() ? 0 : half.num_vertices(), 0);
+  for (std::size_t v = 0; v < keep.size(); ++v)
+    if (keep[v] != kInvalid) {
+      on_planes[keep[v]] = input_on_planes[v];
+      if (!input_straight.empty()) straight_vertices[keep[v]] = input_straight[v];
+    }
+  const std::size_t nv = half.num_vertices();
   const std::uint8_t bit = std::uint8_t(1u << plane_bit);
   auto on_seam = [&](Index v) { return (on_planes[v] & bit) != 0; };
 
@@ -34,6 +80,7 @@ MirroredMesh mirror_and_weld(const PolyMesh& half, const std::vector<std::uint8_
                           std::to_string(e.second) + " is inside the half, so the mirrored mesh would not be a manifold");
 
   MirroredMesh out;
+  out.faces_in_plane = dropped_faces;
   out.mesh.positions = half.positions;
   out.on_planes = on_planes;
   out.straight_vertices = straight_vertices;

@@ -22,13 +22,18 @@ struct MirroredMesh {
   /// For each vertex: its mirror image's index (itself on the seam).
   std::vector<Index> mirror_of;
   Index seam_vertices = 0;
+  /// Faces of the half with every corner on the seam, left out: they lie in
+  /// the plane, on their own mirror image.
+  Index faces_in_plane = 0;
 };
 
 /// Mirrors `half` in `plane` and welds the copy to it at the vertices with
 /// bit `plane_bit` set in `on_planes`: those are projected onto the plane
-/// (exactly for an axis plane) and shared by both copies. The half keeps
-/// its vertex indices; the copies of the others follow in order.
-/// `straight_vertices` (empty or one per vertex) is carried along.
+/// (exactly for an axis plane) and shared by both copies. Faces whose
+/// corners all lie on the seam are left out first (they lie in the plane,
+/// on their own mirror image: an ear of the net at the cut), with the
+/// vertices only they used; the half's vertices keep their order, the
+/// copies of the others follow. `straight_vertices` (empty or one per vertex) is carried along.
 /// Throws InternalError when the result would not be a manifold along the
 /// seam (an edge of the half between two seam vertices that is not on its
 /// boundary would get four faces).
