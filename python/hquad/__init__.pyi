@@ -103,4 +103,7 @@ def remesh(
     diameter: bool = False,
     weld: float = ...,
     strict: bool = False,
+    symmetry: str = "",
+    symmetry_plane: Optional[Sequence[float]] = None,
+    symmetry_tolerance: float = 0.001,
 ) -> RemeshResult: ...

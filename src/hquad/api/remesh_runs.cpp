@@ -134,6 +134,12 @@ RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& requ
         if (miss(third) < miss(r)) r = std::move(third);
       }
     }
+    if (r.check.boundary_loops != part.input_boundary_loops || r.check.euler_characteristic() != part.input_euler)
+      progress.report_note("warning: the symmetric output has " + std::to_string(r.check.boundary_loops) +
+                           " boundary loops and Euler characteristic " +
+                           std::to_string(r.check.euler_characteristic()) + " where the input has " +
+                           std::to_string(part.input_boundary_loops) + " and " + std::to_string(part.input_euler) +
+                           ": the input's topology is not symmetric about the plane");
     RemeshRunRecord rec{run, std::move(r), 0};
     warn_about(rec.result, progress);
     on_run(rec);

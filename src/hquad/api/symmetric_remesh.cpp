@@ -132,6 +132,8 @@ SymmetricPart cut_for_symmetry(const LoadedMesh& mesh, const SymmetryOptions& op
   SymmetricPart out;
   out.report.diagonal = full.bbox_diagonal();
   out.input_boundary_loops = Index(full.boundary_loops().size());
+  out.input_euler = 0;
+  for (const TriMesh::ComponentInfo& ci : full.components()) out.input_euler += ci.euler_characteristic;
   out.report.tolerance = options.tolerance;
 
   PolyMesh cut = model_triangles(full);
@@ -292,13 +294,14 @@ RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part)
   r.straight_vertices = std::move(straight);
   r.vertex_points.clear();
   r.check = check_mesh(r.mesh);
-  // The part kept its topology; the weld along whole seams keeps the input's.
-  if (!r.check.manifold() || r.check.boundary_loops != part.input_boundary_loops)
-    throw InternalError("symmetric remesh: the mirrored output is not a manifold with the input's " +
-                        std::to_string(part.input_boundary_loops) + " boundary loops (" +
+  // The part kept its topology and the seam is welded whole, so the output
+  // is a manifold; it has the input's boundary loops and Euler
+  // characteristic when the input is symmetric (a boundary loop on the other
+  // side only is not in the output; one on the kept side only is there twice).
+  if (!r.check.manifold())
+    throw InternalError("symmetric remesh: the mirrored output is not a manifold (" +
                         std::to_string(r.check.nonmanifold_edges + r.check.nonmanifold_vertices) +
-                        " non-manifold edges and vertices, " + std::to_string(r.check.boundary_loops) +
-                        " boundary loops); the seam was not welded whole");
+                        " non-manifold edges and vertices); the seam was not welded whole");
   return r;
 }
 

@@ -52,7 +52,8 @@ struct SymmetricPart {
   /// for the share of the target count its seam takes.
   std::vector<double> seam_lengths;
   double part_area = 0;  ///< of the part, model units squared
-  Index input_boundary_loops = 0;  ///< of the whole input (the output must have as many)
+  Index input_boundary_loops = 0;  ///< of the whole input
+  long input_euler = 0;            ///< of the whole input
 };
 
 /// Measures the input's mirror distance to each plane and cuts it by each
@@ -85,7 +86,7 @@ AutoConstraintSummary summary_on_input(const SymmetricPart& part, const LoadedMe
 /// its plane and shared by both copies. vertex_points is left empty (the
 /// mirrored vertices lie on the input's mirror image); `check` is of the
 /// whole output; the other statistics are those of the part. Throws
-/// InternalError if the seam would not be a manifold.
+/// InternalError if the output would not be a manifold along the seam.
 RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part);
 
 /// The options of a run on the part: a target count for the whole output
