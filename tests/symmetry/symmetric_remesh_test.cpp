@@ -17,6 +17,7 @@
 #include "hquad/symmetry/mirror_and_weld.h"
 #include "hquad/symmetry/mirror_distance.h"
 #include "shapes.h"
+#include "shared_data.h"
 #include "symmetry_checks.h"
 
 namespace fs = std::filesystem;
@@ -306,4 +307,58 @@ TEST(SymmetricRemeshCli, MissingPlaneIsExit3AndTheReportHasTheMirrorDistance) {
   EXPECT_TRUE(j["symmetry"]["input_symmetric"].get<bool>());
   EXPECT_TRUE(j["closed"].get<bool>());
   fs::remove_all(dir);
+}
+
+// The shared meshes nearest to symmetric (the report's mirror distance:
+// none within 0.1% of the diagonal; camelhead about x 1.3%, eight_hole about
+// x 1.1%, plane_holes about y 0.9%): warned about, exactly symmetric output
+// with the default quality bars, the input's boundary loops and Euler
+// characteristic (each plane crosses their boundaries symmetrically enough).
+struct SharedCase {
+  const char* mesh;
+  const char* axes;
+  bool features;
+};
+
+class SharedSymmetric : public ::testing::TestWithParam<SharedCase> {};
+
+void expect_shared_symmetric(const SharedCase& c) {
+  const fs::path path = shared_data(std::string("meshes/") + c.mesh + ".obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  SymRun run{api::load_mesh(path.string()), {}, {}};
+  api::RemeshRequest request;
+  request.options.target_vertices = 3000;
+  request.options.features = c.features;
+  request.symmetry = axes(c.axes);
+  api::Progress progress;
+  progress.note = [&](const std::string& note) { run.notes.push_back(note); };
+  run.result = api::compute_runs(run.mesh, request, api::plan_memory_runs(request), progress);
+  const api::SymmetryReport& s = run.result.symmetry;
+  EXPECT_FALSE(s.input_symmetric);
+  EXPECT_LT(s.planes.at(0).input_distance.max_distance, 0.02 * s.diagonal);
+  const RemeshResult& r = run.result.runs.at(0).result;
+  expect_exact_mirror(r.mesh, s.planes[0].plane);
+  expect_default_quality(run, 3000);
+  bool warned = false;
+  for (const std::string& n : run.notes) warned = warned || n.find("is not symmetric about") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+TEST_P(SharedSymmetric, NearlySymmetricMeshIsMadeExactlySymmetric) { expect_shared_symmetric(GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(Meshes, SharedSymmetric,
+                         ::testing::Values(SharedCase{"camelhead", "x", true}, SharedCase{"eight_hole", "x", true},
+                                           SharedCase{"plane_holes", "y", false}),
+                         [](const auto& info) {
+                           return std::string(info.param.mesh) + "_" + info.param.axes +
+                                  (info.param.features ? "" : "_no_features");
+                         });
+
+// Not met yet: plane_holes about y with features. Where the cut meets the
+// outer boundary the part's net puts an inner node at the very place of the
+// seam's end (as on the slab with features above), so 6 output vertices
+// coincide in pairs, 3 faces have no unambiguous mirror face and 3 are
+// inverted (measured; the topology holds).
+TEST(SharedSymmetricKnownGap, DISABLED_PlaneHolesAboutYWithFeatures) {
+  expect_shared_symmetric(SharedCase{"plane_holes", "y", true});
 }
