@@ -306,6 +306,20 @@ TEST(SymmetricRemeshCli, MissingPlaneIsExit3AndTheReportHasTheMirrorDistance) {
   EXPECT_LT(j["symmetry"]["max_mirror_distance"].get<double>(), 1e-9);
   EXPECT_TRUE(j["symmetry"]["input_symmetric"].get<bool>());
   EXPECT_TRUE(j["closed"].get<bool>());
+  // Byte-identical for any thread count, and batch passes the option on.
+  auto bytes = [](const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  const std::string first = bytes(out);
+  const std::string threads1 = std::string(HQUAD_CLI_PATH) + " --threads 1 remesh " + in.string() + " " +
+                               (dir / "t1.obj").string() + " -q --symmetry x --target-vertices 1500";
+  ASSERT_EQ(std::system(threads1.c_str()), 0);
+  EXPECT_EQ(bytes(dir / "t1.obj"), first);
+  const std::string batch = std::string(HQUAD_CLI_PATH) + " batch " + in.string() + " --out " +
+                            (dir / "batch").string() + " -q --symmetry x --target-vertices 1500";
+  ASSERT_EQ(std::system(batch.c_str()), 0);
+  EXPECT_EQ(bytes(dir / "batch" / "sphere.obj"), first);
   fs::remove_all(dir);
 }
 
