@@ -376,3 +376,64 @@ INSTANTIATE_TEST_SUITE_P(Meshes, SharedSymmetric,
 TEST(SharedSymmetricKnownGap, DISABLED_PlaneHolesAboutYWithFeatures) {
   expect_shared_symmetric(SharedCase{"plane_holes", "y", true});
 }
+
+// The lines meet the seam at right angles: on a sphere cut by x = 0 (where
+// the surface is perpendicular to the plane), the output edges leaving a
+// seam vertex into either side run along the plane's normal.
+TEST(SymmetricRemesh, LinesMeetTheSeamAtRightAngles) {
+  const SymRun run = symmetric_run(shapes::uv_sphere(30, 48), axes("x"));
+  const PolyMesh& m = run.result.runs.at(0).result.mesh;
+  std::vector<double> cosines;
+  for (std::size_t f = 0; f < m.num_faces(); ++f)
+    for (Index i = 0; i < m.face_size(f); ++i) {
+      const Index a = m.face(f)[i], b = m.face(f)[(i + 1) % m.face_size(f)];
+      if ((m.positions[a].x() == 0) == (m.positions[b].x() == 0)) continue;  // not leaving the seam
+      cosines.push_back(std::abs((m.positions[b] - m.positions[a]).normalized().x()));
+    }
+  ASSERT_GT(cosines.size(), 40u);
+  std::sort(cosines.begin(), cosines.end());
+  EXPECT_GT(cosines[cosines.size() / 2], 0.98) << "median |cos| of the edges off the seam to the normal";
+  EXPECT_GT(cosines[cosines.size() / 10], 0.9) << "the tenth percentile";
+}
+
+// Diameter constraints are the part's own; a constraint file's, made for
+// the whole input, are moved onto the part; an --auto-seed vertex index on
+// the other side is carried over to its mirror image. A file with different
+// values at mirror images is refused.
+TEST(SymmetricRemesh, WholeInputConstraintsAreMovedOntoThePart) {
+  const shapes::Shape torus = shapes::torus(64, 24);
+  for (int mode = 0; mode < 3; ++mode) {
+    SCOPED_TRACE(mode == 0 ? "diameter" : mode == 1 ? "file" : "auto seed");
+    api::LoadedMesh l = api::load_mesh(xyz_of(torus), faces_of(torus), "torus");
+    api::RemeshRequest request;
+    request.options.target_vertices = 2000;
+    request.symmetry = axes("x");
+    if (mode == 0) request.constraints.diameter = true;
+    if (mode == 1) {
+      PointConstraint lo, hi;
+      lo.position = Vec3(-2.7, 0, 0);  // on the other side: lands on its mirror image (2.7, 0, 0)
+      lo.value.number = 0.0;
+      hi.position = Vec3(0, 2.7, 0);   // on the plane
+      hi.value.number = 1.0;
+      request.constraints.spec.points = {lo, hi};
+    }
+    if (mode == 2) request.constraints.auto_seed = "960";  // ring 40 of 64: x < 0
+    const api::RemeshRunsResult res = api::compute_runs(l, request, api::plan_memory_runs(request));
+    const RemeshResult& r = res.runs.at(0).result;
+    expect_exact_mirror(r.mesh, res.symmetry.planes.at(0).plane);
+    EXPECT_TRUE(r.check.manifold() && r.check.closed());
+    EXPECT_EQ(r.check.euler_characteristic(), 0);
+    if (mode == 1) {
+      EXPECT_EQ(res.constraints.vertex.vertices.size(), 2u);
+      PointConstraint other;
+      other.position = Vec3(2.7, 0, 0);  // the mirror image of the first, with another value
+      other.value.number = 0.5;
+      request.constraints.spec.points.push_back(other);
+      EXPECT_THROW(api::compute_runs(l, request, api::plan_memory_runs(request)), ConstraintError);
+    }
+    if (mode == 2) {
+      ASSERT_EQ(res.constraints.automatic.seeds.size(), 1u);
+      EXPECT_GT(torus.positions.at(res.constraints.automatic.seeds[0]).x(), 0) << "the seed's mirror image";
+    }
+  }
+}

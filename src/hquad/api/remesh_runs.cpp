@@ -84,7 +84,7 @@ void warn_about(const RemeshResult& r, const Progress& progress) {
 }
 
 // run_all with symmetry: the part on the kept side of the planes gets the
-// constraints (chosen on it, or a file's and the diameter's moved onto it)
+// constraints (automatic and diameter ones chosen on it, a file's moved onto it)
 // and the field; each run remeshes it and mirrors it back.
 template <class OnRun>
 RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& request,
@@ -99,8 +99,8 @@ RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& requ
   const PreparedMesh& pm = part.part.prepared;
   const double h = h_estimate(mesh.prepared, plan);
   const ConstraintRequest& cr = request.constraints;
-  if (!cr.spec.empty() || cr.diameter) {
-    // A file names input vertices, and the diameter is the whole input's.
+  if (!cr.spec.empty()) {
+    // A file names input vertices (or places) of the whole input.
     out.constraints = choose_constraints(cr, mesh, 5.0 * h, progress);
     out.constraints.vertex = constraints_on_part(part, mesh, out.constraints.vertex);
   } else {

@@ -208,9 +208,20 @@ VertexConstraints constraints_on_part(const SymmetricPart& part, const LoadedMes
     for (const SymmetryPlaneReport& r : part.report.planes) on_kept = on_kept && r.plane.signed_distance(p) >= 0;
     if (on_kept != kept_side) return;
     const Index v = nearest_vertex(pm, onto_kept_side(part.report.planes, p));
-    if (taken.emplace(v, k).second) {
+    const auto [it, fresh] = taken.emplace(v, k);
+    if (fresh) {
       out.vertices.push_back(v);
       out.values.push_back(constraints.values[k]);
+    } else if (constraints.values[it->second] != constraints.values[k]) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "the constraints are not symmetric about the plane: those at input vertices %u and %u "
+                    "(values %g and %g) are mirror images of one place",
+                    unsigned(mesh.prepared.mesh_to_input[constraints.vertices[it->second]]),
+                    unsigned(mesh.prepared.mesh_to_input[constraints.vertices[k]]), constraints.values[it->second],
+                    constraints.values[k]);
+      throw ConstraintError(std::string(buf) +
+                            "; a symmetric field needs one value there (or leave out -c for automatic constraints)");
     }
   };
   for (std::size_t k = 0; k < constraints.vertices.size(); ++k) add(k, true);

@@ -66,8 +66,8 @@ SymmetricPart cut_for_symmetry(const LoadedMesh& mesh, const SymmetryOptions& op
 /// Constraints chosen on the whole input (prepared-mesh vertices) moved to
 /// the part: a vertex on the kept side to the part's vertex nearest to it,
 /// one on the other side to the part's vertex nearest to its mirror image
-/// (so a constraint and its mirror image become one). Where two land on one
-/// vertex the first (kept side first) stays.
+/// (so a constraint and its mirror image become one). Throws
+/// ConstraintError when two with different values land on one vertex.
 VertexConstraints constraints_on_part(const SymmetricPart& part, const LoadedMesh& mesh,
                                       const VertexConstraints& constraints);
 
