@@ -369,10 +369,10 @@ INSTANTIATE_TEST_SUITE_P(Meshes, SharedSymmetric,
                          });
 
 // Not met yet: plane_holes about y with features. Where the cut meets the
-// outer boundary the part's net puts an inner node at the very place of the
-// seam's end (as on the slab with features above), so 6 output vertices
-// coincide in pairs, 3 faces have no unambiguous mirror face and 3 are
-// inverted (measured; the topology holds).
+// outer boundary the part's output boundary cuts across a corner of the
+// part, leaving an inner vertex exactly on the plane (and its mirror copy on
+// it), plus a pair of inner vertices 1e-5 apart; 3 faces have no unambiguous
+// mirror face and 3 are inverted (measured; the topology holds).
 TEST(SharedSymmetricKnownGap, DISABLED_PlaneHolesAboutYWithFeatures) {
   expect_shared_symmetric(SharedCase{"plane_holes", "y", true});
 }
