@@ -437,3 +437,25 @@ TEST(SymmetricRemesh, WholeInputConstraintsAreMovedOntoThePart) {
     }
   }
 }
+
+// A normal against the axis keeps the other side; the report gives the plane
+// as n . p = d with that normal.
+TEST(SymmetricRemesh, ANegativeAxisNormalKeepsTheOtherSide) {
+  SymmetryOptions o;
+  parse_symmetry_plane("0,0,-2,-0.5", o);  // z = 0.25, the side z < 0.25 kept
+  const SymmetryPlane p = symmetry_planes(o, Vec3::Zero(), Vec3::Ones()).at(0);
+  EXPECT_EQ(p.axis, 2);
+  EXPECT_EQ(p.offset, 0.25);
+  EXPECT_GT(p.signed_distance(Vec3(0, 0, 0)), 0);
+  EXPECT_EQ(p.project(Vec3(1, 2, 3)), Vec3(1, 2, 0.25));
+  const shapes::Shape s = shapes::uv_sphere(16, 24);
+  api::LoadedMesh l = api::load_mesh(xyz_of(s), faces_of(s), "sphere");
+  api::RemeshRequest request;
+  request.options.target_vertices = 800;
+  request.symmetry = o;
+  const api::RemeshRunsResult res = api::compute_runs(l, request, api::plan_memory_runs(request));
+  const api::Json rep = api::remesh_report(l, request, res, 0);
+  EXPECT_EQ(rep["symmetry"]["planes"][0]["plane"], api::Json({0.0, 0.0, -1.0, -0.25}));
+  EXPECT_GT(res.symmetry.planes[0].input_distance.max_distance, 0.4) << "z = 0.25 is no plane of symmetry";
+  expect_exact_mirror(res.runs.at(0).result.mesh, res.symmetry.planes[0].plane);
+}

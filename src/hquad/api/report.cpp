@@ -176,7 +176,10 @@ Json symmetry_report(const SymmetryReport& s) {
   for (const SymmetryPlaneReport& p : s.planes) {
     const double d = p.input_distance.max_distance;
     worst = std::max(worst, d);
-    planes.push_back({{"plane", {p.plane.normal.x(), p.plane.normal.y(), p.plane.normal.z(), p.plane.offset}},
+    // n . p = d with the normal pointing to the side kept (an axis plane
+    // stores its coordinate as offset and the side apart).
+    const double d_plane = p.plane.axis >= 0 ? p.plane.side * p.plane.offset : p.plane.offset;
+    planes.push_back({{"plane", {p.plane.normal.x(), p.plane.normal.y(), p.plane.normal.z(), d_plane}},
                       {"axis", p.plane.axis >= 0 ? Json(std::string(1, "xyz"[p.plane.axis])) : Json(nullptr)},
                       {"max_mirror_distance", d},
                       {"max_mirror_distance_relative", s.diagonal > 0 ? d / s.diagonal : 0.0},
