@@ -1,5 +1,6 @@
 #include "hquad/api/remesh_runs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -65,6 +66,89 @@ void check_field_source(const RemeshRequest& request) {
 }
 
 
+// The default cluster radius is 5 h, with h estimated from the area for a
+// target count (the spacing the first run will start from).
+double h_estimate(const PreparedMesh& pm, const std::vector<PlannedRun>& plan) {
+  double area = 0;
+  for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
+  const RemeshOptions& o0 = plan.front().options;
+  return o0.spacing > 0 ? o0.spacing : std::sqrt(1.08 * area / double(o0.target_vertices));
+}
+
+void warn_about(const RemeshResult& r, const Progress& progress) {
+  if (r.features_dropped)
+    progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");
+  if (r.failed_components_kept)
+    progress.report_note("warning: the flow-line net failed on " + std::to_string(r.failed_components_kept) +
+                         " input components in every round; they are written as their input triangles");
+}
+
+// run_all with symmetry: the part on the kept side of the planes gets the
+// constraints (automatic and diameter ones chosen on it, a file's moved onto it)
+// and the field; each run remeshes it and mirrors it back.
+template <class OnRun>
+RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& request,
+                               const std::vector<PlannedRun>& plan, const Progress& progress,
+                               const RemeshOptions& base, OnRun on_run) {
+  if (!request.field_values.empty() || !request.field_file.empty())
+    throw OptionError("--symmetry solves the field on the part it keeps, so it cannot take a given field (--field)");
+  RemeshRunsResult out;
+  out.symmetric = true;
+  SymmetricPart part = cut_for_symmetry(mesh, request.symmetry, progress);
+  out.symmetry = part.report;
+  const PreparedMesh& pm = part.part.prepared;
+  const double h = h_estimate(mesh.prepared, plan);
+  const ConstraintRequest& cr = request.constraints;
+  if (!cr.spec.empty()) {
+    // A file names input vertices (or places) of the whole input.
+    out.constraints = choose_constraints(cr, mesh, 5.0 * h, progress);
+    out.constraints.vertex = constraints_on_part(part, mesh, out.constraints.vertex);
+  } else {
+    out.constraints = choose_constraints(request_on_part(part, mesh, cr), part.part, 5.0 * h, progress);
+    out.constraints.automatic = summary_on_input(part, mesh, out.constraints.automatic);
+  }
+  out.field = solve_remesh_field(pm, out.constraints.vertex, base);
+  for (const PlannedRun& run : plan) {
+    RemeshOptions o = part_options(part, run.options);
+    o.progress = progress.stage;
+    o.cancelled = progress.cancelled;
+    RemeshResult r = mirror_part_result(part, remesh_with_field(pm, out.field.u, o));
+    // The part hits its own count; the seam estimate can leave the whole
+    // off. Once more for a part target scaled by the miss, the nearer kept.
+    const double want = double(run.options.target_vertices);
+    auto miss = [&](const RemeshResult& x) { return std::abs(double(x.mesh.num_vertices()) - want) / want; };
+    // Where the count jumps with the target (the conforming step's strips
+    // reaching the cut), a third run goes between two that bracket it.
+    if (run.options.spacing == 0 && miss(r) > 0.08) {
+      RemeshOptions o2 = o;
+      const double n1 = double(r.mesh.num_vertices());
+      o2.target_vertices = std::size_t(std::max(4.0, std::round(double(o.target_vertices) * want / n1)));
+      RemeshResult again = mirror_part_result(part, remesh_with_field(pm, out.field.u, o2));
+      const double n2 = double(again.mesh.num_vertices());
+      const bool bracket = (n1 - want) * (n2 - want) < 0 && n1 != n2;
+      if (miss(again) < miss(r)) r = std::move(again);
+      if (bracket && miss(r) > 0.08) {
+        const double t1 = double(o.target_vertices), t2 = double(o2.target_vertices);
+        RemeshOptions o3 = o;
+        o3.target_vertices = std::size_t(std::max(4.0, std::round(t1 + (want - n1) * (t2 - t1) / (n2 - n1))));
+        RemeshResult third = mirror_part_result(part, remesh_with_field(pm, out.field.u, o3));
+        if (miss(third) < miss(r)) r = std::move(third);
+      }
+    }
+    if (r.check.boundary_loops != part.input_boundary_loops || r.check.euler_characteristic() != part.input_euler)
+      progress.report_note("warning: the symmetric output has " + std::to_string(r.check.boundary_loops) +
+                           " boundary loops and Euler characteristic " +
+                           std::to_string(r.check.euler_characteristic()) + " where the input has " +
+                           std::to_string(part.input_boundary_loops) + " and " + std::to_string(part.input_euler) +
+                           ": the input's topology is not symmetric about the plane");
+    RemeshRunRecord rec{run, std::move(r), 0};
+    warn_about(rec.result, progress);
+    on_run(rec);
+    out.runs.push_back(std::move(rec));
+  }
+  return out;
+}
+
 // Solves (or reads, or takes) the one field of every run, then computes the
 // runs in order, handing each to `on_run` (which stages its file) before the
 // next, so progress lines keep their order.
@@ -73,10 +157,11 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
                          const Progress& progress, OnRun on_run) {
   HQUAD_ASSERT(!plan.empty(), "remesh_runs needs at least one planned run");
   RemeshRunsResult out;
-  const PreparedMesh& pm = mesh.prepared;
   RemeshOptions base = request.options;
   base.progress = progress.stage;
   base.cancelled = progress.cancelled;
+  if (request.symmetry.enabled()) return run_symmetric(mesh, request, plan, progress, base, on_run);
+  const PreparedMesh& pm = mesh.prepared;
   if (!request.field_values.empty()) {
     const std::size_t n = pm.mesh.num_vertices();
     if (request.field_values.size() != n)
@@ -95,13 +180,7 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
     progress.report_stage("field", out.field.seconds, "read from " + request.field_file);
     out.constraints.method = ConstraintMethod::FieldFile;
   } else {
-    // The default cluster radius is 5 h, with h estimated from the area for a
-    // target count (the spacing the first run will start from).
-    double area = 0;
-    for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
-    const RemeshOptions& o0 = plan.front().options;
-    const double h_estimate = o0.spacing > 0 ? o0.spacing : std::sqrt(1.08 * area / double(o0.target_vertices));
-    out.constraints = choose_constraints(request.constraints, mesh, 5.0 * h_estimate, progress);
+    out.constraints = choose_constraints(request.constraints, mesh, 5.0 * h_estimate(pm, plan), progress);
     out.field = solve_remesh_field(pm, out.constraints.vertex, base);
   }
   for (const PlannedRun& run : plan) {
@@ -109,11 +188,7 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
     o.progress = progress.stage;
     o.cancelled = progress.cancelled;
     RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
-    if (rec.result.features_dropped)
-      progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");
-    if (rec.result.failed_components_kept)
-      progress.report_note("warning: the flow-line net failed on " + std::to_string(rec.result.failed_components_kept) +
-                           " input components in every round; they are written as their input triangles");
+    warn_about(rec.result, progress);
     on_run(rec);
     out.runs.push_back(std::move(rec));
   }
@@ -137,6 +212,7 @@ std::vector<PlannedRun> plan_runs(const RemeshRequest& request) {
     }
   }
   check_field_source(request);
+  check_symmetry_options(request.symmetry);
   return runs;
 }
 
@@ -145,6 +221,7 @@ std::vector<PlannedRun> plan_memory_runs(const RemeshRequest& request) {
     throw OptionError("runs kept in memory write no files; leave the output and report paths empty");
   std::vector<PlannedRun> runs = plan_values(request);
   check_field_source(request);
+  check_symmetry_options(request.symmetry);
   return runs;
 }
 
