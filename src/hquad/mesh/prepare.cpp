@@ -47,20 +47,16 @@ void weld_vertices(const std::vector<Vec3>& pos, const std::vector<char>& refere
     return std::tie(a.x, a.y, a.z, a.v) < std::tie(b.x, b.y, b.z, b.v);
   };
   std::sort(entries.begin(), entries.end(), key_less);
-  struct CellHash {
-    std::size_t operator()(const std::array<std::int64_t, 3>& k) const {
-      return std::size_t(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
-    }
-  };
-  std::unordered_map<std::array<std::int64_t, 3>, Index, CellHash> cell_start;
-  cell_start.reserve(entries.size());
+  const double tol2 = tol * tol;
+  // A cell's points are one run of the sorted entries: a point's own cell is
+  // the run it is in, and the rare neighbour cell (a point within tol of its
+  // cell's side) is found by binary search, so no map of cells is built.
+  auto same_cell = [](const Entry& a, const Entry& b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+  auto cell_less = [](const Entry& a, const Entry& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); };
+  Index run_start = 0;
   for (Index i = 0; i < entries.size(); ++i) {
     const Entry& e = entries[i];
-    if (i == 0 || e.x != entries[i - 1].x || e.y != entries[i - 1].y || e.z != entries[i - 1].z)
-      cell_start.emplace(std::array<std::int64_t, 3>{e.x, e.y, e.z}, i);
-  }
-  const double tol2 = tol * tol;
-  for (const Entry& e : entries) {
+    if (i > 0 && !same_cell(e, entries[i - 1])) run_start = i;
     const Vec3& p = pos[e.v];
     int lo[3], hi[3];
     const std::int64_t c[3] = {e.x, e.y, e.z};
@@ -72,12 +68,12 @@ void weld_vertices(const std::vector<Vec3>& pos, const std::vector<char>& refere
     for (int dx = lo[0]; dx <= hi[0]; ++dx)
       for (int dy = lo[1]; dy <= hi[1]; ++dy)
         for (int dz = lo[2]; dz <= hi[2]; ++dz) {
-          const std::array<std::int64_t, 3> k{e.x + dx, e.y + dy, e.z + dz};
-          auto it = cell_start.find(k);
-          if (it == cell_start.end()) continue;
-          for (Index j = it->second; j < entries.size() && entries[j].x == k[0] && entries[j].y == k[1] &&
-                                     entries[j].z == k[2];
-               ++j) {
+          const Entry k{e.x + dx, e.y + dy, e.z + dz, 0};
+          const Index start = dx == 0 && dy == 0 && dz == 0
+                                  ? run_start
+                                  : Index(std::lower_bound(entries.begin(), entries.end(), k, cell_less) -
+                                          entries.begin());
+          for (Index j = start; j < entries.size() && same_cell(entries[j], k); ++j) {
             const Index w = entries[j].v;
             if (w < e.v && (pos[w] - p).squaredNorm() <= tol2) unite(parent, e.v, w);
           }

@@ -10,100 +10,10 @@
 #include <unordered_set>
 
 #include "hquad/postprocess/face_edits.h"
+#include "hquad/postprocess/input_triangle_grid.h"
 #include "hquad/mesh/closest_point.h"
 
 namespace hquad {
-
-// Input triangles hashed into a uniform grid by their bounding boxes, for the
-// closest triangle to a face centre.
-class InputTriangleGrid {
- public:
-  explicit InputTriangleGrid(const TriMesh& m) : m_(m) {
-    double total = 0;
-    std::size_t count = 0;
-    for (Index f = 0; f < m.num_faces(); ++f)
-      for (int i = 0; i < 3; ++i) {
-        total += (m.position(m.triangle(f)[i]) - m.position(m.triangle(f)[(i + 1) % 3])).norm();
-        ++count;
-      }
-    cell_ = std::max(count ? 2.0 * total / double(count) : 1.0, 1e-9 * std::max(m.bbox_diagonal(), 1e-300));
-    for (Index f = 0; f < m.num_faces(); ++f) {
-      Vec3 lo = m.position(m.triangle(f)[0]), hi = lo;
-      for (int i = 1; i < 3; ++i) {
-        lo = lo.cwiseMin(m.position(m.triangle(f)[i]));
-        hi = hi.cwiseMax(m.position(m.triangle(f)[i]));
-      }
-      const auto a = cell_of(lo), b = cell_of(hi);
-      // A triangle much larger than the cell (rare: cell is twice the mean edge)
-      // is still registered everywhere it reaches.
-      for (std::int64_t x = a[0]; x <= b[0]; ++x)
-        for (std::int64_t y = a[1]; y <= b[1]; ++y)
-          for (std::int64_t z = a[2]; z <= b[2]; ++z) cells_[key(x, y, z)].push_back(f);
-    }
-  }
-
-  /// The input triangle closest to p (recentred coordinates); `bound` is a
-  /// distance within which some surface point is known to lie. With `ties`,
-  /// also every triangle as close as that one up to rounding (several when
-  /// the closest point is a vertex or on an edge).
-  Index closest(const Vec3& p, double bound, std::vector<Index>* ties = nullptr) const {
-    std::vector<std::pair<double, Index>> seen;
-    const auto c = cell_of(p);
-    Index best = kInvalid;
-    double best_d = std::numeric_limits<double>::infinity();
-    const std::int64_t kmax = std::int64_t(std::ceil(bound / cell_)) + 1;
-    // Distance from p to the nearest side of its own cell.
-    double inner = cell_;
-    for (int i = 0; i < 3; ++i) {
-      const double lo = p[i] - double(c[i]) * cell_;
-      inner = std::min({inner, lo, cell_ - lo});
-    }
-    inner = std::max(inner, 0.0);
-    for (std::int64_t k = 0; k <= kmax; ++k) {
-      for (std::int64_t x = -k; x <= k; ++x)
-        for (std::int64_t y = -k; y <= k; ++y)
-          for (std::int64_t z = -k; z <= k; ++z) {
-            if (std::max({std::abs(x), std::abs(y), std::abs(z)}) != k) continue;
-            const auto it = cells_.find(key(c[0] + x, c[1] + y, c[2] + z));
-            if (it == cells_.end()) continue;
-            for (Index f : it->second) {
-              const auto& t = m_.triangle(f);
-              const Vec3 &a = m_.position(t[0]), &b = m_.position(t[1]), &cc = m_.position(t[2]);
-              const Vec3 w = closest_point_on_triangle(p, a, b, cc);
-              const double d = (w[0] * a + w[1] * b + w[2] * cc - p).norm();
-              if (ties) seen.emplace_back(d, f);
-              if (d < best_d) {
-                best_d = d;
-                best = f;
-              }
-            }
-          }
-      // Every triangle not yet seen lies outside the box of cells searched,
-      // which reaches k cells beyond p's own cell on every side.
-      if (best != kInvalid && best_d <= inner + double(k) * cell_) break;
-    }
-    if (ties) {
-      ties->clear();
-      const double tol = 1e-9 * best_d + 1e-12 * cell_;
-      for (const auto& [d, f] : seen)
-        if (d <= best_d + tol) ties->push_back(f);
-    }
-    return best;
-  }
-
- private:
-  std::array<std::int64_t, 3> cell_of(const Vec3& p) const {
-    return {std::int64_t(std::floor(p[0] / cell_)), std::int64_t(std::floor(p[1] / cell_)),
-            std::int64_t(std::floor(p[2] / cell_))};
-  }
-  static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
-    return (std::uint64_t(x) * 73856093ULL) ^ (std::uint64_t(y) * 19349663ULL * 1024ULL) ^
-           (std::uint64_t(z) * 83492791ULL * 1048576ULL);
-  }
-  const TriMesh& m_;
-  double cell_ = 1;
-  std::unordered_map<std::uint64_t, std::vector<Index>> cells_;
-};
 
 std::shared_ptr<const InputTriangleGrid> make_input_triangle_grid(const TriMesh& m) {
   return std::make_shared<const InputTriangleGrid>(m);

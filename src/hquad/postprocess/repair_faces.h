@@ -106,8 +106,8 @@ struct RepairFacesStats {
 /// relative to the input surface `m`. A face is inverted when its Newell
 /// normal has negative dot product with the normal of the input triangle
 /// closest to the mean of its corners.
-/// The input's triangles in a uniform grid, for the closest-triangle queries
-/// of the defect test. Building it is O(F) with a large constant: build it
+/// The input's triangles in a uniform grid (input_triangle_grid.h), for the
+/// closest-triangle queries of the defect test. Building it is O(F): build it
 /// once per input and hand it to every call (null: each call builds its own).
 class InputTriangleGrid;
 std::shared_ptr<const InputTriangleGrid> make_input_triangle_grid(const TriMesh& m);
