@@ -1,7 +1,7 @@
 #pragma once
 // A uniform hash grid of line segments for the "too close to a line of the
 // same family" test of evenly spaced line placement (paper section 5.2).
-#include <unordered_map>
+#include <cstdint>
 #include <vector>
 
 #include "hquad/types.h"
@@ -34,9 +34,23 @@ class ProximityGrid {
   };
   std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) const;
   std::int64_t coord(double x) const;
+  // Squared distance from p to cell c along one axis, the cell widened by
+  // `margin` on both sides; margin(p) makes it a lower bound despite rounding.
+  double margin(const Vec3& p) const;
+  double gap2(double p, double margin, std::int64_t c) const;
+  // The segments of the cell with key k (null if none), and the list to add to.
+  const std::vector<Index>* cell(std::uint64_t k) const;
+  std::vector<Index>& cell_for_insert(std::uint64_t k);
+  std::size_t slot(std::uint64_t k) const;
   double cell_;
   std::vector<Segment> segments_;
-  std::unordered_map<std::uint64_t, std::vector<Index>> cells_;
+  // Cells in an open-addressing table (a power of two of slots, at most half
+  // full): keys_ and index_ per slot (index_ kInvalid where empty), lists_
+  // per cell. Queries only ask whether or how near, so the order of the lists
+  // does not matter; they are kept in insertion order all the same.
+  std::vector<std::uint64_t> keys_;
+  std::vector<Index> index_;
+  std::vector<std::vector<Index>> lists_;
 };
 
 /// Distance from p to segment a-b.
