@@ -171,12 +171,15 @@ HalfedgePairing pair_halfedges(const std::vector<Vec3>& pos, const std::vector<T
     ++start[lo + 1];
   }
   for (Index v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<Index> bucket(nh);
+  // Per bucket entry also its far end, so the scans below compare one array
+  // instead of looking each halfedge's triangle up again.
+  std::vector<Index> bucket(nh), bucket_hi(nh);
   {
     std::vector<Index> fill(start.begin(), start.end() - 1);
     for (Index h = 0; h < nh; ++h) {
       Index lo, hi;
       lo_hi(h, lo, hi);
+      bucket_hi[fill[lo]] = hi;
       bucket[fill[lo]++] = h;
     }
   }
@@ -186,15 +189,10 @@ HalfedgePairing pair_halfedges(const std::vector<Vec3>& pos, const std::vector<T
   auto name = [&](Index v) { return std::to_string(v < vertex_name.size() ? vertex_name[v] : v); };
   for (Index v = 0; v < nv; ++v) {
     for (Index k = start[v]; k < start[v + 1]; ++k) {
-      const Index h = bucket[k];
-      Index lo, hi;
-      lo_hi(h, lo, hi);
+      const Index h = bucket[k], lo = v, hi = bucket_hi[k];
       group.clear();
-      for (Index j = start[v]; j < start[v + 1]; ++j) {
-        Index lo2, hi2;
-        lo_hi(bucket[j], lo2, hi2);
-        if (hi2 == hi) group.push_back(bucket[j]);
-      }
+      for (Index j = start[v]; j < start[v + 1]; ++j)
+        if (bucket_hi[j] == hi) group.push_back(bucket[j]);
       if (group.size() <= 2) {
         for (Index g : group)
           if (g != h) out.partner[h] = g;

@@ -66,10 +66,14 @@ TriMesh TriMesh::build(std::vector<Vec3> positions, std::vector<Triangle> triang
   std::vector<Index> start(nv + 1, 0);
   for (Index h = 0; h < nh; ++h) ++start[m.from(h) + 1];
   for (Index v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<Index> out(nh);
+  // out_to: the far end of each, so the twin scans compare one array.
+  std::vector<Index> out(nh), out_to(nh);
   {
     std::vector<Index> fill(start.begin(), start.end() - 1);
-    for (Index h = 0; h < nh; ++h) out[fill[m.from(h)]++] = h;
+    for (Index h = 0; h < nh; ++h) {
+      out_to[fill[m.from(h)]] = m.to(h);
+      out[fill[m.from(h)]++] = h;
+    }
   }
 
   m.twin_.assign(nh, kInvalid);
@@ -78,15 +82,14 @@ TriMesh TriMesh::build(std::vector<Vec3> positions, std::vector<Triangle> triang
     const Index a = m.from(h), b = m.to(h);
     Index twin = kInvalid, same = 0;
     for (Index k = start[b]; k < start[b + 1]; ++k) {
-      const Index g = out[k];
-      if (m.to(g) == a) {
+      if (out_to[k] == a) {
         if (twin != kInvalid)
           throw TopologyError("non-manifold " + edge_name(a, b) + ": more than two faces share it");
-        twin = g;
+        twin = out[k];
       }
     }
     for (Index k = start[a]; k < start[a + 1]; ++k)
-      if (m.to(out[k]) == b) ++same;
+      if (out_to[k] == b) ++same;
     if (same > 1)
       throw TopologyError((twin != kInvalid ? "non-manifold " : "inconsistently oriented ") +
                           edge_name(a, b) + ": two faces use it in the same direction");
