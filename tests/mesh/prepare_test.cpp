@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
 
 #include "hquad/errors.h"
 #include "shapes.h"
@@ -58,6 +60,25 @@ TEST(Prepare, WeldsTriangleSoup) {
   EXPECT_EQ(pm.repairs.welded, 3 * s.triangles.size() - s.positions.size());
   ASSERT_EQ(pm.mesh.num_components(), 1u);
   EXPECT_EQ(pm.mesh.components()[0].euler_characteristic, 2);
+}
+
+TEST(Prepare, WeldFindsCopiesAcrossCellSides) {
+  // Each triangle's copies of a vertex jittered by up to a third of the weld
+  // tolerance: many copies of one vertex then fall into different cells of
+  // the weld's bucketing (16 tolerances wide), and every copy must still be
+  // welded. The vertex count shows a missed neighbour cell.
+  const auto s = shapes::grid(60, 60, 1.0, 1.0);
+  PolyMesh p = soup(s);
+  const double tol = 1e-7 * std::sqrt(2.0);  // the default, relative to the bounding-box diagonal
+  std::uint32_t state = 12345;
+  auto jitter = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (double(state >> 8) / double(1u << 24) - 0.5) * (2.0 / 3.0) * tol / std::sqrt(3.0);
+  };
+  for (Vec3& q : p.positions) q += Vec3(jitter(), jitter(), jitter());
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.mesh.num_vertices(), s.positions.size());
+  EXPECT_EQ(pm.repairs.welded, 3 * s.triangles.size() - s.positions.size());
 }
 
 TEST(Prepare, WeldIsRelativeToTheModelSize) {
