@@ -44,8 +44,11 @@ InputTriangleGrid::InputTriangleGrid(const TriMesh& m) : m_(m) {
   // order (a triangle twice in one list where two of its cells' keys collide,
   // as a map of vectors keyed the same way held them).
   const auto cell_of_p = [this](const Vec3& p) { return cell_of(p); };
+  // A cell is about four mean edges wide on the surface, so it holds a few
+  // triangles: half a slot per triangle is room for the cells at half load
+  // on most inputs (the table doubles when it is not).
   std::size_t capacity = 64;
-  while (capacity < 2 * std::size_t(m.num_faces())) capacity *= 2;
+  while (capacity < std::size_t(m.num_faces()) / 2) capacity *= 2;
   keys_.assign(capacity, 0);
   index_.assign(capacity, kInvalid);
   std::vector<std::uint32_t> counts;
