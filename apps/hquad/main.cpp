@@ -1,5 +1,6 @@
 // The hquad command line: the subcommands (info.cpp, field.cpp,
 // constraints.cpp, remesh.cpp, batch.cpp), the app-wide options and the dispatch.
+#include <malloc.h>
 #include <tbb/global_control.h>
 
 #include <memory>
@@ -8,6 +9,13 @@
 
 int main(int argc, char** argv) {
   using namespace hquad_cli;
+  // glibc raises its mmap threshold to the size of every mmapped block freed
+  // (up to 32 MiB), after which the pipeline's many mid-sized buffers come
+  // from the heap and stay resident once freed: a fixed threshold (glibc's
+  // own start value) keeps them mapped only while used. On the 500k-vertex
+  // torus the peak RSS falls from 451-533 MiB to 379-391 MiB at the same CPU
+  // time (docs/PERFORMANCE.md). The output does not depend on it.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   CLI::App app{std::string("hquad ") + hquad::version() +
                " - quad-dominant remeshing of triangle meshes with harmonic fields"};
   app.footer(kExitCodesHelp);
