@@ -33,6 +33,7 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   o.feature_angle_deg = a.opt.feature_angle;
   o.conforming = a.opt.conforming;
   o.triangulate = a.opt.triangulate;
+  o.quads_only = a.opt.quads_only;
   o.join_t_junctions = !a.opt.keep_t_junctions;
   request.vary = spacing_given ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
   request.values = spacing_given ? parse_number_list(a.opt.spacing, "--spacing")

@@ -41,6 +41,9 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
                      "meet end to end across a few quads are carried on to each other"));
   keep(cmd->add_flag("--triangulate", a.triangulate,
                      "All-triangle output: each quad split along its shorter diagonal (after --conforming if given)"));
+  keep(cmd->add_flag("--quads-only", a.quads_only,
+                     "All-quad output: the net traced at twice the spacing and every polygon split into quads "
+                     "around its centre, new vertices on the surface (not with --triangulate)"));
   const std::size_t before = cmd->get_options().size();
   add_auto(cmd, a.autoc);
   const std::vector<CLI::Option*> opts = cmd->get_options();

@@ -28,6 +28,7 @@ struct RemeshOptionArgs {
   bool no_features = false;
   bool conforming = false;
   bool triangulate = false;
+  bool quads_only = false;
   bool keep_t_junctions = false;
 };
 
@@ -40,7 +41,7 @@ struct RemeshOptionSet {
 
 /// Registers --weld, --strict, -c, --spacing, --target-vertices, --field, --alpha,
 /// --tau, --weights, --feature-angle, --no-features, --conforming,
-/// --keep-t-junctions, --triangulate and the automatic-constraint options
+/// --keep-t-junctions, --triangulate, --quads-only and the automatic-constraint options
 /// on `cmd`, storing into `a` (which must outlive the parse).
 RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a);
 

@@ -185,7 +185,8 @@ RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object
                       const std::optional<double>& spacing, double alpha, double tau, const std::string& weights,
                       bool features, double feature_angle, bool conforming, bool triangulate, bool keep_t_junctions,
                       const py::object& field, const py::object& progress_cb, const py::object& auto_seed,
-                      const std::optional<double>& cluster_radius, bool diameter, double weld, bool strict) {
+                      const std::optional<double>& cluster_radius, bool diameter, double weld, bool strict,
+                      bool quads_only) {
   const api::Progress progress = python_progress(progress_cb);
   api::RemeshRequest request;
   RemeshOptions& o = request.options;
@@ -196,6 +197,7 @@ RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object
   o.feature_angle_deg = feature_angle;
   o.conforming = conforming;
   o.triangulate = triangulate;
+  o.quads_only = quads_only;
   o.join_t_junctions = !keep_t_junctions;
   request.vary = spacing ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
   request.values = {{spacing ? *spacing : double(target_vertices), ""}};
@@ -296,16 +298,16 @@ PYBIND11_MODULE(_hquad, m) {
         py::arg("keep_t_junctions") = !defaults.join_t_junctions, py::arg("field") = py::none(),
         py::arg("progress") = py::none(), py::kw_only(), py::arg("auto_seed") = py::none(),
         py::arg("cluster_radius") = py::none(), py::arg("diameter") = false, py::arg("weld") = default_weld,
-        py::arg("strict") = false,
+        py::arg("strict") = false, py::arg("quads_only") = defaults.quads_only,
         "remesh(V, F, constraints=None, target_vertices=5000, spacing=None, alpha=1, tau=0.5,\n"
         "       weights='cotan', features=True, feature_angle=40, conforming=False, triangulate=False,\n"
         "       keep_t_junctions=False, field=None, progress=None, *, auto_seed=None,\n"
-        "       cluster_radius=None, diameter=False, weld, strict=False) -> RemeshResult\n\n"
+        "       cluster_radius=None, diameter=False, weld, strict=False, quads_only=False) -> RemeshResult\n\n"
         "The quad-dominant remesh of `hquad remesh`, in memory. V: (n, 3) float32/float64; F: (m, 3)\n"
         "int32/int64 (or polygons, triangulated). Options as the CLI's: spacing h in model units, or\n"
         "target_vertices when spacing is None; alpha (curvature sensitivity), tau (stop distance),\n"
         "features and feature_angle (sharp edges kept), conforming (quads and triangles only),\n"
-        "triangulate, keep_t_junctions. constraints: dict or path as for field(); field: a Field or u\n"
+        "triangulate, keep_t_junctions, quads_only (every face a quad; not with triangulate). constraints: dict or path as for field(); field: a Field or u\n"
         "per input vertex, used instead of solving. progress: callable(stage, seconds) after each stage.\n"
         "Returns a RemeshResult: V (k, 3) float64, faces (list of index arrays), face_offsets and\n"
         "face_indices (CSR), quads() / triangles() (m x 4 / m x 3 where every face allows), report\n"

@@ -60,8 +60,8 @@ void register_results(py::module_& m) {
       .def(
           "quads",
           [](const RemeshValue& r) {
-            return r.uniform_faces(4, "quads", "remesh with conforming=True and, for quads only, a closed mesh whose "
-                                                 "output has no triangle, or use faces / face_offsets");
+            return r.uniform_faces(4, "quads", "remesh with quads_only=True for an all-quad output, or use faces / "
+                                                 "face_offsets");
           },
           "(m, 4) int64 array of the faces when every face is a quad; ValueError naming the other face sizes "
           "otherwise")

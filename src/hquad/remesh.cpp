@@ -61,6 +61,16 @@ void check_options(const RemeshOptions& o) {
     throw OptionError("feature angle must be in [0, 180) degrees (got " + std::to_string(o.feature_angle_deg) + ")");
   if (!(o.feature_min_chain >= 0) || !std::isfinite(o.feature_min_chain))
     throw OptionError("feature minimum chain length must be a finite number >= 0");
+  if (o.quads_only && o.triangulate)
+    throw OptionError("--quads-only and --triangulate contradict each other (every face a quad, or every face a "
+                      "triangle): give one of them");
+}
+
+// The vertex count the net itself should have for the target: with
+// quads_only every polygon is split into quads afterwards, V + E + F
+// vertices, about four times the net's (E ~ 2V and F ~ V in a quad net).
+double net_target_vertices(const RemeshOptions& o) {
+  return o.quads_only ? double(o.target_vertices) / 4.0 : double(o.target_vertices);
 }
 
 
@@ -85,7 +95,10 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   // A net of spacing h has about area / h^2 crossings, plus the ends of
   // stopped lines and fan centres: about 8% more on the shared test meshes,
   // hence the first estimate's factor (later attempts correct from the count).
-  double h = options.spacing > 0 ? options.spacing : std::sqrt(1.08 * area / double(options.target_vertices));
+  // With quads_only a given spacing is the output's: the net is traced at
+  // twice it, and the split halves every edge.
+  const double given_h = options.quads_only ? 2.0 * options.spacing : options.spacing;
+  double h = options.spacing > 0 ? given_h : std::sqrt(1.08 * area / net_target_vertices(options));
   if (options.spacing == 0 && options.alpha > 0) {
     // The curvature-adaptive spacing is h times a factor below 1: a net has
     // about the integral of 1 / (h1 h2) vertices; scale h so that matches.
@@ -99,7 +112,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       for (Index v : m.triangle(f)) inv += 1.0 / (sf.h1[v] * sf.h2[v]);
       density += m.face_area(f) * inv / 3.0;
     }
-    if (density > 0) h *= std::sqrt(1.08 * density / double(options.target_vertices));
+    if (density > 0) h *= std::sqrt(1.08 * density / net_target_vertices(options));
   }
   if (!(h > 0)) throw InputError("the mesh has zero area");
   // A spacing far below the input's resolution or above the model's size is not useful.
@@ -221,7 +234,8 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     // The vertex count steering the spacing is the extraction's: the passes
     // below are local, and letting them steer would change which nets are
     // tried for reasons that have nothing to do with the spacing.
-    const double count = double(ex.mesh.num_vertices());
+    // With quads_only, the count after the split into quads, which is exact.
+    const double count = options.quads_only ? double(quads_only_vertex_count(ex.mesh)) : double(ex.mesh.num_vertices());
     ChainSimplifyStats simplified;
     if (feature_ptr && options.simplify_chain_faces)
       simplified = simplify_chain_faces(m, feature_ptr, ex.mesh, ex.vertex_points, ex.straight_vertices, ex.features,
@@ -330,7 +344,9 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       continue;
     }
     // With components kept as input triangles, the count is the output's.
-    const double total = fixed > 0 ? double(ex.mesh.num_vertices()) : count;
+    const double total = fixed == 0 ? count
+                         : options.quads_only ? double(quads_only_vertex_count(ex.mesh))
+                                              : double(ex.mesh.num_vertices());
     const double err =
         options.spacing > 0 ? 0.0 : std::abs(total - double(options.target_vertices)) / double(options.target_vertices);
     // The attempt as it will be output. With --conforming it is
@@ -451,6 +467,11 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
                                        : ", " + std::to_string(r.joined_t_junctions) + " stopped lines joined"));
   }
   if (options.repair_faces) finish_repair(m, want_chi, options, skeleton, repair_grid(), r);
+  if (options.quads_only) {
+    split_quads_only(m, want_chi, options, skeleton, options.repair_faces ? repair_grid() : nullptr, r);
+    timer.done("quads-only", std::to_string(r.mesh.num_vertices()) + " vertices, " +
+                                 std::to_string(r.mesh.num_faces()) + " quads");
+  }
   r.u = std::move(u);
   return r;
 }
@@ -510,7 +531,8 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     // The isotropic first estimate of h (the curvature only makes it finer).
     double area = 0;
     for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
-    const double h = options.spacing > 0 ? options.spacing : std::sqrt(1.08 * area / double(options.target_vertices));
+    const double h = options.spacing > 0 ? (options.quads_only ? 2.0 : 1.0) * options.spacing
+                                         : std::sqrt(1.08 * area / net_target_vertices(options));
     const int levels = coarse_input_levels(m, h, options.coarse_input);
     if (levels > 0) {
       const RefinedInput fine = refine_input(input, u, levels);

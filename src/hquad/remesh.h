@@ -11,6 +11,7 @@
 #include "hquad/extract/flow_graph.h"
 #include "hquad/postprocess/repair_faces.h"
 #include "hquad/postprocess/simplify_chain_faces.h"
+#include "hquad/postprocess/split_into_quads.h"
 #include "hquad/field/critical_points.h"
 #include "hquad/field/harmonic.h"
 #include "hquad/mesh/prepare.h"
@@ -122,6 +123,15 @@ struct RemeshOptions {
   /// Split every face into triangles at the end (quads along the shorter
   /// diagonal), after the conforming step when both are asked. Default false.
   bool triangulate = false;
+  /// Every output face a quad (postprocess/split_into_quads.h): the net is
+  /// traced at about twice the spacing and every polygon split into quads
+  /// around its centre through its edge midpoints, all new vertices on the
+  /// input surface (on the chain or boundary for edges along one). The
+  /// target count steers on the split's vertex count. Contradicts
+  /// `triangulate` (OptionError); with `conforming`, the conforming mesh is
+  /// split. Default false.
+  bool quads_only = false;
+  SplitIntoQuadsOptions quads_split;
   PlacementOptions placement;
   ExtractOptions extraction;
   /// Triangles and pentagons left where feature chains cut the net are made
@@ -150,6 +160,7 @@ struct RemeshResult {
   ChainSimplifyStats chain_simplify;  ///< of the pass along feature chains
   ConformStats conform;  ///< of the conforming step, when it ran
   std::size_t joined_t_junctions = 0;  ///< strips joining stopped lines (join_t_junctions)
+  SplitIntoQuadsStats quads_split;     ///< of the split into quads, with quads_only
   RepairFacesStats repair;  ///< of the face repair of the output kept
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)

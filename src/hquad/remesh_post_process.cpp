@@ -7,6 +7,7 @@
 #include "hquad/postprocess/conforming.h"
 #include "hquad/extract/output_features.h"
 #include "hquad/postprocess/repair_faces.h"
+#include "hquad/postprocess/split_into_quads.h"
 
 namespace hquad::remesh_detail {
 
@@ -155,6 +156,37 @@ void finish_repair(const TriMesh& m, const std::vector<long>& want_chi, const Re
                                                       r.straight_vertices, features ? &marks : nullptr, r.check);
   r.repair.splits += st.splits;
   r.repair.collapses += st.collapses;
+  r.repair.relocations += st.relocations;
+  r.repair.after = st.after;
+}
+
+void split_quads_only(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
+                      const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
+                      RemeshResult& r) {
+  std::vector<char> marks;
+  if (features) marks = feature_marks(m, *features, r.vertex_points);
+  SplitIntoQuadsResult q =
+      split_into_quads(m, r.mesh, r.vertex_points, features, features ? &marks : nullptr, o.quads_split);
+  r.mesh = std::move(q.mesh);
+  r.vertex_points = std::move(q.vertex_points);
+  r.quads_split = q.stats;
+  // The ends of stopped lines stay where they were; the new vertices are none.
+  r.straight_vertices.resize(r.mesh.num_vertices(), 0);
+  if (!keeps_topology(m, want_chi, r.mesh, r.vertex_points, &r.check))
+    throw InternalError("the split into quads broke the mesh topology");
+  if (!o.repair_faces) return;
+  // A diagonal split or a collapse would leave a triangle: only moves along
+  // the surface, also part of the way along an edge, as the last repair.
+  RepairFacesOptions ro = o.repair;
+  ro.split = false;
+  ro.collapse = false;
+  ro.relocate_along_edges = true;
+  const FaceDefects left = find_face_defects(m, r.mesh, ro, grid);
+  r.repair.after = left;
+  if (left.inverted.empty() && left.degenerate.empty()) return;
+  if (features) marks = q.feature_vertices;
+  const RepairFacesStats st = repair_keeping_topology(m, want_chi, ro, grid, r.mesh, r.vertex_points,
+                                                      r.straight_vertices, features ? &marks : nullptr, r.check);
   r.repair.relocations += st.relocations;
   r.repair.after = st.after;
 }

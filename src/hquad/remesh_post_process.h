@@ -47,4 +47,12 @@ void finish_repair(const TriMesh& m, const std::vector<long>& want_chi, const Re
                    const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
                    RemeshResult& r);
 
+/// The --quads-only step on the output kept (after finish_repair): every
+/// face split into quads, checked like the extraction (InternalError when
+/// the topology is lost: never a broken file), then faces left inverted or
+/// degenerate repaired by moving vertices only, so every face stays a quad.
+void split_quads_only(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
+                      const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
+                      RemeshResult& r);
+
 }  // namespace hquad::remesh_detail

@@ -31,6 +31,10 @@ void stage(StagedOutput& out, const std::string& path, std::string_view content)
 // The runs of the request's values, checked, with no paths filled in.
 std::vector<PlannedRun> plan_values(const RemeshRequest& request) {
   std::vector<PlannedRun> runs;
+  // Refused before the mesh is read (remesh() refuses it too).
+  if (request.options.quads_only && request.options.triangulate)
+    throw OptionError("--quads-only and --triangulate contradict each other (every face a quad, or every face a "
+                      "triangle): give one of them");
   std::vector<RunValue> values = request.values;
   const bool by_spacing = request.vary == RunParameter::Spacing;
   if (values.empty())
@@ -112,6 +116,7 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
     if (rec.result.failed_components_kept)
       progress.report_note("warning: the flow-line net failed on " + std::to_string(rec.result.failed_components_kept) +
                            " input components in every round; they are written as their input triangles");
+    progress.report_note(remesh_summary(rec.result));
     on_run(rec);
     out.runs.push_back(std::move(rec));
   }

@@ -1,6 +1,9 @@
 #include "hquad/api/report.h"
 
 #include <algorithm>
+#include <cstdio>
+
+#include "hquad/postprocess/valence_stats.h"
 
 namespace hquad::api {
 namespace {
@@ -77,6 +80,16 @@ Json features_report(const RemeshResult& r) {
           {"quads_gained", r.chain_simplify.quads_gained}};
 }
 
+// Interior vertices, irregular ones (valence other than 4) and the valence
+// histogram, counted as the evaluator counts them (postprocess/valence_stats.h).
+void add_valence_report(Json& j, const ValenceStats& s) {
+  Json hist = Json::object();
+  for (const auto& [valence, count] : s.histogram) hist[std::to_string(valence)] = count;
+  j["interior_vertices"] = s.interior_vertices;
+  j["irregular_vertices"] = s.irregular_vertices;
+  j["valence_histogram"] = hist;
+}
+
 Json path_or_null(const std::string& path) { return path.empty() ? Json(nullptr) : Json(path); }
 
 void add_constraint_method(Json& j, const ChosenConstraints& c) {
@@ -94,6 +107,18 @@ std::string repairs_summary(const RepairReport& r) {
     s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + row.phrase;
   }
   return s.empty() ? "no repairs needed" : s;
+}
+
+std::string remesh_summary(const RemeshResult& r) {
+  const ValenceStats v = valence_stats(r.mesh);
+  std::size_t quads = 0;
+  for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) quads += r.mesh.face_size(f) == 4;
+  const double pct = r.mesh.num_faces() ? 100.0 * double(quads) / double(r.mesh.num_faces()) : 0.0;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f%%", pct);
+  return "output: " + std::to_string(r.mesh.num_vertices()) + " vertices, " + std::to_string(r.mesh.num_faces()) +
+         " faces (" + buf + " quads), " + std::to_string(v.irregular_vertices) + " irregular of " +
+         std::to_string(v.interior_vertices) + " interior vertices";
 }
 
 Json repairs_report(const RepairReport& r) {
@@ -118,7 +143,11 @@ Json mesh_report(const LoadedMesh& l) {
   }
   double area = 0;
   for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
+  // The structure of the mesh as read (a quad mesh before its triangulation).
+  Json structure = Json::object();
+  add_valence_report(structure, valence_stats(l.input));
   return {{"file", l.source},
+          {"input_structure", structure},
           {"input_vertices", l.input.num_vertices()},
           {"input_faces", l.input.num_faces()},
           {"vertices", m.num_vertices()},
@@ -191,6 +220,7 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
                 {"feature_angle", o.feature_angle_deg},
                 {"conforming", o.conforming},
                 {"triangulate", o.triangulate},
+                {"quads_only", o.quads_only},
                 {"keep_t_junctions", !o.join_t_junctions},
                 {"weights", weights_name(o.weights)},
                 {"weld", request.weld},
@@ -222,6 +252,12 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"spurious_cotan_extrema", result.field.spurious_extrema},
               {"repairs", repairs_report(mesh.prepared.repairs)}};
   add_constraint_method(rep, result.constraints);
+  add_valence_report(rep, valence_stats(r.mesh));
+  if (o.quads_only)
+    rep["quads_only"] = {{"edge_vertices", r.quads_split.edge_vertices},
+                         {"curve_vertices", r.quads_split.curve_vertices},
+                         {"centre_vertices", r.quads_split.centre_vertices},
+                         {"faces_split", r.quads_split.faces_split}};
   Json repair = Json::object();
   for (const FaceRepairRow& row : kFaceRepairRows) repair[row.key] = row.value(r.repair);
   rep["repair"] = repair;

@@ -23,6 +23,10 @@ using Json = nlohmann::json;
 /// "3 vertices welded, 1 degenerate faces removed" or "no repairs needed".
 std::string repairs_summary(const RepairReport& repairs);
 
+/// The progress line after a remesh: "output: 5171 vertices, 5110 faces
+/// (96.8% quads), 410 irregular of 4990 interior vertices".
+std::string remesh_summary(const RemeshResult& result);
+
 /// {"welded": ..., "degenerate_faces": ..., ...}: every count of RepairReport.
 Json repairs_report(const RepairReport& repairs);
 

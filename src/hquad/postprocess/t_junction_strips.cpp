@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
-#include "hquad/mesh/closest_point.h"
+#include "hquad/postprocess/local_closest.h"
 
 namespace hquad::conforming_internal {
 
@@ -101,66 +100,6 @@ bool walk_strip(const Context& c, const std::vector<Polygon>& faces, const SideM
   }
   return false;
 }
-
-// A point of the input surface nearest to p, found by a walk over the input
-// faces around the surface points a and b (p is their chord's midpoint, so
-// the point sought is within reach of both): no global search.
-class LocalClosest {
- public:
-  explicit LocalClosest(const TriMesh& m) : m_(m), stamp_(m.num_faces(), 0) {}
-
-  SurfacePoint near(const SurfacePoint& a, const SurfacePoint& b, const Vec3& p) {
-    ++round_;
-    const double reach = 1.5 * std::max((a.position(m_) - p).norm(), (b.position(m_) - p).norm());
-    std::vector<Index> queue;
-    for (const SurfacePoint* s : {&a, &b}) seed(*s, queue);
-    double best = std::numeric_limits<double>::infinity();
-    Index best_face = kInvalid;
-    Vec3 best_bary = Vec3::Zero();
-    for (std::size_t k = 0; k < queue.size(); ++k) {
-      const Index f = queue[k];
-      const Triangle& t = m_.triangle(f);
-      const Vec3 bc = closest_point_on_triangle(p, m_.position(t[0]), m_.position(t[1]), m_.position(t[2]));
-      const double d =
-          (bc[0] * m_.position(t[0]) + bc[1] * m_.position(t[1]) + bc[2] * m_.position(t[2]) - p).norm();
-      if (d < best) {
-        best = d;
-        best_face = f;
-        best_bary = bc;
-      }
-      if (d > reach) continue;  // too far to lead anywhere closer
-      for (Index i = 0; i < 3; ++i) {
-        const Index h = m_.twin(3 * f + i);
-        if (h != kInvalid) visit(TriMesh::face_of(h), queue);
-      }
-    }
-    return SurfacePoint::in_face(best_face, best_bary);
-  }
-
- private:
-  void visit(Index f, std::vector<Index>& queue) {
-    if (stamp_[f] == round_) return;
-    stamp_[f] = round_;
-    queue.push_back(f);
-  }
-  void seed(const SurfacePoint& s, std::vector<Index>& queue) {
-    switch (s.kind) {
-      case SurfacePoint::Kind::Vertex:
-        m_.for_each_outgoing(s.element, [&](Index h) { visit(TriMesh::face_of(h), queue); });
-        break;
-      case SurfacePoint::Kind::Edge:
-        visit(TriMesh::face_of(s.element), queue);
-        if (m_.twin(s.element) != kInvalid) visit(TriMesh::face_of(m_.twin(s.element)), queue);
-        break;
-      case SurfacePoint::Kind::Face:
-        visit(s.element, queue);
-        break;
-    }
-  }
-  const TriMesh& m_;
-  std::vector<std::uint32_t> stamp_;
-  std::uint32_t round_ = 0;
-};
 
 }  // namespace
 

@@ -1,0 +1,61 @@
+#pragma once
+// Every polygon of the output split into quads (the --quads-only output):
+// an n-gon becomes n quads around a new vertex at its centre, through new
+// vertices at the midpoints of its edges, as one step of Catmull-Clark
+// subdivision does to the connectivity (no vertex is moved). Each new vertex
+// is a point of the input surface: the surface point nearest to the chord
+// midpoint or to the corners' mean, found by a walk from the corners' own
+// surface points (postprocess/local_closest.h); the midpoint of an edge that
+// follows a feature chain or the boundary is the nearest point of that
+// curve, so creases and boundary loops stay edges of the output.
+// The topology is kept: V' = V + E + F and every face a quad, so the Euler
+// characteristic of each component, its boundary loops, manifoldness and
+// orientation are those of the input mesh. The vertex count is predictable
+// before the split (quads_only_vertex_count), which the spacing correction
+// uses to hit a target count with the final vertices.
+#include <vector>
+
+#include "hquad/mesh/features.h"
+#include "hquad/mesh/poly_mesh.h"
+#include "hquad/mesh/tri_mesh.h"
+#include "hquad/trace/surface_point.h"
+
+namespace hquad {
+
+struct SplitIntoQuadsOptions {
+  /// The midpoint of an edge whose ends both lie on feature chains goes onto
+  /// the nearest chain point when that is within this fraction of the edge's
+  /// length from the chord midpoint (the edge follows the chain; an edge that
+  /// only joins two chain nodes across a face is farther off). Default 0.25.
+  double chain_snap = 0.25;
+};
+
+struct SplitIntoQuadsStats {
+  std::size_t faces_split = 0;      ///< polygons split (every face of the input mesh)
+  std::size_t edge_vertices = 0;    ///< new vertices at edge midpoints
+  std::size_t curve_vertices = 0;   ///< of those, on a feature chain or on the boundary
+  std::size_t centre_vertices = 0;  ///< new vertices at face centres
+};
+
+struct SplitIntoQuadsResult {
+  PolyMesh mesh;                            ///< model coordinates; the old vertices first, unchanged
+  std::vector<SurfacePoint> vertex_points;  ///< each vertex on the input surface
+  std::vector<char> feature_vertices;       ///< marks as given, new chain midpoints 1 (empty without marks)
+  SplitIntoQuadsStats stats;
+};
+
+/// The vertex count split_into_quads gives for `mesh`: V + E + F.
+std::size_t quads_only_vertex_count(const PolyMesh& mesh);
+
+/// Splits every face of `mesh` (model coordinates; `points[v]` is vertex v on
+/// the input surface `m`) into quads. `skeleton` (optional) gives the feature
+/// chains and `feature_vertices` (optional, per vertex: 0 off the chains, 1
+/// on one, 2 a corner) the output vertices on them. Faces must have at least
+/// three distinct corners (a checked output has). Throws InternalError when
+/// `points` does not match the mesh.
+SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& mesh, const std::vector<SurfacePoint>& points,
+                                      const FeatureSkeleton* skeleton = nullptr,
+                                      const std::vector<char>* feature_vertices = nullptr,
+                                      const SplitIntoQuadsOptions& options = {});
+
+}  // namespace hquad

@@ -1,0 +1,163 @@
+// --quads-only (RemeshOptions::quads_only): every face a quad, the topology
+// and the surface kept, the target count met with the final vertices, no
+// more irregular vertices than the default output at the same target, and
+// feature chains still edges. On procedural shapes and the shared meshes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+
+#include "hquad/api/remesh_runs.h"
+#include "hquad/errors.h"
+#include "hquad/io/read_mesh.h"
+#include "hquad/postprocess/repair_faces.h"
+#include "hquad/postprocess/valence_stats.h"
+#include "hquad/remesh.h"
+#include "remesh_checks.h"
+#include "shapes.h"
+#include "shared_data.h"
+
+namespace fs = std::filesystem;
+using namespace hquad;
+using namespace hquad::testing_util;
+
+namespace {
+
+void expect_all_quads(const PolyMesh& mesh) {
+  std::size_t other = 0;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) other += mesh.face_size(f) != 4;
+  EXPECT_EQ(other, 0u) << "faces that are not quads, of " << mesh.num_faces();
+}
+
+// The quads-only output against the default one at the same target: valid,
+// on the surface, all quads, on target, no more irregular vertices, no
+// inverted or degenerate face where the default has none.
+void expect_quads_only_output(const PreparedMesh& pm, const VertexConstraints& c, std::size_t target) {
+  RemeshOptions o;
+  o.target_vertices = target;
+  const RemeshResult def = remesh(pm, c, o);
+  o.quads_only = true;
+  const RemeshResult q = remesh(pm, c, o);
+  expect_valid(pm, q);
+  expect_all_quads(q.mesh);
+  EXPECT_NEAR(double(q.mesh.num_vertices()), double(target), 0.1 * double(target));
+  const std::size_t irregular_default = valence_stats(def.mesh).irregular_vertices;
+  const std::size_t irregular_quads = valence_stats(q.mesh).irregular_vertices;
+  EXPECT_LE(irregular_quads, irregular_default) << "irregular vertices, quads-only vs default";
+  const FaceDefects dd = find_face_defects(pm.mesh, def.mesh), dq = find_face_defects(pm.mesh, q.mesh);
+  if (dd.inverted.empty()) EXPECT_EQ(dq.inverted.size(), 0u) << "inverted faces";
+  if (dd.degenerate.empty()) EXPECT_EQ(dq.degenerate.size(), 0u) << "degenerate faces";
+  EXPECT_GT(q.quads_split.faces_split, 0u);
+}
+
+// Distance from p to the nearest output edge (model coordinates).
+double distance_to_edges(const PolyMesh& mesh, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Index n = mesh.face_size(f);
+    for (Index i = 0; i < n; ++i) {
+      const Vec3 &a = mesh.positions[mesh.face(f)[i]], &b = mesh.positions[mesh.face(f)[(i + 1) % n]];
+      const double t = std::clamp((p - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-300), 0.0, 1.0);
+      best = std::min(best, (a + t * (b - a) - p).norm());
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST(QuadsOnly, EveryFaceAQuadOnClosedAndOpenShapes) {
+  for (const auto& [name, shape] : {std::make_pair("torus", shapes::torus(60, 24)),
+                                    std::make_pair("genus 2", shapes::slab_with_holes(2, 6)),
+                                    std::make_pair("open cylinder", shapes::cylinder(48, 24))}) {
+    SCOPED_TRACE(name);
+    const PreparedMesh pm = prepare_mesh(shape.poly());
+    expect_quads_only_output(pm, cli_default_constraints(pm, 1500), 1500);
+  }
+}
+
+TEST(QuadsOnly, FeatureChainsStayEdges) {
+  // A bumpy box: its 12 sharp edges are chains; every point along them lies
+  // on an output edge, with and without the split.
+  const PreparedMesh pm = prepare_mesh(shapes::box(16, 1.0, 0.04, 3).poly());
+  const VertexConstraints c = cli_default_constraints(pm, 1500);
+  expect_quads_only_output(pm, c, 1500);
+  RemeshOptions o;
+  o.target_vertices = 1500;
+  o.quads_only = true;
+  const RemeshResult q = remesh(pm, c, o);
+  EXPECT_GT(q.quads_split.curve_vertices, 0u);
+  std::size_t off = 0, samples = 0;
+  const double tol = 1e-6;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int corner = 0; corner < 4; ++corner)
+      for (int k = 1; k < 20; ++k) {
+        Vec3 p;
+        p[axis] = k / 20.0;
+        p[(axis + 1) % 3] = corner & 1;
+        p[(axis + 2) % 3] = (corner >> 1) & 1;
+        ++samples;
+        off += distance_to_edges(q.mesh, p) > tol;
+      }
+  EXPECT_EQ(off, 0u) << "points of the box's sharp edges on no output edge, of " << samples;
+}
+
+TEST(QuadsOnly, GivenSpacingIsTheOutputs) {
+  // With --spacing the output's edges are about h long: the net is traced at
+  // 2 h and split, so the count is about that of the default at h.
+  const PreparedMesh pm = prepare_mesh(shapes::torus(60, 24).poly());
+  const VertexConstraints c = cli_default_constraints(pm, 1500);
+  RemeshOptions o;
+  o.spacing = 0.15;
+  const RemeshResult def = remesh(pm, c, o);
+  o.quads_only = true;
+  const RemeshResult q = remesh(pm, c, o);
+  expect_valid(pm, q);
+  expect_all_quads(q.mesh);
+  EXPECT_NEAR(double(q.mesh.num_vertices()), double(def.mesh.num_vertices()), 0.15 * double(def.mesh.num_vertices()));
+}
+
+TEST(QuadsOnly, TriangulateIsRefusedAsContradictory) {
+  const PreparedMesh pm = prepare_mesh(shapes::torus(40, 16).poly());
+  RemeshOptions o;
+  o.target_vertices = 500;
+  o.quads_only = true;
+  o.triangulate = true;
+  EXPECT_THROW(remesh(pm, cli_default_constraints(pm, 500), o), OptionError);
+  // Before any work, where the runs are planned.
+  api::RemeshRequest request;
+  request.options = o;
+  request.values = {{500, "500"}};
+  request.output = "out.obj";
+  EXPECT_THROW(api::plan_runs(request), OptionError);
+  // With --conforming it is allowed: the conforming mesh is split.
+  o.triangulate = false;
+  o.conforming = true;
+  const RemeshResult r = remesh(pm, cli_default_constraints(pm, 500), o);
+  expect_valid(pm, r);
+  expect_all_quads(r.mesh);
+}
+
+namespace {
+class QuadsOnlyShared : public ::testing::TestWithParam<std::string> {};
+}  // namespace
+
+// What `hquad remesh IN OUT --quads-only` does at 5000 vertices on every
+// shared mesh, against the default at the same target.
+TEST_P(QuadsOnlyShared, AllQuadsValidOnTargetAndNoMoreIrregular) {
+  const fs::path path = shared_data("meshes/" + GetParam() + ".obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
+  SCOPED_TRACE(GetParam());
+  expect_quads_only_output(pm, cli_default_constraints(pm, 5000), 5000);
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, QuadsOnlyShared,
+                         ::testing::Values("botijo", "camelhead", "eight_hole", "fandisk", "fertility", "hand", "joint",
+                                           "knot", "nefertiti", "octopus", "plane_holes", "rocker-arm"),
+                         [](const auto& param_info) {
+                           std::string n = param_info.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
