@@ -518,8 +518,19 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
 
 }  // namespace
 
-RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
-  check_options(options);
+RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& given) {
+  check_options(given);
+  // Quads only splits the conforming mesh: its quads and triangles give a
+  // valence-4 or valence-3 centre each, where a pentagon left by a stopped
+  // line gives a valence-5 centre beside its valence-3 end; on the shared
+  // meshes at 5000 vertices that is a quarter fewer irregular vertices
+  // (docs/PERFORMANCE.md).
+  RemeshOptions quads_options;
+  if (given.quads_only) {
+    quads_options = given;
+    quads_options.conforming = true;
+  }
+  const RemeshOptions& options = given.quads_only ? quads_options : given;
   const TriMesh& m = input.mesh;
   if (u.size() != m.num_vertices()) throw InternalError("remesh: field has the wrong size");
   // A constant field has no gradient and no isolines: nothing to trace, and

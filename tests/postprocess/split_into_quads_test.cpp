@@ -155,3 +155,37 @@ TEST(SplitIntoQuads, MismatchedPointsAreRefused) {
   std::vector<SurfacePoint> fewer(o.points.begin(), o.points.end() - 1);
   EXPECT_THROW(split_into_quads(o.input, o.mesh, fewer), InternalError);
 }
+
+TEST(SplitIntoQuads, CentreOfAConcaveFaceFoldsNoQuad) {
+  // A pentagon with a reflex corner (from the eight_hole's net): the corners'
+  // mean puts the centre where one quad folds over (its Newell normal turns
+  // against the face's); another centre is found where none does.
+  const TriMesh input = shapes::grid(8, 8, 4.0, 4.0).mesh();
+  PolyMesh mesh;
+  std::vector<SurfacePoint> points;
+  for (const Vec2& xy : {Vec2(1.263, 1.733), Vec2(1.143, 1.061), Vec2(0.729, 1.031), Vec2(1.297, 0.924),
+                         Vec2(1.404, 1.718)}) {
+    const ClosestPoint cp = closest_point(input, Vec3(xy.x(), xy.y(), 0) - input.origin());
+    points.push_back(SurfacePoint::in_face(cp.face, cp.barycentric));
+    mesh.positions.push_back(points.back().position(input) + input.origin());
+  }
+  mesh.add_face({0, 1, 2, 3, 4});
+  auto folded_quads = [](const PolyMesh& q) {
+    std::size_t folded = 0;
+    for (std::size_t f = 0; f < q.num_faces(); ++f) {
+      Vec3 n = Vec3::Zero();
+      for (int k = 0; k < 4; ++k) n += q.positions[q.face(f)[k]].cross(q.positions[q.face(f)[(k + 1) % 4]]);
+      folded += n.z() <= 0;
+    }
+    return folded;
+  };
+  SplitIntoQuadsOptions at_mean;
+  at_mean.min_centre_shape = -1;  // keep the corners' mean
+  const SplitIntoQuadsResult kept = split_into_quads(input, mesh, points, nullptr, nullptr, at_mean);
+  EXPECT_EQ(kept.stats.centres_moved, 0u);
+  EXPECT_EQ(folded_quads(kept.mesh), 1u);
+  const SplitIntoQuadsResult r = split_into_quads(input, mesh, points);
+  EXPECT_EQ(r.stats.centres_moved, 1u);
+  EXPECT_EQ(folded_quads(r.mesh), 0u);
+  EXPECT_TRUE(check_mesh(r.mesh).manifold());
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 
 #include "hquad/errors.h"
@@ -12,6 +13,30 @@ namespace hquad {
 namespace {
 
 std::uint64_t edge_key(Index a, Index b) { return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b); }
+
+// How well the quads of a face's split sit with a centre at c: the least,
+// over its quads, of the area along the input's normal there (`normal[i]`
+// for the quad at corner i, unit) over the sum of the squared side lengths:
+// 1/4 for a square, 0 for a quad of no area, below 0 for one turned against
+// the surface (a face wrapped round a curved part has no normal of its own
+// that would tell).
+double centre_score(const std::vector<Vec3>& corner, const std::vector<Vec3>& mid, const Vec3& c,
+                    const std::vector<Vec3>& normal) {
+  const std::size_t n = corner.size();
+  double worst = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    // The quad (corner i, mid i, c, mid i-1).
+    const Vec3 q[4] = {corner[i], mid[i], c, mid[(i + n - 1) % n]};
+    Vec3 area = Vec3::Zero();
+    double sides = 0;
+    for (int k = 0; k < 4; ++k) {
+      area += q[k].cross(q[(k + 1) % 4]);
+      sides += (q[(k + 1) % 4] - q[k]).squaredNorm();
+    }
+    worst = std::min(worst, sides > 0 ? 0.5 * area.dot(normal[i]) / sides : -1.0);
+  }
+  return worst;
+}
 
 }  // namespace
 
@@ -39,6 +64,7 @@ SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& mesh, co
   r.mesh.positions = mesh.positions;
   r.vertex_points = points;
   if (marks) r.feature_vertices = *feature_vertices;
+  if (!(options.curve_snap >= 0)) throw OptionError("split_into_quads: curve_snap must be >= 0");
   const std::size_t nf = mesh.num_faces();
 
   // Face sides per undirected edge: one side is a boundary edge.
@@ -75,14 +101,21 @@ SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& mesh, co
     SurfacePoint sp;
     bool on_curve = false;
     char mark = 0;
+    // A boundary edge of the output follows a boundary loop of the input,
+    // an edge between chain vertices may follow a chain: the midpoint goes
+    // onto that curve where it runs close to the chord.
     if (sides[key] == 1) {
-      // A boundary edge of the output follows a boundary loop of the input.
       sp = closest.near_on_curve(seeds, 2, p, boundary_halfedge, on_curve);
     } else if (chain_halfedge && marks && (*feature_vertices)[a] && (*feature_vertices)[b]) {
       sp = closest.near_on_curve(seeds, 2, p, *chain_halfedge, on_curve);
-      on_curve = on_curve && (sp.position(m) - p).norm() <= options.chain_snap * (pb - pa).norm();
-      mark = on_curve ? 1 : 0;
+      mark = 1;
     }
+    // Not where the curve's nearest point is (near) an end of the edge: that
+    // would make an edge of no length.
+    const double length = (pb - pa).norm();
+    on_curve = on_curve && (sp.position(m) - p).norm() <= options.curve_snap * length &&
+               (sp.position(m) - pa).norm() >= 0.25 * length && (sp.position(m) - pb).norm() >= 0.25 * length;
+    if (!on_curve) mark = 0;
     if (!on_curve) sp = closest.near(seeds, 2, p);
     r.stats.curve_vertices += on_curve;
     ++r.stats.edge_vertices;
@@ -97,24 +130,64 @@ SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& mesh, co
     for (Index i = 0; i < n; ++i) face_mids[f].push_back(midpoint_of(fv[i], fv[(i + 1) % n]));
   }
   // Face centres after every midpoint: the surface point nearest to the mean
-  // of the corners, found from all of them.
+  // of the corners, found from all of them. Where a polygon is far from
+  // convex (a reflex corner) that point can fold a quad over; the surface
+  // points nearest to points a half and three quarters of the way from it
+  // towards each corner and each midpoint are tried too, and the one whose
+  // quads sit best is kept (the mean on a tie).
   std::vector<SurfacePoint> seeds;
+  std::vector<Vec3> corner, mid, aims, normal;
+  std::vector<Vec3> point_normal(r.vertex_points.size());
+  for (std::size_t v = 0; v < r.vertex_points.size(); ++v) point_normal[v] = surface_normal(m, r.vertex_points[v]);
   for (std::size_t f = 0; f < nf; ++f) {
     const Index n = mesh.face_size(f);
     const Index* fv = mesh.face(f);
+    const std::vector<Index>& fm = face_mids[f];
     seeds.clear();
+    corner.clear();
+    mid.clear();
     Vec3 c = Vec3::Zero();
+    normal.clear();
     for (Index i = 0; i < n; ++i) {
       seeds.push_back(points[fv[i]]);
-      c += points[fv[i]].position(m);
+      corner.push_back(points[fv[i]].position(m));
+      mid.push_back(r.vertex_points[fm[i]].position(m));
+      c += corner.back();
     }
     c /= double(n);
-    const Index centre = add_vertex(closest.near(seeds.data(), seeds.size(), c), 0);
+    // The input's normal under the quad at corner i, from its three fixed corners.
+    for (Index i = 0; i < n; ++i) {
+      Vec3 nq = point_normal[fv[i]] + point_normal[fm[i]] + point_normal[fm[(i + n - 1) % n]];
+      normal.push_back(nq.norm() > 0 ? Vec3(nq.normalized()) : nq);
+    }
+    SurfacePoint best = closest.near(seeds.data(), seeds.size(), c);
+    double best_score = centre_score(corner, mid, best.position(m), normal);
+    if (best_score < options.min_centre_shape) {
+      aims.clear();
+      for (double t : {0.5, 0.75})
+        for (Index i = 0; i < n; ++i) {
+          aims.push_back(c + t * (corner[i] - c));
+          aims.push_back(c + t * (mid[i] - c));
+        }
+      // A face wrapped round a curved part: its corners' mean is far inside,
+      // and points between two of its midpoints lie nearer its own patch.
+      for (Index i = 0; i < n; ++i)
+        for (Index j = i + 2; j < n; ++j) aims.push_back(0.5 * (mid[i] + mid[j]));
+      for (const Vec3& aim : aims) {
+        const SurfacePoint sp = closest.near(seeds.data(), seeds.size(), aim);
+        const double score = centre_score(corner, mid, sp.position(m), normal);
+        if (score > best_score) {
+          best_score = score;
+          best = sp;
+        }
+      }
+      ++r.stats.centres_moved;
+    }
+    const Index centre = add_vertex(best, 0);
     ++r.stats.centre_vertices;
     ++r.stats.faces_split;
     // Corner i keeps the quad (v_i, mid of v_i v_i+1, centre, mid of v_i-1 v_i),
     // turned as the face.
-    const std::vector<Index>& fm = face_mids[f];
     for (Index i = 0; i < n; ++i) r.mesh.add_face({fv[i], fm[i], centre, fm[(i + n - 1) % n]});
   }
   return r;

@@ -23,11 +23,18 @@
 namespace hquad {
 
 struct SplitIntoQuadsOptions {
-  /// The midpoint of an edge whose ends both lie on feature chains goes onto
-  /// the nearest chain point when that is within this fraction of the edge's
-  /// length from the chord midpoint (the edge follows the chain; an edge that
-  /// only joins two chain nodes across a face is farther off). Default 0.25.
-  double chain_snap = 0.25;
+  /// The midpoint of a boundary edge, or of an edge whose ends both lie on
+  /// feature chains, goes onto the nearest point of the input boundary or
+  /// chain when that is within this fraction of the edge's length from the
+  /// chord midpoint (the edge follows the curve; an edge that only joins two
+  /// chain nodes across a face is farther off). Default 0.25.
+  double curve_snap = 0.25;
+  /// A face whose quads around the centre (the surface point nearest to the
+  /// corners' mean) include one whose area along the face's normal over the
+  /// sum of its squared sides is below this (a square: 0.25; folded: below
+  /// 0) tries other centres, a half and three quarters of the way towards
+  /// each corner and each midpoint, and keeps the best. Default 0.05.
+  double min_centre_shape = 0.05;
 };
 
 struct SplitIntoQuadsStats {
@@ -35,6 +42,7 @@ struct SplitIntoQuadsStats {
   std::size_t edge_vertices = 0;    ///< new vertices at edge midpoints
   std::size_t curve_vertices = 0;   ///< of those, on a feature chain or on the boundary
   std::size_t centre_vertices = 0;  ///< new vertices at face centres
+  std::size_t centres_moved = 0;    ///< centres for which other places were tried (min_centre_shape)
 };
 
 struct SplitIntoQuadsResult {
@@ -52,7 +60,7 @@ std::size_t quads_only_vertex_count(const PolyMesh& mesh);
 /// chains and `feature_vertices` (optional, per vertex: 0 off the chains, 1
 /// on one, 2 a corner) the output vertices on them. Faces must have at least
 /// three distinct corners (a checked output has). Throws InternalError when
-/// `points` does not match the mesh.
+/// `points` does not match the mesh, OptionError on a negative curve_snap.
 SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& mesh, const std::vector<SurfacePoint>& points,
                                       const FeatureSkeleton* skeleton = nullptr,
                                       const std::vector<char>* feature_vertices = nullptr,
