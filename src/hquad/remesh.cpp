@@ -344,11 +344,13 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       continue;
     }
     // With components kept as input triangles, the count is the output's.
-    const double total = fixed == 0 ? count
+    double total = fixed == 0 ? count
                          : options.quads_only ? double(quads_only_vertex_count(ex.mesh))
                                               : double(ex.mesh.num_vertices());
-    const double err =
-        options.spacing > 0 ? 0.0 : std::abs(total - double(options.target_vertices)) / double(options.target_vertices);
+    auto target_error = [&](double n) {
+      return options.spacing > 0 ? 0.0 : std::abs(n - double(options.target_vertices)) / double(options.target_vertices);
+    };
+    double err = target_error(total);
     // The attempt as it will be output. With --conforming it is
     // post-processed here, on a copy, since the conforming step's cuts can
     // leave pieces folded over a thin part too; it is judged by that.
@@ -369,6 +371,12 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
         folded = cand.repair.after.inverted;
       } catch (const InternalError&) {
         // It fails on the kept attempt too, and is reported there.
+      }
+      // Quads only splits the conforming mesh, whose strips and cuts add a
+      // fifth to its V + E + F on small nets: steer on the split's count of it.
+      if (processed && options.quads_only) {
+        total = double(quads_only_vertex_count(cand.mesh));
+        err = target_error(total);
       }
       timer.done("conforming", processed ? std::to_string(cand.mesh.num_vertices()) + " vertices, " +
                                                std::to_string(cand.mesh.num_faces()) + " faces"
