@@ -367,6 +367,76 @@ TEST_F(Cli, FeaturesConformingAndTriangulate) {
   for (std::size_t f = 0; f < t.num_faces(); ++f) ASSERT_EQ(t.face_size(f), 3u);
 }
 
+TEST_F(Cli, QuadsOnlyAndTheStructureReport) {
+  const fs::path in = write_mesh_file("bumpy.obj", shapes::box(16, 1.0, 0.06, 7).poly());
+  // Every face a quad; the report's structure keys; the split's object.
+  CmdResult r = run("remesh " + in.string() + " " + (dir_ / "q.obj").string() + " --target-vertices 1500 --quads-only --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["faces_by_size"].size(), 1u);
+  EXPECT_TRUE(j["faces_by_size"].contains("4"));
+  EXPECT_EQ(j["options"]["quads_only"], true);
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  EXPECT_GT(j["quads_only"]["faces_split"].get<int>(), 0);
+  std::size_t histogram_total = 0, off_four = 0;
+  for (const auto& [valence, count] : j["valence_histogram"].items()) {
+    histogram_total += count.get<std::size_t>();
+    if (valence != "4") off_four += count.get<std::size_t>();
+  }
+  EXPECT_EQ(histogram_total, j["interior_vertices"].get<std::size_t>());  // closed: every vertex is interior
+  EXPECT_EQ(j["interior_vertices"], j["vertices"]);
+  EXPECT_EQ(off_four, j["irregular_vertices"].get<std::size_t>());
+  EXPECT_NE(r.err.find("output: " + std::to_string(j["vertices"].get<int>()) + " vertices"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(100.0% quads), " + std::to_string(j["irregular_vertices"].get<int>()) + " irregular"),
+            std::string::npos)
+      << r.err;
+  const PolyMesh q = read_mesh((dir_ / "q.obj").string());
+  for (std::size_t f = 0; f < q.num_faces(); ++f) ASSERT_EQ(q.face_size(f), 4u);
+  // hquad info on the output reads the same structure back.
+  r = run("info " + (dir_ / "q.obj").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json info = json::parse(r.out);
+  EXPECT_EQ(info["input_structure"]["irregular_vertices"], j["irregular_vertices"]);
+  EXPECT_EQ(info["input_structure"]["valence_histogram"], j["valence_histogram"]);
+  // Contradictory with --triangulate: refused before any work, no file.
+  r = run("remesh " + in.string() + " " + (dir_ / "t.obj").string() + " --quads-only --triangulate");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("--quads-only and --triangulate"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "t.obj"));
+  // With --conforming it is allowed.
+  r = run("remesh " + in.string() + " " + (dir_ / "c.obj").string() +
+          " --target-vertices 1500 --quads-only --conforming --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["faces_by_size"].size(), 1u);
+}
+
+// The report's irregular vertices and valence histogram are the evaluator's
+// (qmeval, built from ../shared/tools/qmeval; $QMEVAL or /tmp/qmeval/qmeval),
+// on shared meshes, default and quads-only.
+TEST_F(Cli, StructureReportMatchesTheEvaluator) {
+  const char* env = std::getenv("QMEVAL");
+  const fs::path qmeval = env && *env ? fs::path(env) : fs::path("/tmp/qmeval/qmeval");
+  if (!fs::exists(qmeval)) GTEST_SKIP() << "no qmeval at " << qmeval << " (bash ../shared/tools/qmeval/build.sh /tmp/qmeval)";
+  for (const char* name : {"hand", "eight_hole", "fandisk"}) {
+    const fs::path in = hquad::testing_util::shared_data(std::string("meshes/") + name + ".obj");
+    HQUAD_REQUIRE_SHARED_DATA(in);
+    for (const char* flags : {"", " --quads-only"}) {
+      SCOPED_TRACE(std::string(name) + flags);
+      const fs::path out = dir_ / (std::string(name) + ".obj");
+      CmdResult r = run("remesh " + in.string() + " " + out.string() + " --target-vertices 2000 --json -q" + flags);
+      ASSERT_EQ(r.code, 0) << r.err;
+      const json j = json::parse(r.out);
+      const std::string cmd = qmeval.string() + " " + in.string() + " " + out.string() + " --json --samples 1000 >" +
+                              (dir_ / "qe.json").string();
+      ASSERT_EQ(std::system(cmd.c_str()), 0);
+      const json e = json::parse(slurp(dir_ / "qe.json"))["output"];
+      EXPECT_EQ(j["irregular_vertices"], e["irregular_vertices"]);
+      EXPECT_EQ(j["interior_vertices"], e["interior_vertices"]);
+      EXPECT_EQ(j["valence_histogram"], e["valence_histogram_interior"]);
+    }
+  }
+}
+
 TEST_F(Cli, KeepTJunctionsAndTheNewReportKeys) {
   // A closed shape with stopped lines (a noisy cube): by default some are
   // joined (reported), --keep-t-junctions keeps them all, and the report has
