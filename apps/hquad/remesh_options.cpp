@@ -42,8 +42,8 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
   keep(cmd->add_flag("--triangulate", a.triangulate,
                      "All-triangle output: each quad split along its shorter diagonal (after --conforming if given)"));
   keep(cmd->add_flag("--quads-only", a.quads_only,
-                     "All-quad output: the net traced at twice the spacing and every polygon split into quads "
-                     "around its centre, new vertices on the surface (not with --triangulate)"));
+                     "All-quad output: the net traced at twice the spacing, made conforming, and every face split "
+                     "into quads around its centre, new vertices on the surface (not with --triangulate)"));
   const std::size_t before = cmd->get_options().size();
   add_auto(cmd, a.autoc);
   const std::vector<CLI::Option*> opts = cmd->get_options();

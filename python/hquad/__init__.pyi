@@ -103,4 +103,5 @@ def remesh(
     diameter: bool = False,
     weld: float = ...,
     strict: bool = False,
+    quads_only: bool = False,
 ) -> RemeshResult: ...

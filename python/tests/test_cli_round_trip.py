@@ -14,6 +14,7 @@ OPTION_SETS = [
     ({"target_vertices": 1200}, ["--target-vertices", "1200"]),
     ({"spacing": 0.25, "conforming": True}, ["--spacing", "0.25", "--conforming"]),
     ({"target_vertices": 800, "triangulate": True, "alpha": 0.0}, ["--target-vertices", "800", "--triangulate", "--alpha", "0"]),
+    ({"target_vertices": 1000, "quads_only": True}, ["--target-vertices", "1000", "--quads-only"]),
 ]
 
 
@@ -157,3 +158,9 @@ def test_result_helpers(sample, sample_constraints_path):
         with pytest.raises(ValueError, match="not every face has 4 corners"):
             mixed.quads()
     assert "RemeshResult" in repr(mixed)
+    quads = hquad.remesh(V, F, constraints=sample_constraints_path, target_vertices=600, quads_only=True)
+    Q = quads.quads()
+    assert Q.shape == (len(quads.faces), 4) and np.array_equal(Q.ravel(), quads.face_indices)
+    assert quads.report["irregular_vertices"] == sum(n for k, n in quads.report["valence_histogram"].items() if k != "4")
+    with pytest.raises(hquad.OptionError, match="contradict"):
+        hquad.remesh(V, F, constraints=sample_constraints_path, target_vertices=600, quads_only=True, triangulate=True)

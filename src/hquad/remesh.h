@@ -126,10 +126,10 @@ struct RemeshOptions {
   /// Every output face a quad (postprocess/split_into_quads.h): the net is
   /// traced at about twice the spacing and every polygon split into quads
   /// around its centre through its edge midpoints, all new vertices on the
-  /// input surface (on the chain or boundary for edges along one). The
-  /// target count steers on the split's vertex count. Contradicts
-  /// `triangulate` (OptionError); with `conforming`, the conforming mesh is
-  /// split. Default false.
+  /// input surface (on the chain or boundary for edges along one). The net
+  /// is made conforming first (as with `conforming`, which it implies) and
+  /// the target count steers on the split's vertex count. Contradicts
+  /// `triangulate` (OptionError). Default false.
   bool quads_only = false;
   SplitIntoQuadsOptions quads_split;
   PlacementOptions placement;
