@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The quality tables of docs/PERFORMANCE.md: every shared mesh remeshed at
-# 5,000 vertices in six configurations, each output measured by the
+# 5,000 vertices in seven configurations, each output measured by the
 # independent evaluator qmeval, printed as the markdown tables of the doc.
 #
 #   bash bench/quality_table.sh [HQUAD] [QMEVAL] [MESH_DIR] > tables.md
@@ -30,6 +30,7 @@ declare -A config=(
   [conf_nofeat]="--conforming --no-features"
   [diam_a0]="--diameter --alpha 0"
   [auto_a0]="--alpha 0"
+  [quads]="--quads-only"
 )
 names=()
 for m in "$meshes"/*.obj; do names+=("$(basename "$m" .obj)"); done
@@ -76,6 +77,22 @@ for n in names:
         d["fidelity"]["orientation_vs_input"]["inverted_faces"], d["output"]["degenerate_faces"],
         "%.3f" % d["output"]["quad_shape"]["scaled_jacobian_mean"], "%.3f" % e["output"]["quad_fraction"])
 
+print("\n### Structure: default / `--quads-only` / `--conforming`\n")
+def valence(d):
+    h = d["output"]["valence_histogram_interior"]
+    other = sum(v for k, v in h.items() if k not in ("3", "4", "5"))
+    return "%d/%d/%d" % (h.get("3", 0), h.get("5", 0), other)
+row("mesh", "irregular", "valence 3/5/other", "Hausdorff %", "RMS %", "mean angle dev.",
+    "inverted, degenerate (quads-only)")
+row(*["---"] + ["---:"] * 6)
+for n in names:
+    ds = [q(n, c) for c in ("default", "quads", "conf")]
+    row(n, " / ".join(str(d["output"]["irregular_vertices"]) for d in ds), "; ".join(valence(d) for d in ds),
+        " / ".join("%.3f" % d["fidelity"]["hausdorff_pct"] for d in ds),
+        " / ".join("%.4f" % d["fidelity"]["rms_sym_pct"] for d in ds),
+        " / ".join("%.2f" % d["output"]["quad_angles"]["mean_abs_dev_deg"] for d in ds),
+        "%d, %d" % (ds[1]["fidelity"]["orientation_vs_input"]["inverted_faces"], ds[1]["output"]["degenerate_faces"]))
+
 print("\n### Diameter against automatic constraints, `--alpha 0`: quad fraction / Hausdorff %\n")
 row("mesh", "diameter", "auto")
 row("---", "---", "---")
@@ -87,7 +104,7 @@ for n in names:
 print("\n### Topology of every output (qmeval)\n")
 bad = []
 for n in names:
-    for c in ["default", "nofeat", "conf", "conf_nofeat", "diam_a0", "auto_a0"]:
+    for c in ["default", "nofeat", "conf", "conf_nofeat", "diam_a0", "auto_a0", "quads"]:
         d = q(n, c)
         i, o = d["input"], d["output"]
         ok = (o["manifold"] and o["consistently_oriented"] and o["t_junctions"] == 0 and
@@ -96,5 +113,5 @@ for n in names:
         if not ok:
             bad.append(f"{n} ({c})")
 print("Manifold, consistently oriented, no T-junction, the input's Euler characteristic and boundary loops: " +
-      ("all %d outputs." % (6 * len(names)) if not bad else "not " + ", ".join(bad) + "."))
+      ("all %d outputs." % (7 * len(names)) if not bad else "not " + ", ".join(bad) + "."))
 PY
