@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "hquad/errors.h"
+#include "hquad/extract/output_features.h"
 #include "hquad/postprocess/collapse_short_edges.h"
 #include "hquad/postprocess/repair_faces.h"
 #include "hquad/field/gradient.h"
@@ -235,7 +236,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     // below are local, and letting them steer would change which nets are
     // tried for reasons that have nothing to do with the spacing.
     // With quads_only, the count after the split into quads, which is exact.
-    const double count = options.quads_only ? double(quads_only_vertex_count(ex.mesh)) : double(ex.mesh.num_vertices());
+    const double count = options.quads_only ? double(quads_only_vertex_count(ex.mesh, nullptr, options.quads_split)) : double(ex.mesh.num_vertices());
     ChainSimplifyStats simplified;
     if (feature_ptr && options.simplify_chain_faces)
       simplified = simplify_chain_faces(m, feature_ptr, ex.mesh, ex.vertex_points, ex.straight_vertices, ex.features,
@@ -345,7 +346,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     }
     // With components kept as input triangles, the count is the output's.
     double total = fixed == 0 ? count
-                         : options.quads_only ? double(quads_only_vertex_count(ex.mesh))
+                         : options.quads_only ? double(quads_only_vertex_count(ex.mesh, nullptr, options.quads_split))
                                               : double(ex.mesh.num_vertices());
     auto target_error = [&](double n) {
       return options.spacing > 0 ? 0.0 : std::abs(n - double(options.target_vertices)) / double(options.target_vertices);
@@ -375,7 +376,9 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       // Quads only splits the conforming mesh, whose strips and cuts add a
       // fifth to its V + E + F on small nets: steer on the split's count of it.
       if (processed && options.quads_only) {
-        total = double(quads_only_vertex_count(cand.mesh));
+        const std::vector<char> marks =
+            skeleton ? feature_marks(m, *skeleton, cand.vertex_points) : std::vector<char>{};
+        total = double(quads_only_vertex_count(cand.mesh, skeleton ? &marks : nullptr, options.quads_split));
         err = target_error(total);
       }
       timer.done("conforming", processed ? std::to_string(cand.mesh.num_vertices()) + " vertices, " +

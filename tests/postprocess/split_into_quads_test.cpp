@@ -39,15 +39,24 @@ OnSurface on_surface(const shapes::Shape& s) {
 
 std::size_t edges_of(const PolyMesh& m) { return check_mesh(m).edges; }
 
-void expect_all_quads_same_topology(const OnSurface& o, const SplitIntoQuadsResult& r) {
+// Pairing triangles off: the split alone, V + E + F.
+SplitIntoQuadsOptions no_pairs() {
+  SplitIntoQuadsOptions o;
+  o.pair_triangles = false;
+  return o;
+}
+
+void expect_all_quads_same_topology(const OnSurface& o, const SplitIntoQuadsResult& r,
+                                    const SplitIntoQuadsOptions& options = no_pairs()) {
   for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) ASSERT_EQ(r.mesh.face_size(f), 4u) << "face " << f;
   const MeshCheck before = check_mesh(o.mesh), after = check_mesh(r.mesh);
   EXPECT_TRUE(after.manifold());
   EXPECT_EQ(after.closed(), before.closed());
   EXPECT_EQ(after.boundary_loops, before.boundary_loops);
   EXPECT_EQ(after.euler_characteristic(), before.euler_characteristic());
-  EXPECT_EQ(r.mesh.num_vertices(), quads_only_vertex_count(o.mesh));
-  EXPECT_EQ(r.mesh.num_vertices(), o.mesh.num_vertices() + edges_of(o.mesh) + o.mesh.num_faces());
+  EXPECT_EQ(r.mesh.num_vertices(), quads_only_vertex_count(o.mesh, nullptr, options));
+  if (!options.pair_triangles)
+    EXPECT_EQ(r.mesh.num_vertices(), o.mesh.num_vertices() + edges_of(o.mesh) + o.mesh.num_faces());
   ASSERT_EQ(r.vertex_points.size(), r.mesh.num_vertices());
   // The old vertices are unchanged and first; every new one lies on the
   // input surface where its surface point says.
@@ -65,7 +74,7 @@ void expect_all_quads_same_topology(const OnSurface& o, const SplitIntoQuadsResu
 TEST(SplitIntoQuads, ClosedTriangleMeshBecomesQuadsWithItsTopology) {
   for (const shapes::Shape& s : {shapes::icosphere(2), shapes::torus(16, 8)}) {
     const OnSurface o = on_surface(s);
-    const SplitIntoQuadsResult r = split_into_quads(o.input, o.mesh, o.points);
+    const SplitIntoQuadsResult r = split_into_quads(o.input, o.mesh, o.points, nullptr, nullptr, no_pairs());
     expect_all_quads_same_topology(o, r);
     EXPECT_EQ(r.stats.faces_split, o.mesh.num_faces());
     EXPECT_EQ(r.stats.centre_vertices, o.mesh.num_faces());
@@ -113,7 +122,7 @@ TEST(SplitIntoQuads, BoundaryMidpointsStayOnTheBoundary) {
   // A grid's own triangles: the output's boundary edges are the input's, so
   // each boundary midpoint must be a point of an input boundary edge.
   const OnSurface o = on_surface(shapes::cylinder(12, 6));
-  const SplitIntoQuadsResult r = split_into_quads(o.input, o.mesh, o.points);
+  const SplitIntoQuadsResult r = split_into_quads(o.input, o.mesh, o.points, nullptr, nullptr, no_pairs());
   expect_all_quads_same_topology(o, r);
   const MeshCheck c = check_mesh(o.mesh);
   EXPECT_EQ(r.stats.curve_vertices, std::size_t(c.boundary_edges));
@@ -132,7 +141,7 @@ TEST(SplitIntoQuads, MidpointsOfChainEdgesLieOnTheChain) {
   std::vector<char> marks(o.mesh.num_vertices(), 0);
   for (Index v = 0; v < o.input.num_vertices(); ++v)
     marks[v] = std::binary_search(sk.corners.begin(), sk.corners.end(), v) ? 2 : sk.vertex_chain[v] != kInvalid;
-  const SplitIntoQuadsResult r = split_into_quads(o.input, o.mesh, o.points, &sk, &marks);
+  const SplitIntoQuadsResult r = split_into_quads(o.input, o.mesh, o.points, &sk, &marks, no_pairs());
   expect_all_quads_same_topology(o, r);
   std::size_t chain_edges = 0;
   for (Index h = 0; h < sk.feature_halfedge.size(); ++h) chain_edges += sk.feature_halfedge[h] && o.input.canonical(h) == h;
@@ -188,4 +197,23 @@ TEST(SplitIntoQuads, CentreOfAConcaveFaceFoldsNoQuad) {
   EXPECT_EQ(r.stats.centres_moved, 1u);
   EXPECT_EQ(folded_quads(r.mesh), 0u);
   EXPECT_TRUE(check_mesh(r.mesh).manifold());
+}
+
+TEST(SplitIntoQuads, TrianglePairsBecomeQuadsFirst) {
+  // A torus's triangles pair into its grid's quads: every centre then has
+  // valence 4, where the triangles' own split gives one valence-3 centre each.
+  const OnSurface o = on_surface(shapes::torus(16, 8));
+  const SplitIntoQuadsOptions pairs;
+  const SplitIntoQuadsResult r = split_into_quads(o.input, o.mesh, o.points, nullptr, nullptr, pairs);
+  expect_all_quads_same_topology(o, r, pairs);
+  EXPECT_EQ(r.stats.triangle_pairs, o.mesh.num_faces() / 2);
+  EXPECT_EQ(r.stats.faces_split, o.mesh.num_faces() / 2);
+  const ValenceStats after = valence_stats(r.mesh), unpaired = valence_stats(
+      split_into_quads(o.input, o.mesh, o.points, nullptr, nullptr, no_pairs()).mesh);
+  EXPECT_LT(after.irregular_vertices, unpaired.irregular_vertices);
+  // Never across an edge between two feature vertices: with every vertex
+  // marked, nothing pairs.
+  std::vector<char> marks(o.mesh.num_vertices(), 1);
+  EXPECT_EQ(split_into_quads(o.input, o.mesh, o.points, nullptr, &marks, pairs).stats.triangle_pairs, 0u);
+  EXPECT_EQ(quads_only_vertex_count(o.mesh, &marks, pairs), o.mesh.num_vertices() + edges_of(o.mesh) + o.mesh.num_faces());
 }

@@ -258,6 +258,7 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
                          {"curve_vertices", r.quads_split.curve_vertices},
                          {"centre_vertices", r.quads_split.centre_vertices},
                          {"centres_moved", r.quads_split.centres_moved},
+                         {"triangle_pairs", r.quads_split.triangle_pairs},
                          {"faces_split", r.quads_split.faces_split}};
   Json repair = Json::object();
   for (const FaceRepairRow& row : kFaceRepairRows) repair[row.key] = row.value(r.repair);

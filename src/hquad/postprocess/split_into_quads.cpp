@@ -38,9 +38,90 @@ double centre_score(const std::vector<Vec3>& corner, const std::vector<Vec3>& mi
   return worst;
 }
 
+// Pairs of triangles sharing an edge merged into quads where the quad turns
+// one way at every corner (sines against the pair's normal at least
+// `min_sine`): a triangle's split has a valence-3 centre and thin quads
+// where it is skinny, a quad's a valence-4 one. Greedy in face order, each
+// triangle with the neighbour giving the best quad; never across an edge
+// whose ends are both feature vertices (it may be a crease) or a vertex of
+// three edges (it would be left with two). The merged quad takes the first
+// triangle's place; vertices are untouched.
+PolyMesh paired_triangles(const PolyMesh& mesh, const std::vector<char>* marks, double min_sine) {
+  const std::size_t nf = mesh.num_faces();
+  std::unordered_map<std::uint64_t, std::vector<Index>> sides;  // edge -> faces with a side on it
+  std::vector<Index> valence(mesh.num_vertices(), 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Index n = mesh.face_size(f);
+    const Index* fv = mesh.face(f);
+    for (Index i = 0; i < n; ++i) {
+      std::vector<Index>& s = sides[edge_key(fv[i], fv[(i + 1) % n])];
+      if (s.empty()) {
+        ++valence[fv[i]];
+        ++valence[fv[(i + 1) % n]];
+      }
+      s.push_back(Index(f));
+    }
+  }
+  std::vector<std::vector<Index>> faces(nf);
+  for (std::size_t f = 0; f < nf; ++f) faces[f].assign(mesh.face(f), mesh.face(f) + mesh.face_size(f));
+  const bool use_marks = marks && marks->size() == mesh.num_vertices();
+  auto turn = [&](const Vec3& prev, const Vec3& at, const Vec3& next, const Vec3& n) {
+    const Vec3 u = at - prev, w = next - at;
+    const double l = u.norm() * w.norm();
+    return l > 0 ? u.cross(w).dot(n) / l : -1.0;
+  };
+  std::vector<char> used(nf, 0), dropped(nf, 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (faces[f].size() != 3 || used[f]) continue;
+    double best = min_sine;
+    Index best_g = kInvalid;
+    std::vector<Index> best_quad;
+    for (Index i = 0; i < 3; ++i) {
+      const Index a = faces[f][i], b = faces[f][(i + 1) % 3], c = faces[f][(i + 2) % 3];
+      const std::vector<Index>& s = sides[edge_key(a, b)];
+      if (s.size() != 2 || valence[a] <= 3 || valence[b] <= 3) continue;
+      if (use_marks && (*marks)[a] && (*marks)[b]) continue;
+      const Index g = s[0] == f ? s[1] : s[0];
+      if (g == f || used[g] || faces[g].size() != 3) continue;
+      Index d = kInvalid;
+      for (Index v : faces[g])
+        if (v != a && v != b) d = v;
+      if (d == kInvalid || d == c) continue;
+      const std::vector<Index> quad = {a, d, b, c};
+      const Vec3 &pa = mesh.positions[a], &pb = mesh.positions[b], &pc = mesh.positions[c], &pd = mesh.positions[d];
+      Vec3 n = (pb - pa).cross(pc - pa) + (pa - pb).cross(pd - pb);
+      if (!(n.norm() > 0)) continue;
+      n.normalize();
+      const Vec3 q[4] = {pa, pd, pb, pc};
+      double worst = 1;
+      for (int k = 0; k < 4; ++k) worst = std::min(worst, turn(q[(k + 3) % 4], q[k], q[(k + 1) % 4], n));
+      if (worst > best) {
+        best = worst;
+        best_g = g;
+        best_quad = quad;
+      }
+    }
+    if (best_g == kInvalid) continue;
+    faces[f] = best_quad;
+    used[f] = used[best_g] = 1;
+    dropped[best_g] = 1;
+    // Its ends lose the edge between the two.
+    --valence[best_quad[0]];
+    --valence[best_quad[2]];
+  }
+  PolyMesh out;
+  out.positions = mesh.positions;
+  for (std::size_t f = 0; f < nf; ++f)
+    if (!dropped[f]) out.add_face(faces[f]);
+  return out;
+}
+
 }  // namespace
 
-std::size_t quads_only_vertex_count(const PolyMesh& mesh) {
+std::size_t quads_only_vertex_count(const PolyMesh& given, const std::vector<char>* feature_vertices,
+                                    const SplitIntoQuadsOptions& options) {
+  const PolyMesh mesh =
+      options.pair_triangles ? paired_triangles(given, feature_vertices, options.pair_min_sine) : given;
   std::vector<std::uint64_t> edges;
   edges.reserve(mesh.face_vertices.size());
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
@@ -53,14 +134,17 @@ std::size_t quads_only_vertex_count(const PolyMesh& mesh) {
   return mesh.num_vertices() + e + mesh.num_faces();
 }
 
-SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& mesh, const std::vector<SurfacePoint>& points,
+SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& given, const std::vector<SurfacePoint>& points,
                                       const FeatureSkeleton* skeleton, const std::vector<char>* feature_vertices,
                                       const SplitIntoQuadsOptions& options) {
+  const PolyMesh mesh =
+      options.pair_triangles ? paired_triangles(given, feature_vertices, options.pair_min_sine) : given;
   if (points.size() != mesh.num_vertices())
     throw InternalError("split_into_quads: " + std::to_string(points.size()) + " surface points for " +
                         std::to_string(mesh.num_vertices()) + " vertices");
   const bool marks = feature_vertices && feature_vertices->size() == mesh.num_vertices();
   SplitIntoQuadsResult r;
+  r.stats.triangle_pairs = given.num_faces() - mesh.num_faces();
   r.mesh.positions = mesh.positions;
   r.vertex_points = points;
   if (marks) r.feature_vertices = *feature_vertices;

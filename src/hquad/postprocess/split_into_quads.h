@@ -35,10 +35,18 @@ struct SplitIntoQuadsOptions {
   /// 0) tries other centres, a half and three quarters of the way towards
   /// each corner and each midpoint, and keeps the best. Default 0.05.
   double min_centre_shape = 0.05;
+  /// Merge pairs of triangles sharing an edge into quads first, where the
+  /// quad's corners all have sines of at least `pair_min_sine` against the
+  /// pair's normal (never across an edge between two feature vertices or at
+  /// a vertex of three edges): a quad's split has a valence-4 centre where
+  /// two triangles' have two valence-3 ones. Defaults true and 0.3.
+  bool pair_triangles = true;
+  double pair_min_sine = 0.3;
 };
 
 struct SplitIntoQuadsStats {
-  std::size_t faces_split = 0;      ///< polygons split (every face of the input mesh)
+  std::size_t faces_split = 0;      ///< polygons split (every face, after the pairing)
+  std::size_t triangle_pairs = 0;   ///< pairs of triangles merged into a quad first
   std::size_t edge_vertices = 0;    ///< new vertices at edge midpoints
   std::size_t curve_vertices = 0;   ///< of those, on a feature chain or on the boundary
   std::size_t centre_vertices = 0;  ///< new vertices at face centres
@@ -52,8 +60,10 @@ struct SplitIntoQuadsResult {
   SplitIntoQuadsStats stats;
 };
 
-/// The vertex count split_into_quads gives for `mesh`: V + E + F.
-std::size_t quads_only_vertex_count(const PolyMesh& mesh);
+/// The vertex count split_into_quads gives for `mesh` (with the same feature
+/// marks and options): V + E + F after the triangles are paired.
+std::size_t quads_only_vertex_count(const PolyMesh& mesh, const std::vector<char>* feature_vertices = nullptr,
+                                    const SplitIntoQuadsOptions& options = {});
 
 /// Splits every face of `mesh` (model coordinates; `points[v]` is vertex v on
 /// the input surface `m`) into quads. `skeleton` (optional) gives the feature
