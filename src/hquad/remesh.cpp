@@ -500,7 +500,9 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
   if (std::abs(got - target) <= options.final_count_tolerance * target || !(got > 0)) return r;
   // A run that needed most of its rounds (topology retries, fold
   // refinements) is a hard surface where a second run mostly doubles the time.
-  if (2 * r.attempts > options.max_attempts) return r;
+  // Quads only has no such exception: its net is twice as coarse, so thin
+  // parts use up the rounds more often, and its count must hold all the same.
+  if (2 * r.attempts > options.max_attempts && !options.quads_only) return r;
   RemeshOptions again = options;
   again.target_vertices = std::size_t(std::clamp(std::round(target * target / got), 4.0, 1e8));
   if (again.target_vertices == options.target_vertices) return r;

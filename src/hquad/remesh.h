@@ -74,7 +74,8 @@ struct RemeshOptions {
   /// `final_count_tolerance` off target (the passes after the rounds add or
   /// remove vertices), the rounds run again once for a target scaled by
   /// that miss, and the output nearer the target is kept (not after a run
-  /// that used more than half of max_attempts). Default 0.09.
+  /// that used more than half of max_attempts, unless quads_only).
+  /// Default 0.09.
   double final_count_tolerance = 0.09;
   /// Tracing rounds at most (spacing corrections, topology retries and fold
   /// refinements together). Default 16.

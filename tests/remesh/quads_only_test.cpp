@@ -152,23 +152,23 @@ class QuadsOnlyShared : public ::testing::TestWithParam<std::string> {};
 
 // What `hquad remesh IN OUT --quads-only` does at 5000 vertices on every
 // shared mesh: every face a quad, closed where the input is, manifold, chi
-// per component, every vertex on the surface, within 10% of the target.
-TEST_P(QuadsOnlyShared, AllQuadsValidOnTheSurfaceAndOnTarget) {
+// per component, every vertex on the surface, within 10% of the target,
+// fewer irregular vertices than the default output at the same target.
+TEST_P(QuadsOnlyShared, AllQuadsValidOnTheSurfaceOnTargetAndNoMoreIrregular) {
   const fs::path path = shared_data("meshes/" + GetParam() + ".obj");
   HQUAD_REQUIRE_SHARED_DATA(path);
   const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
   SCOPED_TRACE(GetParam());
-  expect_quads_only_output(pm, cli_default_constraints(pm, 5000), 5000);
+  const VertexConstraints c = cli_default_constraints(pm, 5000);
+  expect_no_worse_than_default(pm, c, 5000, expect_quads_only_output(pm, c, 5000), false);
 }
 
-// Not met yet (docs/PERFORMANCE.md, "Quads only"): at 5000 vertices the
-// octopus has more irregular vertices than the default (the other 11 meshes
-// and the sample have fewer), and the split leaves inverted faces (quads
-// of skinny triangles and of faces wrapped round thin parts) and
-// degenerate ones (split sliver triangles of the conforming mesh) on most
-// meshes where the default has none; so do the generated shapes above,
-// which check the irregular count only. Enable when quads-only is no worse
-// than the default there.
+// Not met yet (docs/PERFORMANCE.md, "Structure and quads only"): at 5000
+// vertices the split leaves inverted faces (quads of skinny triangles and of
+// faces wrapped round thin parts) and degenerate ones (split sliver
+// triangles of the conforming mesh) on most meshes where the default has
+// none; so do the generated shapes above, which check the irregular count
+// only. Enable when quads-only is no worse than the default there.
 TEST_P(QuadsOnlyShared, DISABLED_NoMoreIrregularAndNoFoldsThanTheDefault) {
   const fs::path path = shared_data("meshes/" + GetParam() + ".obj");
   HQUAD_REQUIRE_SHARED_DATA(path);
