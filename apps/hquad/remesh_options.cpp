@@ -51,6 +51,9 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
                        "Warn when the input's mirror image strays farther than this fraction of the bounding-box "
                        "diagonal from it"))
       ->capture_default_str();
+  keep(cmd->add_flag("--quads-only", a.quads_only,
+                     "All-quad output: the net traced at twice the spacing, made conforming, and every face split "
+                     "into quads around its centre, new vertices on the surface (not with --triangulate)"));
   const std::size_t before = cmd->get_options().size();
   add_auto(cmd, a.autoc);
   const std::vector<CLI::Option*> opts = cmd->get_options();
@@ -103,6 +106,7 @@ hquad::api::RemeshRequest remesh_request_of(const RemeshOptionArgs& a, bool spac
   o.feature_angle_deg = a.feature_angle;
   o.conforming = a.conforming;
   o.triangulate = a.triangulate;
+  o.quads_only = a.quads_only;
   o.join_t_junctions = !a.keep_t_junctions;
   request.vary = spacing_given ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
   request.values = spacing_given ? parse_number_list(a.spacing, "--spacing")

@@ -30,6 +30,7 @@ struct RemeshOptionArgs {
   bool no_features = false;
   bool conforming = false;
   bool triangulate = false;
+  bool quads_only = false;
   bool keep_t_junctions = false;
   std::string symmetry;        // x, y, z or a list x,y
   std::string symmetry_plane;  // nx,ny,nz,d
@@ -48,7 +49,7 @@ struct RemeshOptionSet {
 
 /// Registers --weld, --strict, -c, --spacing, --target-vertices, --field, --alpha,
 /// --tau, --weights, --feature-angle, --no-features, --conforming,
-/// --keep-t-junctions, --triangulate, --symmetry, --symmetry-plane,
+/// --keep-t-junctions, --triangulate, --quads-only, --symmetry, --symmetry-plane,
 /// --symmetry-tolerance and the automatic-constraint options
 /// on `cmd`, storing into `a` (which must outlive the parse).
 RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a);

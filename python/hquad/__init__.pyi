@@ -106,4 +106,5 @@ def remesh(
     symmetry: str = "",
     symmetry_plane: Optional[Sequence[float]] = None,
     symmetry_tolerance: float = 0.001,
+    quads_only: bool = False,
 ) -> RemeshResult: ...

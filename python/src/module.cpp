@@ -187,7 +187,7 @@ RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object
                       const py::object& field, const py::object& progress_cb, const py::object& auto_seed,
                       const std::optional<double>& cluster_radius, bool diameter, double weld, bool strict,
                       const std::string& symmetry, const std::optional<std::vector<double>>& symmetry_plane,
-                      double symmetry_tolerance) {
+                      double symmetry_tolerance, bool quads_only) {
   const api::Progress progress = python_progress(progress_cb);
   api::RemeshRequest request;
   request.symmetry.axes = symmetry;
@@ -207,6 +207,7 @@ RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object
   o.feature_angle_deg = feature_angle;
   o.conforming = conforming;
   o.triangulate = triangulate;
+  o.quads_only = quads_only;
   o.join_t_junctions = !keep_t_junctions;
   request.vary = spacing ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
   request.values = {{spacing ? *spacing : double(target_vertices), ""}};
@@ -308,17 +309,17 @@ PYBIND11_MODULE(_hquad, m) {
         py::arg("progress") = py::none(), py::kw_only(), py::arg("auto_seed") = py::none(),
         py::arg("cluster_radius") = py::none(), py::arg("diameter") = false, py::arg("weld") = default_weld,
         py::arg("strict") = false, py::arg("symmetry") = "", py::arg("symmetry_plane") = py::none(),
-        py::arg("symmetry_tolerance") = hquad::SymmetryOptions().tolerance,
+        py::arg("symmetry_tolerance") = hquad::SymmetryOptions().tolerance, py::arg("quads_only") = defaults.quads_only,
         "remesh(V, F, constraints=None, target_vertices=5000, spacing=None, alpha=1, tau=0.5,\n"
         "       weights='cotan', features=True, feature_angle=40, conforming=False, triangulate=False,\n"
         "       keep_t_junctions=False, field=None, progress=None, *, auto_seed=None,\n"
         "       cluster_radius=None, diameter=False, weld, strict=False, symmetry='',\n"
-        "       symmetry_plane=None, symmetry_tolerance=0.001) -> RemeshResult\n\n"
+        "       symmetry_plane=None, symmetry_tolerance=0.001, quads_only=False) -> RemeshResult\n\n"
         "The quad-dominant remesh of `hquad remesh`, in memory. V: (n, 3) float32/float64; F: (m, 3)\n"
         "int32/int64 (or polygons, triangulated). Options as the CLI's: spacing h in model units, or\n"
         "target_vertices when spacing is None; alpha (curvature sensitivity), tau (stop distance),\n"
         "features and feature_angle (sharp edges kept), conforming (quads and triangles only),\n"
-        "triangulate, keep_t_junctions; symmetry ('x', 'x,y', ...) or symmetry_plane (nx, ny, nz, d) for a\n"
+        "triangulate, keep_t_junctions, quads_only (every face a quad; not with triangulate); symmetry ('x', 'x,y', ...) or symmetry_plane (nx, ny, nz, d) for a\n"
         "mirror-symmetric output as --symmetry / --symmetry-plane (report['symmetry'] has the input's mirror\n"
         "distance). constraints: dict or path as for field(); field: a Field or u\n"
         "per input vertex, used instead of solving. progress: callable(stage, seconds) after each stage.\n"
