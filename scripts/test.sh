@@ -34,9 +34,15 @@ cmake --build build-asan -j"$(nproc)"
 san_logs="$PWD/build-asan/sanitizer-logs"
 rm -rf "$san_logs" && mkdir -p "$san_logs"
 san_status=0
+# The tests on the shared real meshes (names with Shared, AwkwardMeshes, the
+# octopus targets) ran in the Release stage above; under the sanitizers they
+# took over half of this stage (the ogre alone minutes) and reach no code the
+# generated meshes, the fuzz findings and the fuzzers below do not, so they
+# are left out here to keep CI within its time.
 ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:log_path=$san_logs/asan" \
 UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$san_logs/ubsan" \
-  ctest --test-dir build-asan --output-on-failure -j"$(nproc)" || san_status=$?
+  ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E 'Shared|AwkwardMeshes|VertexTarget.Octopus' ||
+  san_status=$?
 if compgen -G "$san_logs/*" >/dev/null; then
   cat "$san_logs"/*
   echo "test.sh: sanitizer reports above (logs in $san_logs)" >&2
