@@ -117,7 +117,7 @@ std::vector<std::string> job_option_words(const std::vector<hb::OptionWord>& glo
 std::vector<std::string> job_files(const hb::BatchJob& j, const std::vector<std::string>& words) {
   std::vector<std::string> files = {j.input};
   for (std::size_t i = 0; i + 1 < words.size(); ++i)
-    if (words[i] == "--constraints" || words[i] == "--field") files.push_back(words[i + 1]);
+    if (words[i] == "--constraints" || words[i] == "--field" || words[i] == "--sizing") files.push_back(words[i + 1]);
   return files;
 }
 

@@ -38,6 +38,13 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   request.values = spacing_given ? parse_number_list(a.opt.spacing, "--spacing")
                                  : parse_number_list(a.opt.target_vertices, "--target-vertices");
   request.field_file = a.opt.field;
+  request.sizing_file = a.opt.sizing;
+  request.sizing_scale = a.opt.sizing_scale;
+  if (!a.opt.sizing.empty() && !target_given) {
+    // The field as given: no count to steer towards.
+    request.values.clear();
+    o.target_vertices = 0;
+  }
   request.weld = a.opt.weld;
   // The constraint options (and the file's name) are checked against --field
   // with every output path before any work; the file is read next, before

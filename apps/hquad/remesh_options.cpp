@@ -23,6 +23,12 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
   s.target_vertices = keep(
       cmd->add_option("--target-vertices", a.target_vertices,
                       "Choose h so the output has about N vertices (default 5000); a list N1,N2,... as for --spacing"));
+  keep(cmd->add_option("--sizing", a.sizing,
+                       "Sizing field: the wanted edge length per input vertex, from a PLY of the input with vertex "
+                       "property h (as 'hquad field --sizing-out' writes) or a text file of one number per input "
+                       "vertex in input order; replaces the constant h (alpha still applies); with "
+                       "--target-vertices it is scaled to the count, keeping its ratios"));
+  keep(cmd->add_option("--sizing-scale", a.sizing_scale, "Multiply the --sizing field by S"))->capture_default_str();
   keep(cmd->add_option("--field", a.field,
                        "Use the field written by 'hquad field' for this mesh instead of solving it again"));
   keep(cmd->add_option("--alpha", a.alpha, "Curvature sensitivity of the spacing (paper eq. 13); 0 = isotropic"))

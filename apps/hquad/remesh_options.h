@@ -29,6 +29,8 @@ struct RemeshOptionArgs {
   bool conforming = false;
   bool triangulate = false;
   bool keep_t_junctions = false;
+  std::string sizing;  // a sizing file (PLY with property h, or one number per input vertex)
+  double sizing_scale = 1;
 };
 
 /// The registered options, to tell which were given and to pass them on.
@@ -40,7 +42,7 @@ struct RemeshOptionSet {
 
 /// Registers --weld, --strict, -c, --spacing, --target-vertices, --field, --alpha,
 /// --tau, --weights, --feature-angle, --no-features, --conforming,
-/// --keep-t-junctions, --triangulate and the automatic-constraint options
+/// --keep-t-junctions, --triangulate, --sizing, --sizing-scale and the automatic-constraint options
 /// on `cmd`, storing into `a` (which must outlive the parse).
 RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a);
 

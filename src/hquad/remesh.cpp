@@ -51,7 +51,10 @@ class StageTimer {
 void check_options(const RemeshOptions& o) {
   if (!(o.spacing >= 0) || !std::isfinite(o.spacing))
     throw OptionError("spacing must be a positive number in model units (got " + std::to_string(o.spacing) + ")");
-  if (o.spacing == 0 && (o.target_vertices < 4 || o.target_vertices > 100000000))
+  if (!o.sizing.empty() && o.spacing > 0)
+    throw OptionError("give a sizing field or a spacing, not both (scale the field instead)");
+  if (o.spacing == 0 && !(!o.sizing.empty() && o.target_vertices == 0) &&
+      (o.target_vertices < 4 || o.target_vertices > 100000000))
     throw OptionError("target vertex count must be between 4 and 100000000 (got " + std::to_string(o.target_vertices) +
                       ")");
   if (!(o.alpha >= 0) || !std::isfinite(o.alpha)) throw OptionError("alpha must be a finite number >= 0");
@@ -63,6 +66,56 @@ void check_options(const RemeshOptions& o) {
     throw OptionError("feature minimum chain length must be a finite number >= 0");
 }
 
+// h stays as given (no correction towards a count): a spacing, or a sizing
+// field without a target.
+bool fixed_spacing(const RemeshOptions& o) { return o.spacing > 0 || (!o.sizing.empty() && o.target_vertices == 0); }
+
+// The sizing field checked against the mesh it is for.
+void check_sizing(const TriMesh& m, const RemeshOptions& o) {
+  if (o.sizing.empty()) return;
+  if (o.sizing.size() != m.num_vertices())
+    throw OptionError("the sizing field has " + std::to_string(o.sizing.size()) + " values but the mesh has " +
+                      std::to_string(m.num_vertices()) + " vertices");
+  for (std::size_t v = 0; v < o.sizing.size(); ++v)
+    if (!std::isfinite(o.sizing[v]) || !(o.sizing[v] > 0))
+      throw OptionError("the sizing field at vertex " + std::to_string(v) + " is " + std::to_string(o.sizing[v]) +
+                        ": every value must be a finite length > 0");
+}
+
+// The spacing the first round traces with: the one given, the sizing
+// field's reference when it is used as given, or the estimate for the
+// target count (`sizing`: the field's factors, empty = none).
+double first_spacing(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad,
+                     const CriticalSeeds& seeds, const std::vector<double>& sizing, double sizing_reference,
+                     const RemeshOptions& options) {
+  const bool fixed = fixed_spacing(options);
+  double area = 0;
+  for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
+  // A net of spacing h has about area / h^2 crossings, plus the ends of
+  // stopped lines and fan centres: about 8% more on the shared test meshes,
+  // hence the first estimate's factor (later attempts correct from the count).
+  // A sizing field enters as factors of its reference spacing, which takes
+  // the place of h when the field is used as given.
+  double h = options.spacing > 0 ? options.spacing
+             : fixed            ? sizing_reference
+                                : std::sqrt(1.08 * area / double(options.target_vertices));
+  if (!fixed && options.alpha > 0) {
+    // The curvature-adaptive spacing is h times a factor below 1: a net has
+    // about the integral of 1 / (h1 h2) vertices; scale h so that matches.
+    const std::vector<double> ones(m.num_components(), 1.0);
+    RemeshOptions unit = options;
+    unit.critical_factor = 1.0;
+    const SpacingField sf = spacing_for(m, curvature, grad, h, seeds, unit, ones, nullptr, &sizing);
+    double density = 0;
+    for (Index f = 0; f < m.num_faces(); ++f) {
+      double inv = 0;
+      for (Index v : m.triangle(f)) inv += 1.0 / (sf.h1[v] * sf.h2[v]);
+      density += m.face_area(f) * inv / 3.0;
+    }
+    if (density > 0) h *= std::sqrt(1.08 * density / double(options.target_vertices));
+  }
+  return h;
+}
 
 // The attempt loop on a mesh fine enough for the spacing.
 RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
@@ -80,27 +133,10 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   // Curvature does not change between attempts: estimate it once.
   std::unique_ptr<CurvatureField> curvature;
   if (options.alpha > 0) curvature = std::make_unique<CurvatureField>(estimate_curvature(m));
-  double area = 0;
-  for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
-  // A net of spacing h has about area / h^2 crossings, plus the ends of
-  // stopped lines and fan centres: about 8% more on the shared test meshes,
-  // hence the first estimate's factor (later attempts correct from the count).
-  double h = options.spacing > 0 ? options.spacing : std::sqrt(1.08 * area / double(options.target_vertices));
-  if (options.spacing == 0 && options.alpha > 0) {
-    // The curvature-adaptive spacing is h times a factor below 1: a net has
-    // about the integral of 1 / (h1 h2) vertices; scale h so that matches.
-    const std::vector<double> ones(m.num_components(), 1.0);
-    RemeshOptions unit = options;
-    unit.critical_factor = 1.0;
-    const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, unit, ones);
-    double density = 0;
-    for (Index f = 0; f < m.num_faces(); ++f) {
-      double inv = 0;
-      for (Index v : m.triangle(f)) inv += 1.0 / (sf.h1[v] * sf.h2[v]);
-      density += m.face_area(f) * inv / 3.0;
-    }
-    if (density > 0) h *= std::sqrt(1.08 * density / double(options.target_vertices));
-  }
+  double sizing_reference = 0;
+  const std::vector<double> sizing = sizing_factors(m, options.sizing, &sizing_reference);
+  const bool fixed_h = fixed_spacing(options);
+  double h = first_spacing(m, curvature.get(), grad, seeds, sizing, sizing_reference, options);
   if (!(h > 0)) throw InputError("the mesh has zero area");
   // A spacing far below the input's resolution or above the model's size is not useful.
   if (h > m.bbox_diagonal()) throw OptionError("spacing " + std::to_string(h) + " is larger than the model (bounding-box diagonal " +
@@ -134,6 +170,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
 
   PlacementOptions po = options.placement;
   po.tau = options.tau;
+  if (!options.sizing.empty()) po.growing_tau = options.sizing_growing_tau;
   const std::vector<long> want_chi = [&] {
     std::vector<long> c;
     for (const auto& info : m.components()) c.push_back(info.euler_characteristic);
@@ -209,7 +246,8 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   };
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
     ++r.attempts;
-    const SpacingField sf = spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale, &local_scale);
+    const SpacingField sf =
+        spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale, &local_scale, &sizing);
     const VertexData<double>& hv = sf.h1;
     timer.done("spacing");
     const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeded, po);
@@ -332,7 +370,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     // With components kept as input triangles, the count is the output's.
     const double total = fixed > 0 ? double(ex.mesh.num_vertices()) : count;
     const double err =
-        options.spacing > 0 ? 0.0 : std::abs(total - double(options.target_vertices)) / double(options.target_vertices);
+        fixed_h ? 0.0 : std::abs(total - double(options.target_vertices)) / double(options.target_vertices);
     // The attempt as it will be output. With --conforming it is
     // post-processed here, on a copy, since the conforming step's cuts can
     // leave pieces folded over a thin part too; it is judged by that.
@@ -455,6 +493,24 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   return r;
 }
 
+// The sizing field on the vertices of a refined input, linear over each
+// input face as the field u is.
+VertexData<double> sizing_on_refined(const TriMesh& input, const RefinedInput& fine, const VertexData<double>& sizing) {
+  VertexData<double> out(fine.prepared.mesh.num_vertices());
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    if (v < sizing.size()) {  // the input's vertices keep their ids
+      out[v] = sizing[v];
+      continue;
+    }
+    const auto [f, corner] = fine.vertex_corner[v];
+    const Index parent = fine.parent_face[f];
+    const Vec3& b = fine.corner_bary[f][std::size_t(corner)];
+    out[v] = 0;
+    for (int k = 0; k < 3; ++k) out[v] += b[k] * sizing[input.triangle(parent)[k]];
+  }
+  return out;
+}
+
 // The rounds, and once more for a scaled target when the output after the
 // post-processes is still off target by more than the tolerance (the rounds
 // steer by the extraction's count; joining T-junctions, the repair and kept
@@ -462,7 +518,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
 // kept; a second run that fails leaves the first.
 RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double>& u, const RemeshOptions& options) {
   RemeshResult r = remesh_net(input, u, options);
-  if (options.spacing > 0 || !(options.final_count_tolerance > 0)) return r;
+  if (fixed_spacing(options) || !(options.final_count_tolerance > 0)) return r;
   const double target = double(options.target_vertices);
   const double got = double(r.mesh.num_vertices());
   if (std::abs(got - target) <= options.final_count_tolerance * target || !(got > 0)) return r;
@@ -501,6 +557,7 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   check_options(options);
   const TriMesh& m = input.mesh;
   if (u.size() != m.num_vertices()) throw InternalError("remesh: field has the wrong size");
+  check_sizing(m, options);
   // A constant field has no gradient and no isolines: nothing to trace, and
   // an empty net would pass every topology check of a closed genus-1 input.
   if (!u.empty() && std::all_of(u.begin(), u.end(), [&](double x) { return x == u[0]; }))
@@ -510,11 +567,17 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     // The isotropic first estimate of h (the curvature only makes it finer).
     double area = 0;
     for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
-    const double h = options.spacing > 0 ? options.spacing : std::sqrt(1.08 * area / double(options.target_vertices));
+    double reference = 0;
+    sizing_factors(m, options.sizing, &reference);
+    const double h = options.spacing > 0 ? options.spacing
+                     : fixed_spacing(options) ? reference
+                                              : std::sqrt(1.08 * area / double(options.target_vertices));
     const int levels = coarse_input_levels(m, h, options.coarse_input);
     if (levels > 0) {
       const RefinedInput fine = refine_input(input, u, levels);
-      RemeshResult r = remesh_to_target(fine.prepared, fine.u, options);
+      RemeshOptions fine_options = options;
+      if (!options.sizing.empty()) fine_options.sizing = sizing_on_refined(m, fine, options.sizing);
+      RemeshResult r = remesh_to_target(fine.prepared, fine.u, fine_options);
       for (SurfacePoint& p : r.vertex_points) p = to_input_point(m, fine, p);
       r.u = std::move(u);
       r.input_subdivisions = levels;
@@ -522,6 +585,26 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     }
   }
   return remesh_to_target(input, u, options);
+}
+
+VertexData<double> pipeline_sizing(const PreparedMesh& input, const VertexData<double>& u,
+                                   const RemeshOptions& options) {
+  check_options(options);
+  const TriMesh& m = input.mesh;
+  if (u.size() != m.num_vertices()) throw InternalError("pipeline_sizing: field has the wrong size");
+  check_sizing(m, options);
+  const GradientField grad = compute_gradient(m, u);
+  const CriticalSeeds seeds = seeds_from(m, classify_critical_points(m, u), u);
+  std::unique_ptr<CurvatureField> curvature;
+  if (options.alpha > 0 && !fixed_spacing(options))
+    curvature = std::make_unique<CurvatureField>(estimate_curvature(m));
+  double reference = 0;
+  const std::vector<double> sizing = sizing_factors(m, options.sizing, &reference);
+  const double h = first_spacing(m, curvature.get(), grad, seeds, sizing, reference, options);
+  if (sizing.empty()) return VertexData<double>(m.num_vertices(), h);
+  VertexData<double> out(m.num_vertices());
+  for (Index v = 0; v < m.num_vertices(); ++v) out[v] = h * sizing[v];
+  return out;
 }
 
 RemeshField solve_remesh_field(const PreparedMesh& input, const VertexConstraints& constraints,

@@ -26,6 +26,18 @@ struct RemeshOptions {
   /// Wanted output vertex count when `spacing` is 0 (hit within 10% by
   /// estimating h from the area and correcting). Default 5000.
   std::size_t target_vertices = 5000;
+  /// A sizing field: the wanted spacing at each vertex of the prepared mesh
+  /// (#V values in model units, finite and > 0), replacing the constant h
+  /// (paper section 5.3; alpha still applies on top, eq. 13). Empty (the
+  /// default) = one h everywhere. With `target_vertices` > 0 the whole field
+  /// is scaled (ratios kept) to hit that count; with `target_vertices` 0 it
+  /// is used as given. Not with `spacing`.
+  VertexData<double> sizing;
+  /// With a sizing field: a line running into a coarser region stops when
+  /// its neighbours are this many times h away (PlacementOptions::growing_tau)
+  /// rather than tau times, so the spacing follows the field there too.
+  /// Default 0.75. Without a sizing field tau applies throughout.
+  double sizing_growing_tau = 0.9;
   /// Curvature sensitivity alpha of paper eq. 13; 0 = isotropic. Default 1:
   /// at the same vertex count it brings the Hausdorff distance to the input
   /// down by a third on the shared meshes (docs/PERFORMANCE.md).
@@ -184,6 +196,16 @@ RemeshField solve_remesh_field(const PreparedMesh& input, const VertexConstraint
 /// Throws OptionError on bad options, ConstraintError / SolverError from the
 /// field, InternalError when no valid output could be built.
 RemeshResult remesh(const PreparedMesh& input, const VertexConstraints& constraints, const RemeshOptions& options = {});
+
+/// The spacing h the first tracing round starts from at each vertex of the
+/// prepared mesh (model units): the constant h for `options.spacing` or the
+/// target count (with alpha, scaled as the pipeline does so the count comes
+/// out right), or the sizing field, scaled to the target when one is set;
+/// before eq. 13 and the critical-point factor, which apply on top. Written
+/// as a sizing file it gives the same output as the options it came from
+/// with the same target count. Throws as remesh_with_field does.
+VertexData<double> pipeline_sizing(const PreparedMesh& input, const VertexData<double>& u,
+                                   const RemeshOptions& options = {});
 
 /// Remeshes with an already computed field u (e.g. one read back from a file).
 RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options = {});

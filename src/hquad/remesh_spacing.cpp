@@ -44,7 +44,7 @@ CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const Verte
 // rings of lines.
 SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad, double h,
                          const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale,
-                         const std::vector<double>* local) {
+                         const std::vector<double>* local, const std::vector<double>* sizing) {
   std::vector<Index> critical = seeds.minima;
   critical.insert(critical.end(), seeds.maxima.begin(), seeds.maxima.end());
   critical.insert(critical.end(), seeds.saddles.begin(), seeds.saddles.end());
@@ -61,10 +61,36 @@ SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, cons
     if (c == kInvalid) continue;
     const double cap = std::sqrt(area[c] / 24.0);
     const double l = local && !local->empty() ? (*local)[v] : 1.0;
+    if (sizing && !sizing->empty()) {
+      sf.h1[v] *= (*sizing)[v];
+      sf.h2[v] *= (*sizing)[v];
+    }
     sf.h1[v] = std::min(sf.h1[v], cap) * scale[c] * l;
     sf.h2[v] = std::min(sf.h2[v], cap) * scale[c] * l;
   }
   return sf;
+}
+
+std::vector<double> sizing_factors(const TriMesh& m, const VertexData<double>& sizing, double* reference) {
+  *reference = 0;
+  if (sizing.empty()) return {};
+  std::vector<double> f(sizing.size(), 1.0);
+  if (std::all_of(sizing.begin(), sizing.end(), [&](double x) { return x == sizing[0]; })) {
+    *reference = sizing[0];
+    return f;
+  }
+  // A net of spacing h has about area / h^2 vertices: the reference is the
+  // constant spacing with the field's vertex count.
+  double area = 0, density = 0;
+  for (Index t = 0; t < m.num_faces(); ++t) {
+    double inv = 0;
+    for (Index v : m.triangle(t)) inv += 1.0 / (sizing[v] * sizing[v]);
+    area += m.face_area(t);
+    density += m.face_area(t) * inv / 3.0;
+  }
+  *reference = density > 0 ? std::sqrt(area / density) : sizing[0];
+  for (std::size_t v = 0; v < sizing.size(); ++v) f[v] = sizing[v] / *reference;
+  return f;
 }
 
 // Makes the spacing finer around output vertices (by `factor`, within

@@ -19,10 +19,19 @@ CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const Verte
 
 /// Per-vertex spacings h1, h2 for spacing h (curvature optional), capped on
 /// small components so each still gets a few rings of lines, times
-/// scale[component] and local[v] (optional; empty = 1).
+/// scale[component] and local[v] (optional; empty = 1). `sizing` (optional;
+/// empty = 1) is the user's field relative to h (sizing_factors): it
+/// multiplies h before the cap, as a finer or coarser h there would.
 SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad, double h,
                          const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale,
-                         const std::vector<double>* local = nullptr);
+                         const std::vector<double>* local = nullptr, const std::vector<double>* sizing = nullptr);
+
+/// A sizing field (#V, model units) as factors of its reference spacing
+/// `*reference`: the constant h with the same vertex count (the area over
+/// the integral of 1 / h^2), so the pipeline's h-based lengths (stop
+/// distances, merge radii) keep their meaning. A constant field gives
+/// factors of exactly 1 and its value as reference. Empty in, empty out.
+std::vector<double> sizing_factors(const TriMesh& m, const VertexData<double>& sizing, double* reference);
 
 /// Multiplies local[v] by `factor` (at least 0.3 in all) within `radius`
 /// along the input's edges of the given output vertices (`points[k]` on the

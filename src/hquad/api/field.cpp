@@ -96,3 +96,29 @@ std::string field_file_contents(const std::string& path, const LoadedMesh& mesh,
 }
 
 }  // namespace hquad::api
+
+namespace hquad::api {
+
+std::string sizing_file_contents(const std::string& path, const LoadedMesh& mesh, const VertexData<double>& h) {
+  bool ply = false;
+  try {
+    ply = format_from_path(path) == MeshFormat::Ply;
+  } catch (const InputError&) {
+    // An unknown extension: not a PLY either.
+  }
+  if (!ply)
+    throw OptionError("--sizing-out: '" + path + "' must be a .ply file (the mesh with vertex property h)");
+  const PreparedMesh& pm = mesh.prepared;
+  HQUAD_ASSERT(h.size() == pm.mesh.num_vertices(), "sizing_file_contents: one value per prepared vertex");
+  double mean = 0;
+  for (double x : h) mean += x / double(h.size());
+  std::vector<double> per_input(mesh.input.num_vertices(), mean);
+  for (std::size_t v = 0; v < per_input.size() && v < pm.input_to_mesh.size(); ++v)
+    if (pm.input_to_mesh[v] != kInvalid) per_input[v] = h[pm.input_to_mesh[v]];
+  WriteOptions wo;
+  wo.vertex_scalar = &per_input;
+  wo.scalar_name = "h";
+  return write_mesh_to_string(mesh.input, MeshFormat::Ply, wo);
+}
+
+}  // namespace hquad::api

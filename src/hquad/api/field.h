@@ -63,4 +63,12 @@ std::vector<Index> critical_input_vertices(const LoadedMesh& mesh, const Critica
 /// extension that cannot be written.
 std::string field_file_contents(const std::string& path, const LoadedMesh& mesh, const VertexData<double>& u);
 
+/// A spacing per prepared-mesh vertex (#V, e.g. pipeline_sizing) as the
+/// sizing file `--sizing` reads (io/read_sizing.h): the input mesh as read,
+/// in input vertex order, with the value as PLY vertex property 'h'; an
+/// input vertex that preparation dropped (used by no face) gets the mean.
+/// Throws OptionError unless `path` ends in .ply, InternalError when `h`
+/// does not match the mesh.
+std::string sizing_file_contents(const std::string& path, const LoadedMesh& mesh, const VertexData<double>& h);
+
 }  // namespace hquad::api

@@ -7,6 +7,7 @@
 #include "hquad/api/report.h"
 #include "hquad/errors.h"
 #include "hquad/io/read_mesh.h"
+#include "hquad/io/read_sizing.h"
 #include "hquad/io/staged_output.h"
 #include "hquad/io/write_mesh.h"
 
@@ -33,6 +34,21 @@ std::vector<PlannedRun> plan_values(const RemeshRequest& request) {
   std::vector<PlannedRun> runs;
   std::vector<RunValue> values = request.values;
   const bool by_spacing = request.vary == RunParameter::Spacing;
+  const bool sizing = !request.sizing_file.empty() || !request.sizing_values.empty();
+  if (sizing && (by_spacing || request.options.spacing > 0))
+    throw OptionError("--sizing gives the spacing; it cannot be combined with --spacing (scale it with --sizing-scale)");
+  if (sizing && !request.sizing_file.empty() && !request.sizing_values.empty())
+    throw OptionError("a sizing field given as values cannot be combined with a sizing file");
+  if (sizing && (!(request.sizing_scale > 0) || !std::isfinite(request.sizing_scale)))
+    throw OptionError("--sizing-scale must be a finite number > 0");
+  // A sizing field used as given: one run, no target.
+  if (sizing && values.empty() && request.options.target_vertices == 0) {
+    PlannedRun r;
+    r.label = "sizing";
+    r.options = request.options;
+    runs.push_back(std::move(r));
+    return runs;
+  }
   if (values.empty())
     values.push_back({by_spacing ? request.options.spacing : double(request.options.target_vertices), ""});
   for (const RunValue& v : values) {
@@ -76,6 +92,10 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
   const PreparedMesh& pm = mesh.prepared;
   RemeshOptions base = request.options;
   base.progress = progress.stage;
+  const VertexData<double> sizing = request_sizing(mesh, request);
+  base.sizing = sizing;  // the options' checks in the field solve see it
+  if (!sizing.empty())
+    progress.report_stage("sizing", 0, request.sizing_file.empty() ? std::string("given") : "read from " + request.sizing_file);
   if (!request.field_values.empty()) {
     const std::size_t n = pm.mesh.num_vertices();
     if (request.field_values.size() != n)
@@ -99,13 +119,19 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
     double area = 0;
     for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
     const RemeshOptions& o0 = plan.front().options;
-    const double h_estimate = o0.spacing > 0 ? o0.spacing : std::sqrt(1.08 * area / double(o0.target_vertices));
+    // A sizing field as given: its mean square density's spacing.
+    double sizing_density = 0;
+    for (double x : sizing) sizing_density += 1.0 / (x * x * double(sizing.size()));
+    const double h_estimate = o0.spacing > 0             ? o0.spacing
+                              : o0.target_vertices == 0 ? 1.0 / std::sqrt(sizing_density)
+                                                        : std::sqrt(1.08 * area / double(o0.target_vertices));
     out.constraints = choose_constraints(request.constraints, mesh, 5.0 * h_estimate, progress);
     out.field = solve_remesh_field(pm, out.constraints.vertex, base);
   }
   for (const PlannedRun& run : plan) {
     RemeshOptions o = run.options;
     o.progress = progress.stage;
+    o.sizing = sizing;
     RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
     if (rec.result.features_dropped)
       progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");
@@ -119,6 +145,28 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
 }
 
 }  // namespace
+
+VertexData<double> request_sizing(const LoadedMesh& mesh, const RemeshRequest& request) {
+  if (request.sizing_file.empty() && request.sizing_values.empty()) return {};
+  if (!(request.sizing_scale > 0) || !std::isfinite(request.sizing_scale))
+    throw OptionError("--sizing-scale must be a finite number > 0");
+  std::vector<double> per_input = request.sizing_values;
+  if (!request.sizing_file.empty()) {
+    per_input = read_sizing(request.sizing_file, mesh.input);
+  } else {
+    if (per_input.size() != mesh.input.num_vertices())
+      throw OptionError("the sizing field has " + std::to_string(per_input.size()) + " values but the mesh has " +
+                        std::to_string(mesh.input.num_vertices()) + " vertices (one per input vertex)");
+    for (std::size_t v = 0; v < per_input.size(); ++v)
+      if (!std::isfinite(per_input[v]) || !(per_input[v] > 0))
+        throw OptionError("the sizing value of input vertex " + std::to_string(v) + " is " +
+                          std::to_string(per_input[v]) + ": every value must be a finite length > 0");
+  }
+  const PreparedMesh& pm = mesh.prepared;
+  VertexData<double> out(pm.mesh.num_vertices());
+  for (Index v = 0; v < pm.mesh.num_vertices(); ++v) out[v] = request.sizing_scale * per_input[pm.mesh_to_input[v]];
+  return out;
+}
 
 std::vector<PlannedRun> plan_runs(const RemeshRequest& request) {
   std::vector<PlannedRun> runs = plan_values(request);

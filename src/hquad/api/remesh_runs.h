@@ -49,6 +49,17 @@ struct RemeshRequest {
   /// field_from_input), used instead of solving; empty = solve. Not with
   /// field_file or constraints options.
   VertexData<double> field_values;
+  /// A sizing file (io/read_sizing.h: a PLY of the input with vertex
+  /// property h, or one number per input vertex), read once the mesh is;
+  /// empty = none. With a target count (`values` or options.target_vertices
+  /// > 0) the field is scaled to it; with options.target_vertices 0 and no
+  /// values it is used as given. Not with a spacing.
+  std::string sizing_file;
+  /// The same in memory: one value per input vertex (input order); empty =
+  /// none. Not with sizing_file.
+  std::vector<double> sizing_values;
+  /// Multiplies the sizing field (finite, > 0; default 1).
+  double sizing_scale = 1;
   /// The weld the mesh was loaded with (the report gives it).
   double weld = LoadOptions().weld;
 };
@@ -72,6 +83,12 @@ std::vector<PlannedRun> plan_runs(const RemeshRequest& request);
 /// values and of constraints options next to a given field, and no output
 /// paths: request.output and request.report must be empty (OptionError).
 std::vector<PlannedRun> plan_memory_runs(const RemeshRequest& request);
+
+/// The request's sizing field (file or values, times sizing_scale) on the
+/// prepared mesh's vertices (each takes the value of the input vertex it
+/// came from); empty when the request has none. Throws OptionError for a
+/// bad file or values (read_sizing) or a bad scale.
+VertexData<double> request_sizing(const LoadedMesh& mesh, const RemeshRequest& request);
 
 struct RemeshRunRecord {
   PlannedRun run;
@@ -97,7 +114,7 @@ RemeshRunsResult remesh_runs(const LoadedMesh& mesh, const RemeshRequest& reques
 /// ends that hand the meshes on, such as the Python module). Progress as
 /// remesh_runs without "write"; write_seconds stay 0. Throws what
 /// remesh_runs throws but OutputError, and OptionError for field_values of
-/// the wrong size or not finite.
+/// the wrong size or not finite (and so for sizing_values).
 RemeshRunsResult compute_runs(const LoadedMesh& mesh, const RemeshRequest& request,
                               const std::vector<PlannedRun>& plan, const Progress& progress = {});
 

@@ -184,7 +184,7 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"output", path_or_null(rec.run.output)},
               {"options",
                {{"spacing", by_spacing ? Json(o.spacing) : Json(nullptr)},
-                {"target_vertices", by_spacing ? Json(nullptr) : Json(o.target_vertices)},
+                {"target_vertices", by_spacing || o.target_vertices == 0 ? Json(nullptr) : Json(o.target_vertices)},
                 {"alpha", o.alpha},
                 {"tau", o.tau},
                 {"features", o.features},
@@ -222,6 +222,11 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"spurious_cotan_extrema", result.field.spurious_extrema},
               {"repairs", repairs_report(mesh.prepared.repairs)}};
   add_constraint_method(rep, result.constraints);
+  // Only with a sizing field, so reports without one keep their keys.
+  if (!request.sizing_file.empty() || !request.sizing_values.empty()) {
+    rep["options"]["sizing"] = request.sizing_file.empty() ? Json("given") : Json(request.sizing_file);
+    rep["options"]["sizing_scale"] = request.sizing_scale;
+  }
   Json repair = Json::object();
   for (const FaceRepairRow& row : kFaceRepairRows) repair[row.key] = row.value(r.repair);
   rep["repair"] = repair;

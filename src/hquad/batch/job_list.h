@@ -39,7 +39,7 @@ struct JobListOptions {
   std::vector<std::string> option_names;
   std::vector<std::string> flag_names;
   /// Option names whose values are paths (relative to the manifest).
-  std::vector<std::string> path_options = {"constraints", "field"};
+  std::vector<std::string> path_options = {"constraints", "field", "sizing"};
   /// Extension of the outputs named after their input.
   std::string output_extension = ".obj";
 };

@@ -104,7 +104,7 @@ class FamilyPlacer {
     // Cells as wide as the largest stop distance: every query then scans at
     // most the 27 cells around its point, however much the spacing varies.
     const double h_max = *std::max_element(h.begin(), h.end());
-    grid_ = ProximityGrid(std::max(1e-12, opt.tau * h_max));
+    grid_ = ProximityGrid(std::max(1e-12, std::max(opt.tau, opt.growing_tau) * h_max));
     trace_opt_.sample_step = 0.25 * opt.tau * hs[hs.size() / 2];
     trace_opt_.min_gradient = flat_gradient_threshold(m, u);
   }
@@ -157,8 +157,18 @@ class FamilyPlacer {
     return Vec3::UnitZ();
   }
 
-  PointFilter filter() const {
-    return [this](const Vec3& p, Index face) { return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]); };
+  PointFilter filter(double h_seed) const {
+    if (!(opt_.growing_tau > opt_.tau))
+      return [this](const Vec3& p, Index face) { return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]); };
+    return [this, h_seed](const Vec3& p, Index face) {
+      const double h = face_h_[face];
+      double t = opt_.tau;
+      if (h > h_seed) {
+        const double s = std::min(1.0, (h / h_seed - 1.0) / 0.25);
+        t += (opt_.growing_tau - opt_.tau) * s * s * (3.0 - 2.0 * s);
+      }
+      return !grid_.any_within(p, face_n_[face], t * h);
+    };
   }
 
   void push(const SurfacePoint& p, double key) { queue_.push({key, order_++, p}); }
@@ -221,8 +231,8 @@ class FamilyPlacer {
     }
   }
 
-  FlowLine trace_full(const SurfacePoint& s) {
-    const PointFilter f = filter();
+  FlowLine trace_full(const SurfacePoint& s, double h_seed) {
+    const PointFilter f = filter(h_seed);
     if (family_ == Family::Isoline) return trace_isoline(m_, u_, s, s.interpolate(m_, u_), trace_opt_, f);
     FlowLine back = trace_gradient(m_, u_, g1_, s, -1, trace_opt_, f);
     FlowLine fwd = trace_gradient(m_, u_, g1_, s, +1, trace_opt_, f);
@@ -239,7 +249,7 @@ class FamilyPlacer {
         if (stats) ++stats->seeds_rejected[int(family_)];
         continue;
       }
-      accept(trace_full(s.point), h, stats);
+      accept(trace_full(s.point, h), h, stats);
     }
   }
 

@@ -24,6 +24,12 @@ struct PlacementOptions {
   double seed_step = 0.5;    ///< seeds are placed every seed_step * h along a line
   double min_length = 1.0;   ///< lines shorter than min_length * h are dropped (unless anchored at both ends)
   bool coverage_pass = true; ///< after the queue empties, seed any face centroid farther than h from every line
+  /// Where h grows along a line (a sizing field coarser ahead than at the
+  /// line's seed), the stop factor rises from tau to this, reached where h
+  /// is 1.5 times the seed's: with tau alone a line running into a coarser
+  /// region goes on until its neighbours are tau * h away, so the spacing
+  /// there lags at about tau * h. 0 (default) = tau everywhere.
+  double growing_tau = 0;
 };
 
 struct FlowNet {
