@@ -170,7 +170,10 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
 
   PlacementOptions po = options.placement;
   po.tau = options.tau;
-  if (!options.sizing.empty()) po.growing_tau = options.sizing_growing_tau;
+  // A field that varies: lines running into its coarser parts stop sooner.
+  // A constant one traces as its spacing would.
+  if (std::any_of(sizing.begin(), sizing.end(), [](double f) { return f != 1.0; }))
+    po.growing_tau = options.sizing_growing_tau;
   const std::vector<long> want_chi = [&] {
     std::vector<long> c;
     for (const auto& info : m.components()) c.push_back(info.euler_characteristic);

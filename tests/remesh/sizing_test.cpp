@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <vector>
 
@@ -90,21 +88,6 @@ TEST(Sizing, EdgeLengthFollowsAFieldVaryingFourfold) {
   const RemeshResult r = remesh(tube.pm, tube.ends(), o);
   expect_valid(tube.pm, r);
   const Tenths t = edge_lengths_by_tenth(r.mesh, h);
-  if (std::getenv("SIZING_DEBUG")) {
-    for (int k = 0; k < 10; ++k) std::printf("tenth %d: %g / %g\n", k, t.length[k] / t.edges[k], t.wanted[k] / t.edges[k]);
-    std::vector<double> ax(10, 0), ar(10, 0); std::vector<int> nax(10, 0), nar(10, 0);
-    for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) {
-      const Index n = r.mesh.face_size(f);
-      for (Index k = 0; k < n; ++k) {
-        const Vec3 a = r.mesh.positions[r.mesh.face(f)[k]], b = r.mesh.positions[r.mesh.face(f)[(k + 1) % n]];
-        const int bin = std::clamp(int(0.5 * (a.z() + b.z()) / kLength * 10.0), 0, 9);
-        const bool axial = std::abs(a.z() - b.z()) > 0.5 * (a - b).norm();
-        (axial ? ax : ar)[bin] += (a - b).norm();
-        (axial ? nax : nar)[bin]++;
-      }
-    }
-    for (int k = 0; k < 10; ++k) std::printf("  axial %g (%d)  around %g (%d)\n", ax[k] / nax[k], nax[k], ar[k] / nar[k], nar[k]);
-  }
   for (int k = 0; k < 10; ++k) {
     ASSERT_GT(t.edges[k], 0) << "tenth " << k;
     const double got = t.length[k] / t.edges[k], want = t.wanted[k] / t.edges[k];
