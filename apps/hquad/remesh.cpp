@@ -34,6 +34,8 @@ int run_remesh(const RemeshArgs& a, bool spacing_given, bool target_given) {
   o.conforming = a.opt.conforming;
   o.triangulate = a.opt.triangulate;
   o.join_t_junctions = !a.opt.keep_t_junctions;
+  o.max_deviation = a.opt.max_deviation;
+  o.max_vertices = a.opt.max_vertices;
   request.vary = spacing_given ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
   request.values = spacing_given ? parse_number_list(a.opt.spacing, "--spacing")
                                  : parse_number_list(a.opt.target_vertices, "--target-vertices");

@@ -29,6 +29,11 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
                        "vertex in input order; replaces the constant h (alpha still applies); with "
                        "--target-vertices it is scaled to the count, keeping its ratios"));
   keep(cmd->add_option("--sizing-scale", a.sizing_scale, "Multiply the --sizing field by S"))->capture_default_str();
+  keep(cmd->add_option("--max-deviation", a.max_deviation,
+                       "Keep the output within D (a fraction of the bounding-box diagonal, e.g. 0.002) of the input and "
+                       "the input within D of the output, refining the spacing only where it strays farther"));
+  keep(cmd->add_option("--max-vertices", a.max_vertices,
+                       "Vertex budget of --max-deviation (default 10 times the target): beyond it the run fails"));
   keep(cmd->add_option("--field", a.field,
                        "Use the field written by 'hquad field' for this mesh instead of solving it again"));
   keep(cmd->add_option("--alpha", a.alpha, "Curvature sensitivity of the spacing (paper eq. 13); 0 = isotropic"))

@@ -31,6 +31,8 @@ struct RemeshOptionArgs {
   bool keep_t_junctions = false;
   std::string sizing;  // a sizing file (PLY with property h, or one number per input vertex)
   double sizing_scale = 1;
+  double max_deviation = 0;       // fraction of the bounding-box diagonal; 0 = no bound
+  std::size_t max_vertices = 0;   // 0 = 10 x the target
 };
 
 /// The registered options, to tell which were given and to pass them on.
@@ -42,7 +44,7 @@ struct RemeshOptionSet {
 
 /// Registers --weld, --strict, -c, --spacing, --target-vertices, --field, --alpha,
 /// --tau, --weights, --feature-angle, --no-features, --conforming,
-/// --keep-t-junctions, --triangulate, --sizing, --sizing-scale and the automatic-constraint options
+/// --keep-t-junctions, --triangulate, --sizing, --sizing-scale, --max-deviation, --max-vertices and the automatic-constraint options
 /// on `cmd`, storing into `a` (which must outlive the parse).
 RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a);
 

@@ -10,6 +10,7 @@
 #include "hquad/postprocess/repair_faces.h"
 #include "hquad/field/gradient.h"
 #include "hquad/keep_input_components.h"
+#include "hquad/remesh_deviation.h"
 #include "hquad/remesh_post_process.h"
 #include "hquad/remesh_spacing.h"
 #include "hquad/mesh/edge_paths.h"
@@ -554,9 +555,8 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
   return r;
 }
 
-}  // namespace
-
-RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
+// One remesh (no deviation bound).
+RemeshResult remesh_once(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
   check_options(options);
   const TriMesh& m = input.mesh;
   if (u.size() != m.num_vertices()) throw InternalError("remesh: field has the wrong size");
@@ -588,6 +588,17 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
     }
   }
   return remesh_to_target(input, u, options);
+}
+
+}  // namespace
+
+RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
+  if (!(options.max_deviation >= 0) || !std::isfinite(options.max_deviation) || options.max_deviation >= 1)
+    throw OptionError("max deviation must be a fraction of the bounding-box diagonal in [0, 1) (got " +
+                      std::to_string(options.max_deviation) + ")");
+  if (options.max_deviation == 0) return remesh_once(input, std::move(u), options);
+  if (options.deviation_samples < 1) throw OptionError("deviation samples must be at least 1");
+  return remesh_within_deviation(input, options, [&](const RemeshOptions& o) { return remesh_once(input, u, o); });
 }
 
 VertexData<double> pipeline_sizing(const PreparedMesh& input, const VertexData<double>& u,

@@ -142,6 +142,24 @@ struct RemeshOptions {
   /// with features only). Default true.
   bool simplify_chain_faces = true;
   ChainSimplifyOptions chain_simplify;
+  /// A bound on the two-sided Hausdorff distance between input and output,
+  /// as a fraction of the input's bounding-box diagonal (measured on
+  /// `deviation_samples` points of each surface,
+  /// postprocess/surface_deviation.h). The first round uses the spacing or
+  /// target given; each further round shrinks a sizing field around the
+  /// input faces where the measured distance exceeds the bound (by about the
+  /// square root of bound / distance, graded so it changes by at most
+  /// 0.3 h per unit of length), until it holds. 0 (default) = no bound.
+  double max_deviation = 0;
+  /// Vertex budget of the bound: an output with more vertices that still
+  /// misses it is an OptionError naming the deviation reached. 0 (default)
+  /// = 10 times the target count (or the first round's count when a spacing
+  /// or a sizing field sets it).
+  std::size_t max_vertices = 0;
+  /// Rounds of the bound at most (default 8).
+  int max_deviation_rounds = 8;
+  /// Sample points per surface for the bound (default 200000, qmeval's).
+  std::size_t deviation_samples = 200000;
   /// Called after each stage with its name and seconds (the CLI prints these).
   std::function<void(const std::string& stage, double seconds, const std::string& detail)> progress;
 };
@@ -171,6 +189,11 @@ struct RemeshResult {
   /// Of those, components that are not small but whose net failed in every
   /// round (a warning: the output is not remeshed there).
   std::size_t failed_components_kept = 0;
+  /// With RemeshOptions::max_deviation: the two-sided distance measured on
+  /// the output, as fractions of the bounding-box diagonal, and the rounds
+  /// it took (0 and 0 without a bound).
+  double deviation_input_to_output = 0, deviation_output_to_input = 0;
+  int deviation_rounds = 0;
   /// 1-to-4 splits of a coarse input before tracing (0: none).
   int input_subdivisions = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;

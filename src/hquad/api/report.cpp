@@ -222,6 +222,13 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"spurious_cotan_extrema", result.field.spurious_extrema},
               {"repairs", repairs_report(mesh.prepared.repairs)}};
   add_constraint_method(rep, result.constraints);
+  // Only with a bound, so reports without one keep their keys.
+  if (o.max_deviation > 0) {
+    rep["options"]["max_deviation"] = o.max_deviation;
+    rep["max_deviation"] = {{"input_to_output", r.deviation_input_to_output},
+                            {"output_to_input", r.deviation_output_to_input},
+                            {"rounds", r.deviation_rounds}};
+  }
   // Only with a sizing field, so reports without one keep their keys.
   if (!request.sizing_file.empty() || !request.sizing_values.empty()) {
     rep["options"]["sizing"] = request.sizing_file.empty() ? Json("given") : Json(request.sizing_file);
