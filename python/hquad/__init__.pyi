@@ -85,7 +85,7 @@ def remesh(
     V: Vertices,
     F: Faces,
     constraints: Constraints = None,
-    target_vertices: int = 5000,
+    target_vertices: Optional[int] = 5000,
     spacing: Optional[float] = None,
     alpha: float = 1,
     tau: float = 0.5,
@@ -103,4 +103,8 @@ def remesh(
     diameter: bool = False,
     weld: float = ...,
     strict: bool = False,
+    sizing: Optional[npt.ArrayLike] = None,
+    sizing_scale: float = 1,
+    max_deviation: float = 0,
+    max_vertices: int = 0,
 ) -> RemeshResult: ...

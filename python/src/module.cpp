@@ -181,11 +181,13 @@ py::object auto_constraints_py(const py::handle& V, const py::handle& F, const p
   return json_to_python(text);
 }
 
-RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object& constraints, long long target_vertices,
+RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object& constraints,
+                      const std::optional<long long>& target_vertices,
                       const std::optional<double>& spacing, double alpha, double tau, const std::string& weights,
                       bool features, double feature_angle, bool conforming, bool triangulate, bool keep_t_junctions,
                       const py::object& field, const py::object& progress_cb, const py::object& auto_seed,
-                      const std::optional<double>& cluster_radius, bool diameter, double weld, bool strict) {
+                      const std::optional<double>& cluster_radius, bool diameter, double weld, bool strict,
+                      const py::object& sizing, double sizing_scale, double max_deviation, long long max_vertices) {
   const api::Progress progress = python_progress(progress_cb);
   api::RemeshRequest request;
   RemeshOptions& o = request.options;
@@ -198,7 +200,19 @@ RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object
   o.triangulate = triangulate;
   o.join_t_junctions = !keep_t_junctions;
   request.vary = spacing ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
-  request.values = {{spacing ? *spacing : double(target_vertices), ""}};
+  if (!sizing.is_none()) request.sizing_values = values_from_array(sizing, "sizing");
+  request.sizing_scale = sizing_scale;
+  o.max_deviation = max_deviation;
+  if (max_vertices < 0) throw OptionError("max_vertices must be >= 0 (0 = 10 times the target)");
+  o.max_vertices = std::size_t(max_vertices);
+  if (!spacing && !target_vertices) {
+    // target_vertices=None: the sizing field as given.
+    if (request.sizing_values.empty()) throw OptionError("target_vertices=None needs a sizing field (sizing=)");
+    o.target_vertices = 0;
+    request.values.clear();
+  } else {
+    request.values = {{spacing ? *spacing : double(*target_vertices), ""}};
+  }
   request.weld = weld;
   request.constraints = constraint_request(constraints, auto_seed, cluster_radius, diameter);
   std::vector<double> field_on_input;
@@ -296,11 +310,17 @@ PYBIND11_MODULE(_hquad, m) {
         py::arg("keep_t_junctions") = !defaults.join_t_junctions, py::arg("field") = py::none(),
         py::arg("progress") = py::none(), py::kw_only(), py::arg("auto_seed") = py::none(),
         py::arg("cluster_radius") = py::none(), py::arg("diameter") = false, py::arg("weld") = default_weld,
-        py::arg("strict") = false,
+        py::arg("strict") = false, py::arg("sizing") = py::none(), py::arg("sizing_scale") = 1.0,
+        py::arg("max_deviation") = defaults.max_deviation, py::arg("max_vertices") = 0,
         "remesh(V, F, constraints=None, target_vertices=5000, spacing=None, alpha=1, tau=0.5,\n"
         "       weights='cotan', features=True, feature_angle=40, conforming=False, triangulate=False,\n"
         "       keep_t_junctions=False, field=None, progress=None, *, auto_seed=None,\n"
-        "       cluster_radius=None, diameter=False, weld, strict=False) -> RemeshResult\n\n"
+        "       cluster_radius=None, diameter=False, weld, strict=False, sizing=None, sizing_scale=1,\n"
+        "       max_deviation=0, max_vertices=0) -> RemeshResult\n\n"
+        "sizing: the wanted edge length per input vertex (numpy array), replacing the constant h;\n"
+        "scaled to target_vertices, or used as given with target_vertices=None (times sizing_scale).\n"
+        "max_deviation: bound on the two-sided distance, a fraction of the bounding-box diagonal,\n"
+        "met by refining the spacing where the output strays (max_vertices: the budget, 0 = 10x).\n"
         "The quad-dominant remesh of `hquad remesh`, in memory. V: (n, 3) float32/float64; F: (m, 3)\n"
         "int32/int64 (or polygons, triangulated). Options as the CLI's: spacing h in model units, or\n"
         "target_vertices when spacing is None; alpha (curvature sensitivity), tau (stop distance),\n"

@@ -145,7 +145,8 @@ struct RemeshOptions {
   /// A bound on the two-sided Hausdorff distance between input and output,
   /// as a fraction of the input's bounding-box diagonal (measured on
   /// `deviation_samples` points of each surface,
-  /// postprocess/surface_deviation.h). The first round uses the spacing or
+  /// postprocess/surface_deviation.h; the rounds aim at 0.9 of it, as
+  /// another sample can find a peak higher). The first round uses the spacing or
   /// target given; each further round shrinks a sizing field around the
   /// input faces where the measured distance exceeds the bound (by about the
   /// square root of bound / distance, graded so it changes by at most
@@ -156,8 +157,8 @@ struct RemeshOptions {
   /// = 10 times the target count (or the first round's count when a spacing
   /// or a sizing field sets it).
   std::size_t max_vertices = 0;
-  /// Rounds of the bound at most (default 8).
-  int max_deviation_rounds = 8;
+  /// Rounds of the bound at most (default 12; the knot needs 9 to 10).
+  int max_deviation_rounds = 12;
   /// Sample points per surface for the bound (default 200000, qmeval's).
   std::size_t deviation_samples = 200000;
   /// Called after each stage with its name and seconds (the CLI prints these).

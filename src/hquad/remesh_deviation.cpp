@@ -23,11 +23,12 @@ constexpr double kGrading = 0.3;
 // what it was (a distance just over the bound still moves the net).
 constexpr double kMargin = 0.85, kMinFactor = 0.35, kMaxFactor = 0.8;
 
-// The rounds aim at 0.97 of the bound: another dense sample of the same
-// surfaces (qmeval's random one) finds maxima up to about 1% apart from
-// ours on the shared meshes, so an output at 0.999 of the bound could be
-// measured over it.
-constexpr double kSamplingMargin = 0.97;
+// The rounds aim at 0.9 of the bound: another dense sample of the same
+// surfaces (qmeval's random one) finds maxima up to about 9% above ours on
+// the shared meshes (camelhead: 0.2016% against our 0.1839%, a peak near
+// its boundary), so an output just inside the bound could be measured
+// over it.
+constexpr double kSamplingMargin = 0.9;
 
 std::string percent(double fraction) {
   char buf[64];
