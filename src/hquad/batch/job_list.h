@@ -32,7 +32,7 @@ struct JobListOptions {
   /// are never inputs (a rerun must not remesh its own outputs).
   std::string out_dir;
   /// Manifest file (JSON Lines); empty = none. Relative `input`,
-  /// `constraints` and `field` paths are taken from the manifest's folder.
+  /// `constraints`, `field` and `sizing` paths are taken from the manifest's folder.
   std::string manifest;
   /// Long names (without "--") of the options a manifest line may set, and
   /// which of them are flags (true/false values).
