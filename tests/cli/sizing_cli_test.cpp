@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -164,4 +165,26 @@ TEST_F(SizingCli, BadSizingFilesExitThreeNamingTheLine) {
   expect_refused("--sizing s.ply --spacing 0.2",
                  "--sizing gives the spacing; it cannot be combined with --spacing (scale it with --sizing-scale)");
   expect_refused("--sizing s.ply --sizing-scale 0", "--sizing-scale must be a finite number > 0");
+}
+
+// --max-deviation: the report gives both directions and the rounds; a bound
+// the budget cannot meet fails with exit 3, the deviation reached in its one
+// error line, and no output file.
+TEST_F(SizingCli, MaxDeviationReportAndBudget) {
+  ASSERT_EQ(run("remesh torus.obj ok.obj --target-vertices 300 --max-deviation 0.01 --report ok.json -q").code, 0);
+  const auto j = nlohmann::json::parse(slurp(dir_ / "ok.json"));
+  EXPECT_LE(j["max_deviation"]["input_to_output"].get<double>(), 0.01);
+  EXPECT_LE(j["max_deviation"]["output_to_input"].get<double>(), 0.01);
+  EXPECT_GE(j["max_deviation"]["rounds"].get<int>(), 1);
+  EXPECT_EQ(j["options"]["max_deviation"], 0.01);
+
+  const CmdResult r = run("remesh torus.obj out.obj --target-vertices 300 --max-deviation 0.0002 --max-vertices 400 -q");
+  EXPECT_EQ(r.code, 3) << r.err;
+  const std::string head = "hquad: error: the deviation bound 0.02% of the diagonal was not met: after ";
+  EXPECT_EQ(r.err.substr(0, head.size()), head) << r.err;
+  EXPECT_NE(r.err.find("more vertices than the budget of 400 (raise --max-vertices or loosen --max-deviation)\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_FALSE(fs::exists(dir_ / "out.obj"));
 }
