@@ -117,9 +117,9 @@ RemeshResult remesh_within_deviation(const PreparedMesh& input, const RemeshOpti
     if (o.progress)
       o.progress("deviation", 0,
                  "round " + std::to_string(round) + ": " + std::to_string(r.mesh.num_vertices()) +
-                     " vertices, input to output " + percent(r.deviation_input_to_output) + ", output to input " +
-                     percent(r.deviation_output_to_input) + " of the diagonal (bound " +
-                     percent(options.max_deviation) + ")");
+                     " vertices, input to output " + percent(r.deviation_input_to_output) +
+                     ", output to input " + percent(r.deviation_output_to_input) +
+                     " of the diagonal (bound " + percent(options.max_deviation) + ")");
     if (d.input_to_output <= bound && d.output_to_input <= bound) return r;
     if (budget == 0)
       budget = 10 * (options.spacing > 0 || (!options.sizing.empty() && options.target_vertices == 0)
@@ -127,14 +127,16 @@ RemeshResult remesh_within_deviation(const PreparedMesh& input, const RemeshOpti
                          : options.target_vertices);
     const double reached = std::max(r.deviation_input_to_output, r.deviation_output_to_input);
     const std::string what = "the deviation bound " + percent(options.max_deviation) +
-                             " of the diagonal was not met: after " + std::to_string(round) + " rounds the output (" +
-                             std::to_string(r.mesh.num_vertices()) + " vertices) strays " + percent(reached);
+                             " of the diagonal was not met: after " + std::to_string(round) +
+                             " rounds the output (" + std::to_string(r.mesh.num_vertices()) +
+                             " vertices) strays " + percent(reached);
     if (r.mesh.num_vertices() > budget)
       throw OptionError(what + ", and it has more vertices than the budget of " + std::to_string(budget) +
                         " (raise --max-vertices or loosen --max-deviation)");
     if (round >= options.max_deviation_rounds) {
       // Within the bound itself (short of the sampling margin): kept.
-      if (d.input_to_output <= options.max_deviation * diag && d.output_to_input <= options.max_deviation * diag)
+      if (d.input_to_output <= options.max_deviation * diag &&
+          d.output_to_input <= options.max_deviation * diag)
         return r;
       throw OptionError(what + " (the rounds ran out at " + std::to_string(options.max_deviation_rounds) +
                         "; loosen --max-deviation)");

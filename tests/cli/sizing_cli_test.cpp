@@ -103,7 +103,8 @@ TEST_F(SizingCli, TextFieldAndScale) {
   write("h.txt", "# one length per vertex\n" + values(mesh_.num_vertices()));
   ASSERT_EQ(run("remesh torus.obj a.obj --sizing h.txt --report a.json -q").code, 0);
   ASSERT_EQ(run("remesh torus.obj b.obj --sizing h.txt --sizing-scale 0.5 --report b.json -q").code, 0);
-  const auto a = nlohmann::json::parse(slurp(dir_ / "a.json")), b = nlohmann::json::parse(slurp(dir_ / "b.json"));
+  const auto a = nlohmann::json::parse(slurp(dir_ / "a.json")),
+             b = nlohmann::json::parse(slurp(dir_ / "b.json"));
   EXPECT_EQ(a["options"]["sizing"], "h.txt");
   EXPECT_EQ(b["options"]["sizing_scale"], 0.5);
   EXPECT_TRUE(a["options"]["target_vertices"].is_null());
@@ -116,13 +117,14 @@ TEST_F(SizingCli, TextFieldAndScale) {
 TEST_F(SizingCli, BadSizingFilesExitThreeNamingTheLine) {
   const std::size_t n = mesh_.num_vertices();
   write("short.txt", values(n - 1));
-  expect_refused("--sizing short.txt", "--sizing: short.txt:" + std::to_string(n - 1) + ": " + std::to_string(n - 1) +
-                                           " values, but the mesh has " + std::to_string(n) +
+  expect_refused("--sizing short.txt", "--sizing: short.txt:" + std::to_string(n - 1) + ": " +
+                                           std::to_string(n - 1) + " values, but the mesh has " +
+                                           std::to_string(n) +
                                            " vertices (one value per input vertex, in input order)");
   write("long.txt", values(n + 1));
   expect_refused("--sizing long.txt", "--sizing: long.txt: more values than the mesh has vertices (" +
-                                          std::to_string(n) + ", line " + std::to_string(n + 1) + " is value " +
-                                          std::to_string(n + 1) + ")");
+                                          std::to_string(n) + ", line " + std::to_string(n + 1) +
+                                          " is value " + std::to_string(n + 1) + ")");
   write("zero.txt", values(n, 6, "0"));
   expect_refused("--sizing zero.txt",
                  "--sizing: zero.txt:7: h = 0 is not positive (a target edge length must be > 0)");
@@ -140,9 +142,10 @@ TEST_F(SizingCli, BadSizingFilesExitThreeNamingTheLine) {
   ASSERT_EQ(run("field torus.obj --sizing-out s.ply -q").code, 0);
   write_mesh((dir_ / "other.obj").string(), shapes::torus(48, 21).poly());
   ASSERT_EQ(run("field other.obj --sizing-out other.ply -q").code, 0);
-  expect_refused("--sizing other.ply", "--sizing: other.ply is not a sizing field of this mesh: " +
-                                           std::to_string(48 * 21) + " vertices, the input has " + std::to_string(n) +
-                                           " (write one with 'hquad field IN --sizing-out FILE' and edit its property h)");
+  expect_refused("--sizing other.ply",
+                 "--sizing: other.ply is not a sizing field of this mesh: " + std::to_string(48 * 21) +
+                     " vertices, the input has " + std::to_string(n) +
+                     " (write one with 'hquad field IN --sizing-out FILE' and edit its property h)");
   PolyMesh moved = mesh_;
   moved.positions[5].x() += 0.01;
   WriteOptions wo;
@@ -151,19 +154,22 @@ TEST_F(SizingCli, BadSizingFilesExitThreeNamingTheLine) {
   wo.scalar_name = "h";
   wo.binary = false;
   write_mesh((dir_ / "moved.ply").string(), moved, wo);
-  expect_refused("--sizing moved.ply", "--sizing: moved.ply is not a sizing field of this mesh: vertex 5 is "
-                                       "elsewhere (write one with 'hquad field IN --sizing-out FILE' and edit its "
-                                       "property h)");
+  expect_refused("--sizing moved.ply",
+                 "--sizing: moved.ply is not a sizing field of this mesh: vertex 5 is "
+                 "elsewhere (write one with 'hquad field IN --sizing-out FILE' and edit its "
+                 "property h)");
   h[11] = -1;
   write_mesh((dir_ / "negative.ply").string(), mesh_, wo);
   // ASCII PLY: a header of 11 lines, then vertex 11 on line 23.
-  expect_refused("--sizing negative.ply",
-                 "--sizing: negative.ply:23: vertex 11: h = -1 is not positive (a target edge length must be > 0)");
+  expect_refused(
+      "--sizing negative.ply",
+      "--sizing: negative.ply:23: vertex 11: h = -1 is not positive (a target edge length must be > 0)");
   write_mesh((dir_ / "plain.ply").string(), mesh_);
   expect_refused("--sizing plain.ply", "--sizing: plain.ply:4: the vertex element has no property 'h'");
   // With a spacing, and a bad scale.
-  expect_refused("--sizing s.ply --spacing 0.2",
-                 "--sizing gives the spacing; it cannot be combined with --spacing (scale it with --sizing-scale)");
+  expect_refused(
+      "--sizing s.ply --spacing 0.2",
+      "--sizing gives the spacing; it cannot be combined with --spacing (scale it with --sizing-scale)");
   expect_refused("--sizing s.ply --sizing-scale 0", "--sizing-scale must be a finite number > 0");
 }
 
@@ -171,19 +177,22 @@ TEST_F(SizingCli, BadSizingFilesExitThreeNamingTheLine) {
 // the budget cannot meet fails with exit 3, the deviation reached in its one
 // error line, and no output file.
 TEST_F(SizingCli, MaxDeviationReportAndBudget) {
-  ASSERT_EQ(run("remesh torus.obj ok.obj --target-vertices 300 --max-deviation 0.01 --report ok.json -q").code, 0);
+  ASSERT_EQ(
+      run("remesh torus.obj ok.obj --target-vertices 300 --max-deviation 0.01 --report ok.json -q").code, 0);
   const auto j = nlohmann::json::parse(slurp(dir_ / "ok.json"));
   EXPECT_LE(j["max_deviation"]["input_to_output"].get<double>(), 0.01);
   EXPECT_LE(j["max_deviation"]["output_to_input"].get<double>(), 0.01);
   EXPECT_GE(j["max_deviation"]["rounds"].get<int>(), 1);
   EXPECT_EQ(j["options"]["max_deviation"], 0.01);
 
-  const CmdResult r = run("remesh torus.obj out.obj --target-vertices 300 --max-deviation 0.0002 --max-vertices 400 -q");
+  const CmdResult r =
+      run("remesh torus.obj out.obj --target-vertices 300 --max-deviation 0.0002 --max-vertices 400 -q");
   EXPECT_EQ(r.code, 3) << r.err;
   const std::string head = "hquad: error: the deviation bound 0.02% of the diagonal was not met: after ";
   EXPECT_EQ(r.err.substr(0, head.size()), head) << r.err;
-  EXPECT_NE(r.err.find("more vertices than the budget of 400 (raise --max-vertices or loosen --max-deviation)\n"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("more vertices than the budget of 400 (raise --max-vertices or loosen --max-deviation)\n"),
+      std::string::npos)
       << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
   EXPECT_FALSE(fs::exists(dir_ / "out.obj"));

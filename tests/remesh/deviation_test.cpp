@@ -31,7 +31,8 @@ TEST(DeviationBound, RoundsRefineUntilTheBoundHolds) {
   const double diag = pm.mesh.bbox_diagonal();
   const SurfaceDeviation before = measure_surface_deviation(pm.mesh, first.mesh);
   const double bound = 0.004;
-  ASSERT_GT(std::max(before.input_to_output, before.output_to_input), bound * diag) << "the first round must miss it";
+  ASSERT_GT(std::max(before.input_to_output, before.output_to_input), bound * diag)
+      << "the first round must miss it";
 
   RemeshOptions o = plain;
   o.max_deviation = bound;

@@ -116,7 +116,8 @@ TEST(Sizing, TargetCountScalesTheFieldKeepingItsRatios) {
   std::vector<double> sorted = ratio;
   std::sort(sorted.begin(), sorted.end());
   const double scale = 0.5 * (sorted[4] + sorted[5]);
-  for (int k = 0; k < 10; ++k) EXPECT_NEAR(ratio[k] / scale, 1.0, 0.25) << "tenth " << k << " (scale " << scale << ")";
+  for (int k = 0; k < 10; ++k)
+    EXPECT_NEAR(ratio[k] / scale, 1.0, 0.25) << "tenth " << k << " (scale " << scale << ")";
 }
 
 // h jumps from 0.12 to 0.36 in the middle: the gradient lines that the
@@ -145,7 +146,8 @@ TEST(Sizing, AJumpGivesStoppedLinesAndNoFoldedFaces) {
   // Round the tube about 52 lines below the jump and 17 above it: most of
   // the difference stops there.
   EXPECT_GE(at_jump, 25);
-  EXPECT_GE(at_jump / 2.0, 3.0 * elsewhere / (kLength - 3.0)) << at_jump << " at the jump, " << elsewhere << " elsewhere";
+  EXPECT_GE(at_jump / 2.0, 3.0 * elsewhere / (kLength - 3.0))
+      << at_jump << " at the jump, " << elsewhere << " elsewhere";
   const Tenths t = edge_lengths_by_tenth(r.mesh, h);
   for (int k : {0, 1, 2, 3, 6, 7, 8, 9}) {
     const double got = t.length[k] / t.edges[k], want = t.wanted[k] / t.edges[k];

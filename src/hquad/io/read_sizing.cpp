@@ -25,7 +25,8 @@ std::string number_text(double x) {
 // broken export, the second a painted value of zero.
 void check_value(double x, const std::string& where) {
   if (!std::isfinite(x)) fail(where + ": h = " + number_text(x) + " is not a finite number");
-  if (!(x > 0)) fail(where + ": h = " + number_text(x) + " is not positive (a target edge length must be > 0)");
+  if (!(x > 0))
+    fail(where + ": h = " + number_text(x) + " is not positive (a target edge length must be > 0)");
 }
 
 std::vector<double> read_text(const std::string& path, std::size_t vertices) {
@@ -80,7 +81,8 @@ std::vector<double> read_ply(const std::string& path, const PolyMesh& input) {
          " (write one with 'hquad field IN --sizing-out FILE' and edit its property h)");
   };
   if (m.num_vertices() != input.num_vertices())
-    other(std::to_string(m.num_vertices()) + " vertices, the input has " + std::to_string(input.num_vertices()));
+    other(std::to_string(m.num_vertices()) + " vertices, the input has " +
+          std::to_string(input.num_vertices()));
   if (m.num_faces() != input.num_faces())
     other(std::to_string(m.num_faces()) + " faces, the input has " + std::to_string(input.num_faces()));
   Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);

@@ -1,14 +1,14 @@
 #include "hquad/postprocess/surface_deviation.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <unordered_map>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "hquad/mesh/closest_point.h"
 
@@ -34,12 +34,14 @@ class TriangleGrid {
       }
     }
     const double diag = tris.empty() ? 1.0 : (hi - lo_).norm();
-    cell_ = std::max(tris.empty() ? 1.0 : 2.0 * total / (3.0 * double(tris.size())), 1e-9 * std::max(diag, 1e-300));
+    cell_ = std::max(tris.empty() ? 1.0 : 2.0 * total / (3.0 * double(tris.size())),
+                     1e-9 * std::max(diag, 1e-300));
     // At most about 2^21 cells per axis (keys), and never finer than needed.
     cell_ = std::max(cell_, diag / 1e6);
     for (std::size_t k = 0; k < tris.size(); ++k) {
       const Tri& t = tris[k];
-      const auto a = cell_of(t[0].cwiseMin(t[1]).cwiseMin(t[2])), b = cell_of(t[0].cwiseMax(t[1]).cwiseMax(t[2]));
+      const auto a = cell_of(t[0].cwiseMin(t[1]).cwiseMin(t[2])),
+                 b = cell_of(t[0].cwiseMax(t[1]).cwiseMax(t[2]));
       for (std::int64_t x = a[0]; x <= b[0]; ++x)
         for (std::int64_t y = a[1]; y <= b[1]; ++y)
           for (std::int64_t z = a[2]; z <= b[2]; ++z) cells_[key(x, y, z)].push_back(Index(k));
@@ -55,12 +57,14 @@ class TriangleGrid {
     const auto c = cell_of(p);
     // Far enough to reach every occupied cell from c.
     std::int64_t reach = 2;
-    for (int i = 0; i < 3; ++i) reach = std::max({reach, std::abs(c[i]) + 2, std::abs(c[i] - hi_cell_[i]) + 2});
+    for (int i = 0; i < 3; ++i)
+      reach = std::max({reach, std::abs(c[i]) + 2, std::abs(c[i] - hi_cell_[i]) + 2});
     // How far p is inside its own cell, per side: shell r (the cells r
     // steps away) is no nearer than r - 1 cells plus the least of these.
     const Vec3 q = (p - lo_) / cell_;
     double inside = 1.0;
-    for (int i = 0; i < 3; ++i) inside = std::min({inside, q[i] - double(c[std::size_t(i)]), double(c[std::size_t(i)] + 1) - q[i]});
+    for (int i = 0; i < 3; ++i)
+      inside = std::min({inside, q[i] - double(c[std::size_t(i)]), double(c[std::size_t(i)] + 1) - q[i]});
     for (std::int64_t r = 0; r <= reach; ++r) {
       if (r > 0 && (double(r - 1) + inside) * cell_ > best) break;
       for (std::int64_t x = c[0] - r; x <= c[0] + r; ++x)
@@ -86,10 +90,12 @@ class TriangleGrid {
  private:
   std::array<std::int64_t, 3> cell_of(const Vec3& p) const {
     const Vec3 q = (p - lo_) / cell_;
-    return {std::int64_t(std::floor(q.x())), std::int64_t(std::floor(q.y())), std::int64_t(std::floor(q.z()))};
+    return {std::int64_t(std::floor(q.x())), std::int64_t(std::floor(q.y())),
+            std::int64_t(std::floor(q.z()))};
   }
   static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
-    return (std::uint64_t(x) & 0x1fffff) | ((std::uint64_t(y) & 0x1fffff) << 21) | ((std::uint64_t(z) & 0x1fffff) << 42);
+    return (std::uint64_t(x) & 0x1fffff) | ((std::uint64_t(y) & 0x1fffff) << 21) |
+           ((std::uint64_t(z) & 0x1fffff) << 42);
   }
   const std::vector<Tri>& tris_;
   Vec3 lo_;
@@ -180,7 +186,8 @@ SurfaceDeviation measure_surface_deviation(const TriMesh& m, const PolyMesh& out
   if (options.far_distance > 0) {
     std::vector<double> far(m.num_faces(), 0.0);
     for (std::size_t k = 0; k < in_samples.size(); ++k)
-      if (d_in[k] > options.far_distance) far[in_samples[k].second] = std::max(far[in_samples[k].second], d_in[k]);
+      if (d_in[k] > options.far_distance)
+        far[in_samples[k].second] = std::max(far[in_samples[k].second], d_in[k]);
     for (std::size_t k = 0; k < out_samples.size(); ++k)
       if (d_out[k] > options.far_distance && near_face[k] != kInvalid)
         far[near_face[k]] = std::max(far[near_face[k]], d_out[k]);
