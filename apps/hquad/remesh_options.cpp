@@ -23,6 +23,17 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
   s.target_vertices = keep(
       cmd->add_option("--target-vertices", a.target_vertices,
                       "Choose h so the output has about N vertices (default 5000); a list N1,N2,... as for --spacing"));
+  keep(cmd->add_option("--sizing", a.sizing,
+                       "Sizing field: the wanted edge length per input vertex, from a PLY of the input with vertex "
+                       "property h (as 'hquad field --sizing-out' writes) or a text file of one number per input "
+                       "vertex in input order; replaces the constant h (alpha still applies); with "
+                       "--target-vertices it is scaled to the count, keeping its ratios"));
+  keep(cmd->add_option("--sizing-scale", a.sizing_scale, "Multiply the --sizing field by S"))->capture_default_str();
+  keep(cmd->add_option("--max-deviation", a.max_deviation,
+                       "Keep the output within D (a fraction of the bounding-box diagonal, e.g. 0.002) of the input and "
+                       "the input within D of the output, refining the spacing only where it strays farther"));
+  keep(cmd->add_option("--max-vertices", a.max_vertices,
+                       "Vertex budget of --max-deviation (default 10 times the target): beyond it the run fails"));
   keep(cmd->add_option("--field", a.field,
                        "Use the field written by 'hquad field' for this mesh instead of solving it again"));
   keep(cmd->add_option("--alpha", a.alpha, "Curvature sensitivity of the spacing (paper eq. 13); 0 = isotropic"))
@@ -112,6 +123,15 @@ hquad::api::RemeshRequest remesh_request_of(const RemeshOptionArgs& a, bool spac
   request.values = spacing_given ? parse_number_list(a.spacing, "--spacing")
                                  : parse_number_list(a.target_vertices, "--target-vertices");
   request.field_file = a.field;
+  o.max_deviation = a.max_deviation;
+  o.max_vertices = a.max_vertices;
+  request.sizing_file = a.sizing;
+  request.sizing_scale = a.sizing_scale;
+  if (!a.sizing.empty() && !target_given) {
+    // The field as given: no count to steer towards.
+    request.values.clear();
+    o.target_vertices = 0;
+  }
   request.weld = a.weld;
   request.symmetry = symmetry_options(a);
   request.constraints = constraint_request(a.autoc, "");

@@ -35,6 +35,10 @@ struct RemeshOptionArgs {
   std::string symmetry;        // x, y, z or a list x,y
   std::string symmetry_plane;  // nx,ny,nz,d
   double symmetry_tolerance = 1e-3;
+  std::string sizing;  // a sizing file (PLY with property h, or one number per input vertex)
+  double sizing_scale = 1;
+  double max_deviation = 0;       // fraction of the bounding-box diagonal; 0 = no bound
+  std::size_t max_vertices = 0;   // 0 = 10 x the target
 };
 
 /// The symmetry options of `a` for a RemeshRequest. Throws OptionError.
@@ -50,7 +54,8 @@ struct RemeshOptionSet {
 /// Registers --weld, --strict, -c, --spacing, --target-vertices, --field, --alpha,
 /// --tau, --weights, --feature-angle, --no-features, --conforming,
 /// --keep-t-junctions, --triangulate, --quads-only, --symmetry, --symmetry-plane,
-/// --symmetry-tolerance and the automatic-constraint options
+/// --symmetry-tolerance, --sizing, --sizing-scale, --max-deviation, --max-vertices and the
+/// automatic-constraint options
 /// on `cmd`, storing into `a` (which must outlive the parse).
 RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a);
 

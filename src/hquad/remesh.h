@@ -27,6 +27,18 @@ struct RemeshOptions {
   /// Wanted output vertex count when `spacing` is 0 (hit within 10% by
   /// estimating h from the area and correcting). Default 5000.
   std::size_t target_vertices = 5000;
+  /// A sizing field: the wanted spacing at each vertex of the prepared mesh
+  /// (#V values in model units, finite and > 0), replacing the constant h
+  /// (paper section 5.3; alpha still applies on top, eq. 13). Empty (the
+  /// default) = one h everywhere. With `target_vertices` > 0 the whole field
+  /// is scaled (ratios kept) to hit that count; with `target_vertices` 0 it
+  /// is used as given. Not with `spacing`.
+  VertexData<double> sizing;
+  /// With a sizing field: a line running into a coarser region stops when
+  /// its neighbours are this many times h away (PlacementOptions::growing_tau)
+  /// rather than tau times, so the spacing follows the field there too.
+  /// Default 0.75. Without a sizing field tau applies throughout.
+  double sizing_growing_tau = 0.9;
   /// Curvature sensitivity alpha of paper eq. 13; 0 = isotropic. Default 1:
   /// at the same vertex count it brings the Hausdorff distance to the input
   /// down by a third on the shared meshes (docs/PERFORMANCE.md).
@@ -141,6 +153,25 @@ struct RemeshOptions {
   /// with features only). Default true.
   bool simplify_chain_faces = true;
   ChainSimplifyOptions chain_simplify;
+  /// A bound on the two-sided Hausdorff distance between input and output,
+  /// as a fraction of the input's bounding-box diagonal (measured on
+  /// `deviation_samples` points of each surface,
+  /// postprocess/surface_deviation.h; the rounds aim at 0.9 of it, as
+  /// another sample can find a peak higher). The first round uses the spacing or
+  /// target given; each further round shrinks a sizing field around the
+  /// input faces where the measured distance exceeds the bound (by about the
+  /// square root of bound / distance, graded so it changes by at most
+  /// 0.3 h per unit of length), until it holds. 0 (default) = no bound.
+  double max_deviation = 0;
+  /// Vertex budget of the bound: an output with more vertices that still
+  /// misses it is an OptionError naming the deviation reached. 0 (default)
+  /// = 10 times the target count (or the first round's count when a spacing
+  /// or a sizing field sets it).
+  std::size_t max_vertices = 0;
+  /// Rounds of the bound at most (default 12; the knot needs 9 to 10).
+  int max_deviation_rounds = 12;
+  /// Sample points per surface for the bound (default 200000, qmeval's).
+  std::size_t deviation_samples = 200000;
   /// Called after each stage with its name and seconds (the CLI prints these).
   std::function<void(const std::string& stage, double seconds, const std::string& detail)> progress;
   /// Asked at every stage boundary and before every tracing round; when it
@@ -186,6 +217,11 @@ struct RemeshResult {
   /// Of those, components that are not small but whose net failed in every
   /// round (a warning: the output is not remeshed there).
   std::size_t failed_components_kept = 0;
+  /// With RemeshOptions::max_deviation: the two-sided distance measured on
+  /// the output, as fractions of the bounding-box diagonal, and the rounds
+  /// it took (0 and 0 without a bound).
+  double deviation_input_to_output = 0, deviation_output_to_input = 0;
+  int deviation_rounds = 0;
   /// 1-to-4 splits of a coarse input before tracing (0: none).
   int input_subdivisions = 0;
   std::vector<std::pair<std::string, double>> stage_seconds;
@@ -219,6 +255,16 @@ void check_remesh_options(const RemeshOptions& options);
 /// Throws OptionError on bad options, ConstraintError / SolverError from the
 /// field, InternalError when no valid output could be built.
 RemeshResult remesh(const PreparedMesh& input, const VertexConstraints& constraints, const RemeshOptions& options = {});
+
+/// The spacing h the first tracing round starts from at each vertex of the
+/// prepared mesh (model units): the constant h for `options.spacing` or the
+/// target count (with alpha, scaled as the pipeline does so the count comes
+/// out right), or the sizing field, scaled to the target when one is set;
+/// before eq. 13 and the critical-point factor, which apply on top. Written
+/// as a sizing file it gives the same output as the options it came from
+/// with the same target count. Throws as remesh_with_field does.
+VertexData<double> pipeline_sizing(const PreparedMesh& input, const VertexData<double>& u,
+                                   const RemeshOptions& options = {});
 
 /// Remeshes with an already computed field u (e.g. one read back from a file).
 RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options = {});

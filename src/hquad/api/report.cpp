@@ -237,7 +237,7 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"output", path_or_null(rec.run.output)},
               {"options",
                {{"spacing", by_spacing ? Json(o.spacing) : Json(nullptr)},
-                {"target_vertices", by_spacing ? Json(nullptr) : Json(o.target_vertices)},
+                {"target_vertices", by_spacing || o.target_vertices == 0 ? Json(nullptr) : Json(o.target_vertices)},
                 {"alpha", o.alpha},
                 {"tau", o.tau},
                 {"features", o.features},
@@ -285,6 +285,18 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
                          {"centres_moved", r.quads_split.centres_moved},
                          {"triangle_pairs", r.quads_split.triangle_pairs},
                          {"faces_split", r.quads_split.faces_split}};
+  // Only with a bound, so reports without one keep their keys.
+  if (o.max_deviation > 0) {
+    rep["options"]["max_deviation"] = o.max_deviation;
+    rep["max_deviation"] = {{"input_to_output", r.deviation_input_to_output},
+                            {"output_to_input", r.deviation_output_to_input},
+                            {"rounds", r.deviation_rounds}};
+  }
+  // Only with a sizing field, so reports without one keep their keys.
+  if (!request.sizing_file.empty() || !request.sizing_values.empty()) {
+    rep["options"]["sizing"] = request.sizing_file.empty() ? Json("given") : Json(request.sizing_file);
+    rep["options"]["sizing_scale"] = request.sizing_scale;
+  }
   Json repair = Json::object();
   for (const FaceRepairRow& row : kFaceRepairRows) repair[row.key] = row.value(r.repair);
   rep["repair"] = repair;

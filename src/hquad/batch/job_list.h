@@ -31,14 +31,14 @@ struct JobListOptions {
   /// are never inputs (a rerun must not remesh its own outputs).
   std::string out_dir;
   /// Manifest file (JSON Lines); empty = none. Relative `input`,
-  /// `constraints` and `field` paths are taken from the manifest's folder.
+  /// `constraints`, `field` and `sizing` paths are taken from the manifest's folder.
   std::string manifest;
   /// Long names (without "--") of the options a manifest line may set, and
   /// which of them are flags (true/false values).
   std::vector<std::string> option_names;
   std::vector<std::string> flag_names;
   /// Option names whose values are paths (relative to the manifest).
-  std::vector<std::string> path_options = {"constraints", "field"};
+  std::vector<std::string> path_options = {"constraints", "field", "sizing"};
   /// Extension of the outputs named after their input.
   std::string output_extension = ".obj";
 };
