@@ -9,6 +9,7 @@
 #include "hquad/errors.h"
 #include "hquad/postprocess/check_mesh.h"
 #include "hquad/symmetry/cut_by_plane.h"
+#include "hquad/symmetry/mend_seam_corners.h"
 #include "hquad/symmetry/mirror_and_weld.h"
 
 namespace hquad::api {
@@ -46,11 +47,14 @@ Vec3 onto_kept_side(const std::vector<SymmetryPlaneReport>& planes, Vec3 p) {
 
 // The planes each output vertex lies on, from its place on the part: a
 // vertex or an edge of the part's boundary whose ends lie on the plane.
-std::vector<std::uint8_t> output_on_planes(const SymmetricPart& part, const RemeshResult& r) {
+// `inner` gets those of the vertices on a cut that are inside the output.
+std::vector<std::uint8_t> output_on_planes(const SymmetricPart& part, const RemeshResult& r,
+                                           std::vector<std::uint8_t>& inner) {
   const PreparedMesh& pm = part.part.prepared;
   const TriMesh& m = pm.mesh;
   auto flags_of = [&](Index v) { return part.on_planes[pm.mesh_to_input[v]]; };
   std::vector<std::uint8_t> out(r.mesh.num_vertices(), 0);
+  inner.assign(out.size(), 0);
   HQUAD_ASSERT(r.vertex_points.size() == r.mesh.num_vertices(), "symmetric remesh: one surface point per vertex");
   auto at_vertex = [&](Index w) -> std::uint8_t { return m.is_boundary_vertex(w) ? flags_of(w) : 0; };
   auto on_edge = [&](Index h, double t) -> std::uint8_t {
@@ -95,9 +99,13 @@ std::vector<std::uint8_t> output_on_planes(const SymmetricPart& part, const Reme
   for (std::size_t v = 0; v < out.size(); ++v) {
     // The seam is the output's boundary on the cut: a vertex inside the
     // output that lies on the cut (a net node next to a corner of the cut,
-    // where a feature chain meets it) is no seam vertex; its mirror image
-    // is a vertex of its own.
-    if (!on_boundary[v]) out[v] = 0;
+    // where a feature chain meets it, the output's boundary cutting across)
+    // is no seam vertex as it stands: mend_seam_corners makes it one or
+    // takes it out.
+    if (!on_boundary[v]) {
+      inner[v] = out[v];
+      out[v] = 0;
+    }
     if (out[v] || !on_boundary[v]) continue;
     const SurfacePoint& sp = r.vertex_points[v];
     if (sp.kind == SurfacePoint::Kind::Face) {
@@ -291,8 +299,10 @@ RemeshOptions part_options(const SymmetricPart& part, RemeshOptions options) {
 }
 
 RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part) {
-  std::vector<std::uint8_t> flags = output_on_planes(part, on_part);
+  std::vector<std::uint8_t> inner;
+  std::vector<std::uint8_t> flags = output_on_planes(part, on_part, inner);
   PolyMesh mesh = std::move(on_part.mesh);
+  mend_seam_corners(mesh, flags, inner);
   std::vector<char> straight = std::move(on_part.straight_vertices);
   for (std::size_t k = part.report.planes.size(); k-- > 0;) {
     MirroredMesh m = mirror_and_weld(mesh, flags, straight, part.report.planes[k].plane, int(k));
