@@ -215,7 +215,7 @@ TEST(SymmetricRemesh, GenusTwoSlabWithFeaturesAboutX) {
 }
 
 // y = 1.5 cuts through both holes: each handle crosses the plane and keeps
-// its topology. Without features: see the disabled test below.
+// its topology. With features too (below).
 TEST(SymmetricRemesh, GenusTwoSlabCutThroughBothHandles) {
   const SymRun run = symmetric_run(shapes::slab_with_holes(2, 8), axes("y"), 3000, false, false, false);
   const RemeshResult& r = run.result.runs.at(0).result;
@@ -224,12 +224,12 @@ TEST(SymmetricRemesh, GenusTwoSlabCutThroughBothHandles) {
   EXPECT_EQ(r.check.euler_characteristic(), -2);
 }
 
-// Not met yet: with features, where the cut crosses a sharp edge of the slab
-// (a chain ending on the part's boundary, so a corner there) the net of the
-// part puts a second node inside at the corner's very place; its mirror
-// image then coincides with the corner, so 6 faces have no unambiguous
-// mirror face and one face is inverted (measured). The topology holds.
-TEST(SymmetricRemesh, DISABLED_GenusTwoSlabWithFeaturesCutThroughBothHandles) {
+// With features the cut crosses sharp edges of the slab (chains ending on
+// the part's boundary, so corners there); the net of the part put a second
+// node inside at such a corner's very place, whose mirror image coincided
+// with the corner (6 faces without an unambiguous mirror face and one
+// inverted, before mend_seam_corners).
+TEST(SymmetricRemesh, GenusTwoSlabWithFeaturesCutThroughBothHandles) {
   const SymRun run = symmetric_run(shapes::slab_with_holes(2, 8), axes("y"));
   const RemeshResult& r = run.result.runs.at(0).result;
   expect_exact_mirror(r.mesh, run.result.symmetry.planes.at(0).plane);

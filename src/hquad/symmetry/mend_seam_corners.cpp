@@ -47,7 +47,16 @@ MendedSeamCorners mend_seam_corners(PolyMesh& mesh, std::vector<std::uint8_t>& o
       for (std::size_t f = 0; f < faces.size(); ++f)
         if (!dropped[f] && std::find(faces[f].begin(), faces[f].end(), Index(v)) != faces[f].end()) around.push_back(f);
       bool mended = false;
+      // First a vertex with two faces (a second node at a corner's place,
+      // next to the seam vertex there): taking it out leaves both faces
+      // whole, where shortening one would leave it against that vertex.
+      if (around.size() == 2 && faces[around[0]].size() >= 4 && faces[around[1]].size() >= 4) {
+        for (std::size_t f : around) faces[f].erase(std::find(faces[f].begin(), faces[f].end(), Index(v)));
+        ++out.vertices_dissolved;
+        mended = true;
+      }
       for (std::size_t f : around) {
+        if (mended) break;
         std::vector<Index>& c = faces[f];
         const std::size_t n = c.size(), i = std::size_t(std::find(c.begin(), c.end(), Index(v)) - c.begin());
         // v u w after one another, or w u v: the boundary edge u-w skips v.
@@ -64,11 +73,6 @@ MendedSeamCorners mend_seam_corners(PolyMesh& mesh, std::vector<std::uint8_t>& o
           mended = true;
         }
         if (mended) break;
-      }
-      if (!mended && around.size() == 2 && faces[around[0]].size() >= 4 && faces[around[1]].size() >= 4) {
-        for (std::size_t f : around) faces[f].erase(std::find(faces[f].begin(), faces[f].end(), Index(v)));
-        ++out.vertices_dissolved;
-        mended = true;
       }
       if (!mended) ++out.left;
     }
