@@ -459,3 +459,26 @@ TEST(SymmetricRemesh, ANegativeAxisNormalKeepsTheOtherSide) {
   EXPECT_GT(res.symmetry.planes[0].input_distance.max_distance, 0.4) << "z = 0.25 is no plane of symmetry";
   expect_exact_mirror(res.runs.at(0).result.mesh, res.symmetry.planes[0].plane);
 }
+
+// A net far coarser than the input (octopus about y at 300 vertices) left
+// an edge across the part between two seam vertices, refused (exit 4): the
+// part is made again finer until none is left. The octopus is far from
+// symmetric about y (19% of the diagonal), so its topology is not kept
+// (warned about); the output is an exactly symmetric closed manifold.
+TEST(SharedSymmetricCoarse, AnEdgeAcrossThePartBetweenSeamVerticesIsMadeFinerAway) {
+  const fs::path path = shared_data("meshes/octopus.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  SymRun run{api::load_mesh(path.string()), {}, {}};
+  api::RemeshRequest request;
+  request.options.target_vertices = 300;
+  request.symmetry = axes("y");
+  api::Progress progress;
+  progress.note = [&](const std::string& note) { run.notes.push_back(note); };
+  run.result = api::compute_runs(run.mesh, request, api::plan_memory_runs(request), progress);
+  const RemeshResult& r = run.result.runs.at(0).result;
+  expect_exact_mirror(r.mesh, run.result.symmetry.planes.at(0).plane);
+  EXPECT_TRUE(r.check.manifold() && r.check.closed());
+  bool noted = false;
+  for (const std::string& n : run.notes) noted = noted || n.find("time(s) finer") != std::string::npos;
+  EXPECT_TRUE(noted) << "the finer remesh is noted";
+}

@@ -11,6 +11,7 @@
 #include "hquad/io/read_sizing.h"
 #include "hquad/io/staged_output.h"
 #include "hquad/io/write_mesh.h"
+#include "hquad/symmetry/mirror_and_weld.h"
 
 namespace hquad::api {
 namespace {
@@ -115,6 +116,30 @@ void warn_about(const RemeshResult& r, const Progress& progress) {
   progress.report_note(remesh_summary(r));
 }
 
+// A run on the part, mirrored back. A net far coarser than the part's mesh
+// can leave an edge across the part between two seam vertices, which no
+// mirror can weld (four faces would share it); the part is then made again
+// finer, at most 3 times, each at 1.25 times the target (0.9 times a given
+// spacing). `o` keeps the options that worked.
+template <class Field>
+RemeshResult mirrored_part_run(const SymmetricPart& part, const Field& u, RemeshOptions& o, const Progress& progress) {
+  for (int attempt = 0;; ++attempt) {
+    try {
+      RemeshResult r = mirror_part_result(part, remesh_with_field(part.part.prepared, u, o));
+      if (attempt > 0)
+        progress.report_note("note: the part was remeshed " + std::to_string(attempt) +
+                             " time(s) finer, so that no edge crosses it between two seam vertices");
+      return r;
+    } catch (const InnerSeamEdgeError&) {
+      if (attempt == 3) throw;
+      if (o.spacing > 0)
+        o.spacing *= 0.9;
+      else
+        o.target_vertices = std::size_t(std::ceil(1.25 * double(o.target_vertices)));
+    }
+  }
+}
+
 // run_all with symmetry: the part on the kept side of the planes gets the
 // constraints (automatic and diameter ones chosen on it, a file's moved onto it)
 // and the field; each run remeshes it and mirrors it back.
@@ -144,7 +169,7 @@ RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& requ
     RemeshOptions o = part_options(part, run.options);
     o.progress = progress.stage;
     o.cancelled = progress.cancelled;
-    RemeshResult r = mirror_part_result(part, remesh_with_field(pm, out.field.u, o));
+    RemeshResult r = mirrored_part_run(part, out.field.u, o, progress);
     // The part hits its own count; the seam estimate can leave the whole
     // off. Once more for a part target scaled by the miss, the nearer kept.
     const double want = double(run.options.target_vertices);
@@ -155,7 +180,7 @@ RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& requ
       RemeshOptions o2 = o;
       const double n1 = double(r.mesh.num_vertices());
       o2.target_vertices = std::size_t(std::max(4.0, std::round(double(o.target_vertices) * want / n1)));
-      RemeshResult again = mirror_part_result(part, remesh_with_field(pm, out.field.u, o2));
+      RemeshResult again = mirrored_part_run(part, out.field.u, o2, progress);
       const double n2 = double(again.mesh.num_vertices());
       const bool bracket = (n1 - want) * (n2 - want) < 0 && n1 != n2;
       if (miss(again) < miss(r)) r = std::move(again);
@@ -163,7 +188,7 @@ RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& requ
         const double t1 = double(o.target_vertices), t2 = double(o2.target_vertices);
         RemeshOptions o3 = o;
         o3.target_vertices = std::size_t(std::max(4.0, std::round(t1 + (want - n1) * (t2 - t1) / (n2 - n1))));
-        RemeshResult third = mirror_part_result(part, remesh_with_field(pm, out.field.u, o3));
+        RemeshResult third = mirrored_part_run(part, out.field.u, o3, progress);
         if (miss(third) < miss(r)) r = std::move(third);
       }
     }

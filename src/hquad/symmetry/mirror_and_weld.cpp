@@ -76,7 +76,7 @@ MirroredMesh mirror_and_weld(const PolyMesh& input_half, const std::vector<std::
   }
   for (const auto& [e, uses] : seam_edges)
     if (uses != 1)
-      throw InternalError("mirror_and_weld: the edge between seam vertices " + std::to_string(e.first) + " and " +
+      throw InnerSeamEdgeError("mirror_and_weld: the edge between seam vertices " + std::to_string(e.first) + " and " +
                           std::to_string(e.second) + " is inside the half, so the mirrored mesh would not be a manifold");
 
   MirroredMesh out;

@@ -6,10 +6,18 @@
 #include <cstdint>
 #include <vector>
 
+#include "hquad/errors.h"
 #include "hquad/mesh/poly_mesh.h"
 #include "hquad/symmetry/symmetry_plane.h"
 
 namespace hquad {
+
+/// mirror_and_weld's refusal of an edge between two seam vertices inside
+/// the half: a net too coarse for the part (a finer one does not have it).
+class InnerSeamEdgeError : public InternalError {
+ public:
+  using InternalError::InternalError;
+};
 
 struct MirroredMesh {
   PolyMesh mesh;
@@ -34,7 +42,7 @@ struct MirroredMesh {
 /// on their own mirror image: an ear of the net at the cut), with the
 /// vertices only they used; the half's vertices keep their order, the
 /// copies of the others follow. `straight_vertices` (empty or one per vertex) is carried along.
-/// Throws InternalError when the result would not be a manifold along the
+/// Throws InnerSeamEdgeError when the result would not be a manifold along the
 /// seam (an edge of the half between two seam vertices that is not on its
 /// boundary would get four faces).
 MirroredMesh mirror_and_weld(const PolyMesh& half, const std::vector<std::uint8_t>& on_planes,
