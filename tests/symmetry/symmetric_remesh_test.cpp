@@ -369,12 +369,40 @@ INSTANTIATE_TEST_SUITE_P(Meshes, SharedSymmetric,
                          });
 
 // Not met yet: plane_holes about y with features. Where the cut meets the
-// outer boundary the part's output boundary cuts across a corner of the
-// part, leaving an inner vertex exactly on the plane (and its mirror copy on
-// it), plus a pair of inner vertices 1e-5 apart; 3 faces have no unambiguous
-// mirror face and 3 are inverted (measured; the topology holds).
+// outer boundary the part's output boundary cut across a corner of the
+// part, leaving an inner vertex exactly on the plane (3 faces without an
+// unambiguous mirror face): mend_seam_corners has made those exact (below).
+// 3 faces stay inverted, all mirror images of faces that are fine on the
+// kept side, far from the seam: the plate is thinner than the input's
+// asymmetry (0.9% of the diagonal), so there the closest input triangle to
+// a mirrored face is on the plate's other sheet.
 TEST(SharedSymmetricKnownGap, DISABLED_PlaneHolesAboutYWithFeatures) {
   expect_shared_symmetric(SharedCase{"plane_holes", "y", true});
+}
+
+// What holds of it: exactly symmetric, the input's topology, no degenerate
+// face, and no inverted face on the kept side (the part's own output).
+TEST(SharedSymmetricKnownGap, PlaneHolesAboutYWithFeaturesIsExactOnTheKeptSide) {
+  const fs::path path = shared_data("meshes/plane_holes.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  SymRun run{api::load_mesh(path.string()), {}, {}};
+  api::RemeshRequest request;
+  request.options.target_vertices = 3000;
+  request.symmetry = axes("y");
+  run.result = api::compute_runs(run.mesh, request, api::plan_memory_runs(request));
+  const RemeshResult& r = run.result.runs.at(0).result;
+  const SymmetryPlane& plane = run.result.symmetry.planes.at(0).plane;
+  expect_exact_mirror(r.mesh, plane);
+  expect_valid_mesh(run.mesh.prepared, r.mesh);
+  const FaceDefects d = find_face_defects(run.mesh.prepared.mesh, r.mesh);
+  EXPECT_EQ(d.degenerate.size(), 0u);
+  for (Index f : d.inverted) {
+    Vec3 c = Vec3::Zero();
+    for (Index i = 0; i < r.mesh.face_size(f); ++i) c += r.mesh.positions[r.mesh.face(f)[i]];
+    c /= double(r.mesh.face_size(f));
+    EXPECT_LT(plane.signed_distance(c), -0.05 * run.result.symmetry.diagonal)
+        << "inverted face " << f << " on the kept side or at the seam";
+  }
 }
 
 // The lines meet the seam at right angles: on a sphere cut by x = 0 (where
