@@ -125,7 +125,7 @@ template <class Field>
 RemeshResult mirrored_part_run(const SymmetricPart& part, const Field& u, RemeshOptions& o, const Progress& progress) {
   for (int attempt = 0;; ++attempt) {
     try {
-      RemeshResult r = mirror_part_result(part, remesh_with_field(part.part.prepared, u, o));
+      RemeshResult r = mirror_part_result(part, remesh_with_field(part.part.prepared, u, o), o.quads_only);
       if (attempt > 0)
         progress.report_note("note: the part was remeshed " + std::to_string(attempt) +
                              " time(s) finer, so that no edge crosses it between two seam vertices");

@@ -298,11 +298,11 @@ RemeshOptions part_options(const SymmetricPart& part, RemeshOptions options) {
   return options;
 }
 
-RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part) {
+RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part, bool quads_only) {
   std::vector<std::uint8_t> inner;
   std::vector<std::uint8_t> flags = output_on_planes(part, on_part, inner);
   PolyMesh mesh = std::move(on_part.mesh);
-  mend_seam_corners(mesh, flags, inner);
+  if (!quads_only) mend_seam_corners(mesh, flags, inner);
   std::vector<char> straight = std::move(on_part.straight_vertices);
   for (std::size_t k = part.report.planes.size(); k-- > 0;) {
     MirroredMesh m = mirror_and_weld(mesh, flags, straight, part.report.planes[k].plane, int(k));

@@ -87,7 +87,10 @@ AutoConstraintSummary summary_on_input(const SymmetricPart& part, const LoadedMe
 /// mirrored vertices lie on the input's mirror image); `check` is of the
 /// whole output; the other statistics are those of the part. Throws
 /// InternalError if the output would not be a manifold along the seam.
-RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part);
+/// Inner output vertices on a cut are mended first (mend_seam_corners),
+/// except with `quads_only`: mending turns a quad into a triangle, and an
+/// all-quad output is what --quads-only promises.
+RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part, bool quads_only = false);
 
 /// The options of a run on the part: a target count for the whole output
 /// becomes that of one part (the seam vertices are shared by two).
