@@ -215,7 +215,7 @@ TEST(SymmetricRemesh, GenusTwoSlabWithFeaturesAboutX) {
 }
 
 // y = 1.5 cuts through both holes: each handle crosses the plane and keeps
-// its topology. Without features: see the disabled test below.
+// its topology. With features too (below).
 TEST(SymmetricRemesh, GenusTwoSlabCutThroughBothHandles) {
   const SymRun run = symmetric_run(shapes::slab_with_holes(2, 8), axes("y"), 3000, false, false, false);
   const RemeshResult& r = run.result.runs.at(0).result;
@@ -224,12 +224,12 @@ TEST(SymmetricRemesh, GenusTwoSlabCutThroughBothHandles) {
   EXPECT_EQ(r.check.euler_characteristic(), -2);
 }
 
-// Not met yet: with features, where the cut crosses a sharp edge of the slab
-// (a chain ending on the part's boundary, so a corner there) the net of the
-// part puts a second node inside at the corner's very place; its mirror
-// image then coincides with the corner, so 6 faces have no unambiguous
-// mirror face and one face is inverted (measured). The topology holds.
-TEST(SymmetricRemesh, DISABLED_GenusTwoSlabWithFeaturesCutThroughBothHandles) {
+// With features the cut crosses sharp edges of the slab (chains ending on
+// the part's boundary, so corners there); the net of the part put a second
+// node inside at such a corner's very place, whose mirror image coincided
+// with the corner (6 faces without an unambiguous mirror face and one
+// inverted, before mend_seam_corners).
+TEST(SymmetricRemesh, GenusTwoSlabWithFeaturesCutThroughBothHandles) {
   const SymRun run = symmetric_run(shapes::slab_with_holes(2, 8), axes("y"));
   const RemeshResult& r = run.result.runs.at(0).result;
   expect_exact_mirror(r.mesh, run.result.symmetry.planes.at(0).plane);
@@ -369,12 +369,40 @@ INSTANTIATE_TEST_SUITE_P(Meshes, SharedSymmetric,
                          });
 
 // Not met yet: plane_holes about y with features. Where the cut meets the
-// outer boundary the part's output boundary cuts across a corner of the
-// part, leaving an inner vertex exactly on the plane (and its mirror copy on
-// it), plus a pair of inner vertices 1e-5 apart; 3 faces have no unambiguous
-// mirror face and 3 are inverted (measured; the topology holds).
+// outer boundary the part's output boundary cut across a corner of the
+// part, leaving an inner vertex exactly on the plane (3 faces without an
+// unambiguous mirror face): mend_seam_corners has made those exact (below).
+// 3 faces stay inverted, all mirror images of faces that are fine on the
+// kept side, far from the seam: the plate is thinner than the input's
+// asymmetry (0.9% of the diagonal), so there the closest input triangle to
+// a mirrored face is on the plate's other sheet.
 TEST(SharedSymmetricKnownGap, DISABLED_PlaneHolesAboutYWithFeatures) {
   expect_shared_symmetric(SharedCase{"plane_holes", "y", true});
+}
+
+// What holds of it: exactly symmetric, the input's topology, no degenerate
+// face, and no inverted face on the kept side (the part's own output).
+TEST(SharedSymmetricKnownGap, PlaneHolesAboutYWithFeaturesIsExactOnTheKeptSide) {
+  const fs::path path = shared_data("meshes/plane_holes.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  SymRun run{api::load_mesh(path.string()), {}, {}};
+  api::RemeshRequest request;
+  request.options.target_vertices = 3000;
+  request.symmetry = axes("y");
+  run.result = api::compute_runs(run.mesh, request, api::plan_memory_runs(request));
+  const RemeshResult& r = run.result.runs.at(0).result;
+  const SymmetryPlane& plane = run.result.symmetry.planes.at(0).plane;
+  expect_exact_mirror(r.mesh, plane);
+  expect_valid_mesh(run.mesh.prepared, r.mesh);
+  const FaceDefects d = find_face_defects(run.mesh.prepared.mesh, r.mesh);
+  EXPECT_EQ(d.degenerate.size(), 0u);
+  for (Index f : d.inverted) {
+    Vec3 c = Vec3::Zero();
+    for (Index i = 0; i < r.mesh.face_size(f); ++i) c += r.mesh.positions[r.mesh.face(f)[i]];
+    c /= double(r.mesh.face_size(f));
+    EXPECT_LT(plane.signed_distance(c), -0.05 * run.result.symmetry.diagonal)
+        << "inverted face " << f << " on the kept side or at the seam";
+  }
 }
 
 // The lines meet the seam at right angles: on a sphere cut by x = 0 (where
@@ -458,4 +486,27 @@ TEST(SymmetricRemesh, ANegativeAxisNormalKeepsTheOtherSide) {
   EXPECT_EQ(rep["symmetry"]["planes"][0]["plane"], api::Json({0.0, 0.0, -1.0, -0.25}));
   EXPECT_GT(res.symmetry.planes[0].input_distance.max_distance, 0.4) << "z = 0.25 is no plane of symmetry";
   expect_exact_mirror(res.runs.at(0).result.mesh, res.symmetry.planes[0].plane);
+}
+
+// A net far coarser than the input (octopus about y at 300 vertices) left
+// an edge across the part between two seam vertices, refused (exit 4): the
+// part is made again finer until none is left. The octopus is far from
+// symmetric about y (19% of the diagonal), so its topology is not kept
+// (warned about); the output is an exactly symmetric closed manifold.
+TEST(SharedSymmetricCoarse, AnEdgeAcrossThePartBetweenSeamVerticesIsMadeFinerAway) {
+  const fs::path path = shared_data("meshes/octopus.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  SymRun run{api::load_mesh(path.string()), {}, {}};
+  api::RemeshRequest request;
+  request.options.target_vertices = 300;
+  request.symmetry = axes("y");
+  api::Progress progress;
+  progress.note = [&](const std::string& note) { run.notes.push_back(note); };
+  run.result = api::compute_runs(run.mesh, request, api::plan_memory_runs(request), progress);
+  const RemeshResult& r = run.result.runs.at(0).result;
+  expect_exact_mirror(r.mesh, run.result.symmetry.planes.at(0).plane);
+  EXPECT_TRUE(r.check.manifold() && r.check.closed());
+  bool noted = false;
+  for (const std::string& n : run.notes) noted = noted || n.find("time(s) finer") != std::string::npos;
+  EXPECT_TRUE(noted) << "the finer remesh is noted";
 }
