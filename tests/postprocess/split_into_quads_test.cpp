@@ -190,6 +190,7 @@ TEST(SplitIntoQuads, CentreOfAConcaveFaceFoldsNoQuad) {
   };
   SplitIntoQuadsOptions at_mean;
   at_mean.min_centre_shape = -1;  // keep the corners' mean
+  at_mean.avoid_turned_quads = false;
   const SplitIntoQuadsResult kept = split_into_quads(input, mesh, points, nullptr, nullptr, at_mean);
   EXPECT_EQ(kept.stats.centres_moved, 0u);
   EXPECT_EQ(folded_quads(kept.mesh), 1u);

@@ -181,6 +181,27 @@ TEST_P(QuadsOnlyShared, DISABLED_NoMoreIrregularAndNoFoldsThanTheDefault) {
   expect_no_worse_than_default(pm, c, 5000, remesh(pm, c, o), true);
 }
 
+// Centres placed where no quad turns against the input triangle nearest to
+// it (SplitIntoQuadsOptions::avoid_turned_quads): on plane_holes, the mesh
+// with the most inverted quads-only faces, fewer of them than with centres
+// judged by their shape alone.
+TEST(QuadsOnly, CentresAvoidQuadsTurnedAgainstTheSurface) {
+  const fs::path path = shared_data("meshes/plane_holes.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
+  const VertexConstraints c = cli_default_constraints(pm, 5000);
+  RemeshOptions o;
+  o.target_vertices = 5000;
+  o.quads_only = true;
+  const RemeshResult with = remesh(pm, c, o);
+  o.quads_split.avoid_turned_quads = false;
+  const RemeshResult without = remesh(pm, c, o);
+  const std::size_t inverted_with = find_face_defects(pm.mesh, with.mesh).inverted.size();
+  const std::size_t inverted_without = find_face_defects(pm.mesh, without.mesh).inverted.size();
+  EXPECT_LT(inverted_with, inverted_without);
+  EXPECT_GT(inverted_without, 0u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Meshes, QuadsOnlyShared,
                          ::testing::Values("botijo", "camelhead", "eight_hole", "fandisk", "fertility", "hand", "joint",
                                            "knot", "nefertiti", "octopus", "plane_holes", "rocker-arm"),

@@ -244,9 +244,23 @@ SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& given, c
       Vec3 nq = point_normal[fv[i]] + point_normal[fm[i]] + point_normal[fm[(i + n - 1) % n]];
       normal.push_back(nq.norm() > 0 ? Vec3(nq.normalized()) : nq);
     }
+    // Quads turned against the input triangle nearest to their centre (the
+    // defect test's and qmeval's view): fewer of them first, then the shape.
+    auto turned = [&](const Vec3& at) {
+      int count = 0;
+      for (Index i = 0; i < n; ++i) {
+        const Vec3 q[4] = {corner[i], mid[i], at, mid[(i + n - 1) % n]};
+        Vec3 area = Vec3::Zero();
+        for (int k = 0; k < 4; ++k) area += q[k].cross(q[(k + 1) % 4]);
+        const SurfacePoint under = closest.near(seeds.data(), seeds.size(), 0.25 * (q[0] + q[1] + q[2] + q[3]));
+        count += area.dot(surface_normal(m, under)) < 0;
+      }
+      return count;
+    };
     SurfacePoint best = closest.near(seeds.data(), seeds.size(), c);
     double best_score = centre_score(corner, mid, best.position(m), normal);
-    if (best_score < options.min_centre_shape) {
+    int best_turned = options.avoid_turned_quads ? turned(best.position(m)) : 0;
+    if (best_score < options.min_centre_shape || best_turned > 0) {
       aims.clear();
       for (double t : {0.5, 0.75})
         for (Index i = 0; i < n; ++i) {
@@ -260,7 +274,9 @@ SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& given, c
       for (const Vec3& aim : aims) {
         const SurfacePoint sp = closest.near(seeds.data(), seeds.size(), aim);
         const double score = centre_score(corner, mid, sp.position(m), normal);
-        if (score > best_score) {
+        const int t = options.avoid_turned_quads ? turned(sp.position(m)) : 0;
+        if (t < best_turned || (t == best_turned && score > best_score)) {
+          best_turned = t;
           best_score = score;
           best = sp;
         }

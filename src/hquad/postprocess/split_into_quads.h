@@ -35,6 +35,12 @@ struct SplitIntoQuadsOptions {
   /// 0) tries other centres, a half and three quarters of the way towards
   /// each corner and each midpoint, and keeps the best. Default 0.05.
   double min_centre_shape = 0.05;
+  /// Other centres are tried too where a quad of the split is turned
+  /// against the input triangle nearest to its own centre (the defect
+  /// test's and qmeval's view, which the shape above, taken along the
+  /// corners' normals, can miss on a curved part); the centre turning the
+  /// fewest quads is kept, then the best shaped. Default true.
+  bool avoid_turned_quads = true;
   /// Merge pairs of triangles sharing an edge into quads first, where the
   /// quad's corners all have sines of at least `pair_min_sine` against the
   /// pair's normal (never across an edge between two feature vertices or at
