@@ -243,3 +243,52 @@ TEST(Placement, StoppedGradientLinesEndAtTheStopDistance) {
   // 1/32 of a sampling step (0.25 tau h) beyond it.
   EXPECT_LT(worst, po.tau * h * 1.02);
 }
+
+namespace {
+
+// Segments measured per "too close" query of both families, when placing lines
+// of u = x on a unit square with h = h_fine in the corner x, y < 0.25 and
+// 0.16 elsewhere (a sizing field refined 32-fold in one place, as the deviation
+// bound leaves). Also returns how many gradient lines start in the corner.
+double segments_per_query(double h_fine, std::size_t* fine_lines) {
+  const TriMesh m = shapes::grid(80, 80).mesh();
+  const auto u = coordinate(m, 0);
+  const auto g = face_gradient(m, u);
+  VertexData<double> h(m.num_vertices());
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    const Vec3& p = m.position(v);
+    h[v] = p.x() < 0.25 && p.y() < 0.25 ? h_fine : 0.16;
+  }
+  CriticalSeeds crit;
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    if (m.position(v).norm() < 1e-12) crit.minima.push_back(v);
+    if ((m.position(v) - Vec3(1, 1, 0)).norm() < 1e-12) crit.maxima.push_back(v);
+  }
+  EXPECT_EQ(crit.minima.size(), 1u);
+  EXPECT_EQ(crit.maxima.size(), 1u);
+  PlacementStats stats;
+  const FlowNet net = place_flow_lines(m, u, g, h, h, crit, {}, &stats);
+  *fine_lines = 0;
+  for (const FlowLine& l : net.gradient) {
+    const Vec3 p = l.points.front().position(m);
+    if (p.x() < 0.25 && p.y() < 0.25) ++*fine_lines;
+  }
+  const std::uint64_t queries = stats.proximity[0].queries + stats.proximity[1].queries;
+  const std::uint64_t segments = stats.proximity[0].segments + stats.proximity[1].segments;
+  EXPECT_GT(queries, 1000u);
+  return double(segments) / double(queries);
+}
+
+}  // namespace
+
+TEST(Placement, QueriesInAFinelyRefinedPartMeasureFewSegments) {
+  // With cells as wide as the coarsest stop distance (0.08) a query in the
+  // fine corner measured the segments of some 16 lines per cell: 75.7 per
+  // query here, and nefertiti at --max-deviation 0.002 spent 80 s tracing in
+  // one round that way. With cells matched to each query's radius: 7.0 (a
+  // count, not a time, so it holds on any machine).
+  std::size_t fine_lines = 0;
+  const double refined = segments_per_query(0.005, &fine_lines);
+  EXPECT_GT(fine_lines, 20u);  // the corner is really filled at the fine spacing
+  EXPECT_LT(refined, 20.0);
+}
