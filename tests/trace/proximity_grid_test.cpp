@@ -20,10 +20,10 @@ struct Seg {
 TEST(ProximityGrid, QueriesMatchAScanOverAllSegments) {
   for (const Vec3& shift : {Vec3(0, 0, 0), Vec3(-37.5, 12.25, 3.0)}) {
     const double cell = 0.1;
-    // One level, and levels from 4 cells down to an eighth of one (queries
+    // One level, and levels from 4 cells down to a quarter of one (queries
     // of every radius below then scan a level of their own).
     ProximityGrid grid(cell), levels(4 * cell, cell / 8);
-    ASSERT_EQ(levels.num_levels(), 6u);
+    ASSERT_EQ(levels.num_levels(), 5u);
     std::vector<Seg> segs;
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> box(-1.0, 1.0), small(-0.03, 0.03);

@@ -285,10 +285,10 @@ TEST(Placement, QueriesInAFinelyRefinedPartMeasureFewSegments) {
   // With cells as wide as the coarsest stop distance (0.08) a query in the
   // fine corner measured the segments of some 16 lines per cell: 75.7 per
   // query here, and nefertiti at --max-deviation 0.002 spent 80 s tracing in
-  // one round that way. With cells matched to each query's radius: 7.0 (a
-  // count, not a time, so it holds on any machine).
+  // one round that way. With levels of cells (each query scanning cells about
+  // twice its radius): 22.4 (a count, not a time, so it holds on any machine).
   std::size_t fine_lines = 0;
   const double refined = segments_per_query(0.005, &fine_lines);
   EXPECT_GT(fine_lines, 20u);  // the corner is really filled at the fine spacing
-  EXPECT_LT(refined, 20.0);
+  EXPECT_LT(refined, 35.0);
 }

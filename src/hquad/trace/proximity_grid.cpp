@@ -26,8 +26,10 @@ ProximityGrid::ProximityGrid(double coarsest, double finest) {
   double c = coarsest > 0 && std::isfinite(coarsest) ? coarsest : 1.0;
   levels_.emplace_back();
   levels_.back().cell = c;
-  // Halve while the next level is still no narrower than `finest`.
-  while (levels_.size() < kMaxLevels && finest > 0 && 0.5 * c >= finest) {
+  // Halve while the next level is still at least twice `finest`: queries
+  // scan cells at least twice their radius (see level_for), so no finer
+  // level would ever be scanned.
+  while (levels_.size() < kMaxLevels && finest > 0 && 0.5 * c >= 2 * finest) {
     c *= 0.5;
     levels_.emplace_back();
     levels_.back().cell = c;
@@ -107,11 +109,13 @@ std::vector<Index>& ProximityGrid::Level::insert(std::uint64_t k) {
 }
 
 const ProximityGrid::Level& ProximityGrid::level_for(double radius) const {
-  // Cells at least as wide as the radius: the scan covers at most the 27
-  // cells around the point, each holding the segments of a region about the
-  // radius across, not of one as wide as the largest spacing.
+  // Cells at least twice as wide as the radius: the ball around the point
+  // touches about 3 of them on average (27 at most), each holding the
+  // segments of a region a few radii across, not of one as wide as the
+  // largest spacing. Cells as narrow as the radius would hold a quarter of
+  // the segments but the ball would touch about 8, each a table look-up.
   for (std::size_t k = levels_.size(); k-- > 1;)
-    if (levels_[k].cell >= radius) return levels_[k];
+    if (levels_[k].cell >= 2 * radius) return levels_[k];
   return levels_[0];
 }
 

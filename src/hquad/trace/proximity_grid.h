@@ -26,10 +26,11 @@ class ProximityGrid {
   explicit ProximityGrid(double cell);
 
   /// Levels of cells from `coarsest` wide (about the largest query radius)
-  /// halving down to the last one no narrower than `finest` (about the
-  /// smallest query radius, and no less than a segment's length: a segment
-  /// is entered in every cell of every level its bounding box touches).
-  /// finest >= coarsest gives the one-level grid. At most 12 levels.
+  /// halving down to the last one at least twice `finest` (about the
+  /// smallest query radius; a segment is entered in every cell of every
+  /// level its bounding box touches, so not far below a segment's length).
+  /// A query scans the finest level at least twice its radius wide.
+  /// finest >= coarsest / 4 gives the one-level grid. At most 12 levels.
   ProximityGrid(double coarsest, double finest);
 
   /// Adds segment a-b of line `line_id`; `normal` is the unit normal of the
@@ -77,7 +78,7 @@ class ProximityGrid {
     std::size_t slot(std::uint64_t k) const;
   };
   static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z);
-  // The finest level whose cells are at least `radius` wide (the coarsest if none is).
+  // The finest level whose cells are at least 2 * radius wide (the coarsest if none is).
   const Level& level_for(double radius) const;
   std::vector<Segment> segments_;
   std::vector<Level> levels_;  // coarsest first
