@@ -101,23 +101,16 @@ class FamilyPlacer {
     hs.assign(h.begin(), h.end());
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
     h_median_ = hs[hs.size() / 2];
+    // Cells as wide as the largest stop distance: every query then scans at
+    // most the 27 cells around its point, however much the spacing varies.
+    const double h_max = *std::max_element(h.begin(), h.end());
+    grid_ = ProximityGrid(std::max(1e-12, std::max(opt.tau, opt.growing_tau) * h_max));
     trace_opt_.sample_step = 0.25 * opt.tau * hs[hs.size() / 2];
-    // Coarsest cells as wide as the largest stop distance, so every query
-    // scans at most the 27 cells around its point; finer levels down to the
-    // smallest stop distance, so where a refined field is fine a query does
-    // not scan cells holding the lines of a region as wide as the coarsest h
-    // (nefertiti at --max-deviation 0.002 spent 80 s in one round that way).
-    // Not finer than the step at which a line tests the stop distance:
-    // finer cells than that would only add levels to fill.
-    const auto [h_min, h_max] = std::minmax_element(h.begin(), h.end());
-    grid_ = ProximityGrid(std::max(1e-12, std::max(opt.tau, opt.growing_tau) * *h_max),
-                          std::max(opt.tau * *h_min, trace_opt_.sample_step));
     trace_opt_.min_gradient = flat_gradient_threshold(m, u);
   }
 
   std::vector<FlowLine> run(const CriticalSeeds& crit, const std::vector<FlowLine>* other_family,
                             PlacementStats* stats) {
-    counts_ = stats ? &stats->proximity[int(family_)] : nullptr;
     if (family_ == Family::Gradient) seed_critical(crit);
     else if (other_family) seed_from_gradient_lines(*other_family);
     seed_corners(crit);
@@ -135,7 +128,7 @@ class FamilyPlacer {
                                   (std::uint64_t(std::int64_t(std::floor(c.y() / cell)) & 0x1fffff) << 21) |
                                   (std::uint64_t(std::int64_t(std::floor(c.z() / cell)) & 0x1fffff) << 42);
         if (!seen.emplace(key, 1).second) continue;
-        if (grid_.any_within(c, face_n_[f], face_h_[f], kInvalid, counts_)) continue;
+        if (grid_.any_within(c, face_n_[f], face_h_[f])) continue;
         push(SurfacePoint::in_face(f, Vec3::Constant(1.0 / 3)), face_h_[f]);
         drain(stats);
       }
@@ -166,7 +159,7 @@ class FamilyPlacer {
 
   PointFilter filter(double h_seed) const {
     if (!(opt_.growing_tau > opt_.tau))
-      return [this](const Vec3& p, Index face) { return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face], kInvalid, counts_); };
+      return [this](const Vec3& p, Index face) { return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]); };
     return [this, h_seed](const Vec3& p, Index face) {
       const double h = face_h_[face];
       double t = opt_.tau;
@@ -174,7 +167,7 @@ class FamilyPlacer {
         const double s = std::min(1.0, (h / h_seed - 1.0) / 0.25);
         t += (opt_.growing_tau - opt_.tau) * s * s * (3.0 - 2.0 * s);
       }
-      return !grid_.any_within(p, face_n_[face], t * h, kInvalid, counts_);
+      return !grid_.any_within(p, face_n_[face], t * h);
     };
   }
 
@@ -252,7 +245,7 @@ class FamilyPlacer {
       queue_.pop();
       if (stats) ++stats->seeds_popped[int(family_)];
       const double h = h_at(s.point);
-      if (grid_.any_within(s.point.position(m_), normal_at(s.point), opt_.seed_factor * h, kInvalid, counts_)) {
+      if (grid_.any_within(s.point.position(m_), normal_at(s.point), opt_.seed_factor * h)) {
         if (stats) ++stats->seeds_rejected[int(family_)];
         continue;
       }
@@ -278,7 +271,7 @@ class FamilyPlacer {
         const double stop = opt_.tau * face_h_[face];
         const double r = (p - centre).norm();
         if (r < free_radius || r < free_factor * stop) return true;
-        return !grid_.any_within(p, face_n_[face], stop, kInvalid, counts_);
+        return !grid_.any_within(p, face_n_[face], stop);
       };
       FlowLine l = trace_gradient(m_, u_, g1_, SurfacePoint::at_vertex(v), sign, trace_opt_, f, nullptr, sector);
       l.start_reason = StopReason::ReachedExtremum;
@@ -381,7 +374,6 @@ class FamilyPlacer {
   Family family_;
   const PlacementOptions& opt_;
   ProximityGrid grid_;
-  ProximityQueryCounts* counts_ = nullptr;  // the stats' counts of this family, if asked for
   TraceOptions trace_opt_;
   FaceData<double> face_h_;
   FaceData<Vec3> face_n_;

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "hquad/trace/flow_line.h"
-#include "hquad/trace/proximity_grid.h"
 
 namespace hquad {
 
@@ -40,7 +39,6 @@ struct FlowNet {
 
 struct PlacementStats {
   std::size_t seeds_popped[2] = {0, 0}, seeds_rejected[2] = {0, 0}, lines_dropped[2] = {0, 0};
-  ProximityQueryCounts proximity[2];  ///< work of the "too close" queries per family (gradient, isoline)
 };
 
 /// Places both families. h1 (gradient-line spacing) and h2 (isoline spacing)
