@@ -510,3 +510,31 @@ TEST(SharedSymmetricCoarse, AnEdgeAcrossThePartBetweenSeamVerticesIsMadeFinerAwa
   for (const std::string& n : run.notes) noted = noted || n.find("time(s) finer") != std::string::npos;
   EXPECT_TRUE(noted) << "the finer remesh is noted";
 }
+
+// --quads-only cannot mend a seam corner (it would make triangles), so an
+// inner vertex of the part on the plane, whose mirror copy would coincide
+// with it, makes the part finer and, failing that, the run an error: never
+// an output with two vertices at one place (fandisk about z had 12 pairs).
+TEST(SharedSymmetricQuadsOnly, NoTwoOutputVerticesCoincide) {
+  const fs::path path = shared_data("meshes/fandisk.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  SymRun run{api::load_mesh(path.string()), {}, {}};
+  api::RemeshRequest request;
+  request.options.target_vertices = 1500;
+  request.options.quads_only = true;
+  request.symmetry = axes("z");
+  try {
+    run.result = api::compute_runs(run.mesh, request, api::plan_memory_runs(request));
+  } catch (const InternalError& e) {
+    SUCCEED() << "refused: " << e.what();
+    return;
+  }
+  const RemeshResult& r = run.result.runs.at(0).result;
+  std::vector<Vec3> p = r.mesh.positions;
+  std::sort(p.begin(), p.end(), [](const Vec3& a, const Vec3& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
+  for (std::size_t i = 1; i < p.size(); ++i) EXPECT_FALSE(p[i] == p[i - 1]) << "two vertices at one place";
+  expect_exact_mirror(r.mesh, run.result.symmetry.planes.at(0).plane);
+  for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) EXPECT_EQ(r.mesh.face_size(Index(f)), 4u);
+}

@@ -128,7 +128,8 @@ RemeshResult mirrored_part_run(const SymmetricPart& part, const Field& u, Remesh
       RemeshResult r = mirror_part_result(part, remesh_with_field(part.part.prepared, u, o), o.quads_only);
       if (attempt > 0)
         progress.report_note("note: the part was remeshed " + std::to_string(attempt) +
-                             " time(s) finer, so that no edge crosses it between two seam vertices");
+                             " time(s) finer, so that the seam is clean (no edge across the part between two seam vertices, no "
+                             "inner vertex on the plane)");
       return r;
     } catch (const InnerSeamEdgeError&) {
       if (attempt == 3) throw;

@@ -302,7 +302,14 @@ RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part,
   std::vector<std::uint8_t> inner;
   std::vector<std::uint8_t> flags = output_on_planes(part, on_part, inner);
   PolyMesh mesh = std::move(on_part.mesh);
-  if (!quads_only) mend_seam_corners(mesh, flags, inner);
+  if (!quads_only) {
+    mend_seam_corners(mesh, flags, inner);
+  } else if (std::any_of(inner.begin(), inner.end(), [](std::uint8_t f) { return f != 0; })) {
+    // Mending would turn quads into triangles; the mirror copy of such a
+    // vertex would land on it, so the part is made again finer instead.
+    throw InnerSeamEdgeError("symmetric remesh: an output vertex inside the part lies on the plane, so its mirror "
+                             "copy would coincide with it");
+  }
   std::vector<char> straight = std::move(on_part.straight_vertices);
   for (std::size_t k = part.report.planes.size(); k-- > 0;) {
     MirroredMesh m = mirror_and_weld(mesh, flags, straight, part.report.planes[k].plane, int(k));
