@@ -218,7 +218,9 @@ TEST(RepairFaces, FoldedVertexIsMovedBackOntoTheSurface) {
   EXPECT_EQ(m.face_vertices, before.face_vertices);
   ASSERT_EQ(m.num_vertices(), before.num_vertices());
   for (Index v = 0; v < m.num_vertices(); ++v)
-    if (v != 5) EXPECT_EQ(m.positions[v], before.positions[v]);
+    if (v != 5) {
+      EXPECT_EQ(m.positions[v], before.positions[v]);
+    }
   EXPECT_NE(m.positions[5], before.positions[5]);
   EXPECT_NEAR(m.positions[5].z(), 0.0, 1e-12);
   EXPECT_NEAR((pts[5].position(in) + in.origin() - m.positions[5]).norm(), 0.0, 1e-12);
@@ -247,7 +249,9 @@ TEST(RepairFaces, FeatureFlaggedAndBoundaryVerticesAreNeverMoved) {
     ASSERT_EQ(m.num_vertices(), before.num_vertices());
     EXPECT_EQ(m.positions[kept], before.positions[kept]);
     EXPECT_EQ(pts[kept].element, kept);
-    if (left) EXPECT_FALSE(st.after.inverted.empty());
+    if (left) {
+      EXPECT_FALSE(st.after.inverted.empty());
+    }
   };
   // The folded interior vertex on a feature chain, or a corner.
   for (char mark : {char(1), char(2)}) {
