@@ -52,15 +52,8 @@ Index auto_seed_vertex(const std::string& text, const PreparedMesh& pm) {
       throw ConstraintError(std::string("--auto-seed: ") + e.what());
     }
   }
-  std::size_t pos = 0;
-  unsigned long long idx = 0;
-  try {
-    idx = std::stoull(text, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos != text.size() || text.empty() || text[0] == '-')
-    throw OptionError("--auto-seed: '" + text + "' is not a vertex index or x,y,z");
+  std::size_t idx = 0;
+  if (!parse_seed_index(text, idx)) throw OptionError("--auto-seed: '" + text + "' is not a vertex index or x,y,z");
   if (idx >= pm.input_to_mesh.size())
     throw ConstraintError("--auto-seed: vertex " + text + " does not exist (the input has " +
                           std::to_string(pm.input_to_mesh.size()) + " vertices, numbered from 0)");
@@ -70,6 +63,19 @@ Index auto_seed_vertex(const std::string& text, const PreparedMesh& pm) {
 }
 
 }  // namespace
+
+bool parse_seed_index(const std::string& text, std::size_t& index) {
+  std::size_t pos = 0;
+  unsigned long long idx = 0;
+  try {
+    idx = std::stoull(text, &pos);
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (pos != text.size() || text.empty() || text[0] == '-') return false;
+  index = std::size_t(idx);
+  return true;
+}
 
 const char* method_name(ConstraintMethod method) {
   switch (method) {

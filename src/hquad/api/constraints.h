@@ -42,6 +42,11 @@ struct ConstraintRequest {
   double cluster_radius = 0;
 };
 
+/// The input vertex index `--auto-seed` names when `text` is a whole
+/// non-negative decimal number (not x,y,z); false otherwise. Whether the
+/// vertex exists is the caller's check.
+bool parse_seed_index(const std::string& text, std::size_t& index);
+
 /// Reads the constraint file `path` into request.spec and spec_name.
 /// Throws ConstraintError naming the file (a missing or malformed file is a
 /// bad option, not a bad input mesh). An empty path leaves the request as is.

@@ -254,14 +254,8 @@ ConstraintRequest request_on_part(const SymmetricPart& part, const LoadedMesh& m
     }
     return request;
   }
-  std::size_t used = 0;
-  unsigned long long idx = 0;
-  try {
-    idx = std::stoull(seed, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != seed.size() || idx >= mesh.prepared.input_to_mesh.size() ||
+  std::size_t idx = 0;
+  if (!parse_seed_index(seed, idx) || idx >= mesh.prepared.input_to_mesh.size() ||
       mesh.prepared.input_to_mesh[idx] == kInvalid)
     return request;  // choose_constraints on the part refuses it by the same rules
   const TriMesh& full = mesh.prepared.mesh;
