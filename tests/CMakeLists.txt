@@ -1,10 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Procedural shapes (grid, sphere, cylinder, torus, genus-2, ...) shared by all tests.
-add_library(hquad_test_shapes STATIC shapes.cpp)
+# Shared by all tests: procedural shapes (grid, sphere, cylinder, torus,
+# genus-2, ...) and the one way of running the built program (cli_runner.h).
+add_library(hquad_test_shapes STATIC shapes.cpp cli_runner.cpp)
 target_include_directories(hquad_test_shapes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hquad_test_shapes PUBLIC hquad_mesh)
+target_link_libraries(hquad_test_shapes PUBLIC hquad_mesh GTest::gtest)
 
 # The shared real meshes live beside the repository, outside it
 # (../shared/data); tests on them go through tests/shared_data.h, which skips

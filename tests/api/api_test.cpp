@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "hquad/hquad.h"
+#include "cli_runner.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
@@ -26,20 +27,13 @@ std::string slurp(const fs::path& p) {
 
 class Api : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hquad_api_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::vector<std::string> files() const {
     std::vector<std::string> v;
-    for (const auto& e : fs::directory_iterator(dir_)) v.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(dir_.path())) v.push_back(e.path().filename().string());
     std::sort(v.begin(), v.end());
     return v;
   }
-  fs::path dir_;
+  test::ScratchDir dir_{"api"};
 };
 
 std::vector<double> xyz_of(const shapes::Shape& s) {

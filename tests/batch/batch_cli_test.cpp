@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "hquad/io/write_mesh.h"
+#include "cli_runner.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
@@ -26,12 +27,8 @@ using namespace hquad;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::CmdResult;
+using test::slurp;
 
 std::vector<json> records(const fs::path& p) {
   std::vector<json> out;
@@ -55,49 +52,24 @@ std::map<std::string, json> by_name(const std::vector<json>& rs) {
   return m;
 }
 
-struct CmdResult {
-  int code = -1;
-  std::string out, err;
-};
-
 class Batch : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hquad_batch_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "in");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { fs::create_directories(dir_ / "in"); }
 
-  CmdResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(HQUAD_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    CmdResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
+  CmdResult run(const std::string& args) const { return test::run_hquad(args, dir_.path()); }
   fs::path mesh(const std::string& name, const shapes::Shape& s) const {
     const fs::path p = dir_ / "in" / name;
     write_mesh(p.string(), s.poly());
     return p;
   }
-  fs::path file(const std::string& name, const std::string& content) const {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
+  fs::path file(const std::string& name, const std::string& content) const { return dir_.write(name, content); }
   // Three quick good meshes in dir_/in.
   void good_corpus() const {
     mesh("torus.obj", shapes::torus(32, 16));
     mesh("sphere.off", shapes::icosphere(3));
     mesh("tube.ply", shapes::cylinder(24, 12));
   }
-  fs::path dir_;
+  test::ScratchDir dir_{"batch"};
 };
 
 const char* kQuick = " --target-vertices 400 -q";
@@ -335,9 +307,9 @@ TEST_F(Batch, MemoryLimitFailsTheJobNotTheBatch) {
 }
 
 TEST_F(Batch, UsageErrors) {
-  EXPECT_EQ(run("batch " + dir_.string()).code, 1);                          // no --out
+  EXPECT_EQ(run("batch " + dir_.path().string()).code, 1);                          // no --out
   EXPECT_EQ(run("batch --out " + (dir_ / "o").string()).code, 1);             // no inputs
-  EXPECT_EQ(run("batch --merge " + dir_.string() + " x.obj").code, 1);        // merge takes no inputs
+  EXPECT_EQ(run("batch --merge " + dir_.path().string() + " x.obj").code, 1);        // merge takes no inputs
   EXPECT_EQ(run("batch " + (dir_ / "none").string() + " --out " + (dir_ / "o").string()).code, 3);
   EXPECT_NE(run("batch --help").out.find("--target-vertices"), std::string::npos);
   // One value per job: a list is refused before anything runs.

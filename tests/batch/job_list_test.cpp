@@ -11,6 +11,7 @@
 #include "hquad/batch/results_file.h"
 #include "hquad/batch/worker_plan.h"
 #include "hquad/errors.h"
+#include "cli_runner.h"
 
 using namespace hquad::batch;
 namespace fs = std::filesystem;
@@ -19,19 +20,7 @@ namespace {
 
 class BatchLib : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hquad_batchlib_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& content) const {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
+  fs::path write(const std::string& name, const std::string& content) const { return dir_.write(name, content); }
   JobListOptions options() const {
     JobListOptions o;
     o.out_dir = (dir_ / "out").string();
@@ -39,7 +28,7 @@ class BatchLib : public ::testing::Test {
     o.flag_names = {"conforming"};
     return o;
   }
-  fs::path dir_;
+  hquad::test::ScratchDir dir_{"batchlib"};
 };
 
 }  // namespace
@@ -207,16 +196,16 @@ TEST_F(BatchLib, MergeNeedsEveryShard) {
   o.input = "b";
   o.output = "b";
   append_record((dir_ / results_name(0, 2)).string(), make_record(o));
-  EXPECT_THROW(merge_shards(dir_.string()), hquad::OptionError);  // shard 1 missing
+  EXPECT_THROW(merge_shards(dir_.path().string()), hquad::OptionError);  // shard 1 missing
   o.input = "a";
   o.output = "a";
   append_record((dir_ / results_name(1, 2)).string(), make_record(o));
-  const MergeResult m = merge_shards(dir_.string());
+  const MergeResult m = merge_shards(dir_.path().string());
   ASSERT_EQ(m.records.size(), 2u);
   EXPECT_EQ(m.records[0]["input"], "a");
   EXPECT_EQ(m.shards.size(), 2u);
   append_record((dir_ / results_name(0, 3)).string(), make_record(o));
-  EXPECT_THROW(merge_shards(dir_.string()), hquad::OptionError);  // K = 2 and 3
+  EXPECT_THROW(merge_shards(dir_.path().string()), hquad::OptionError);  // K = 2 and 3
   EXPECT_THROW(merge_shards((dir_ / "nope").string()), hquad::OptionError);
 }
 

@@ -14,6 +14,7 @@
 #include "hquad/io/read_mesh.h"
 #include "hquad/io/write_mesh.h"
 #include "shared_data.h"
+#include "cli_runner.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
@@ -22,44 +23,13 @@ using namespace hquad;
 
 namespace {
 
-struct CmdResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::CmdResult;
+using test::slurp;
 
 class Cli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hquad_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CmdResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(HQUAD_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    CmdResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-  fs::path write(const std::string& name, const std::string& content) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
+  CmdResult run(const std::string& args) const { return test::run_hquad(args, dir_.path()); }
+  fs::path write(const std::string& name, const std::string& content) const { return dir_.write(name, content); }
   fs::path write_mesh_file(const std::string& name, const PolyMesh& m) const {
     const fs::path p = dir_ / name;
     write_mesh(p.string(), m);
@@ -67,11 +37,11 @@ class Cli : public ::testing::Test {
   }
   std::size_t files_in_dir() const {
     std::size_t n = 0;
-    for (const auto& e : fs::directory_iterator(dir_))
+    for (const auto& e : fs::directory_iterator(dir_.path()))
       if (e.path().filename() != "stdout.txt" && e.path().filename() != "stderr.txt") ++n;
     return n;
   }
-  fs::path dir_;
+  test::ScratchDir dir_{"cli"};
 };
 
 // Error lines on stderr (progress lines start with "hquad: " too, but only
@@ -262,18 +232,15 @@ TEST(CliShared, InfoOnEverySharedMesh) {
       {"hand", {0, 0}},     {"octopus", {0, 0}},  {"knot", {1, 0}},        {"fertility", {4, 0}},
       {"botijo", {5, 0}},   {"camelhead", {0, 1}}, {"eight_hole", {2, 1}}, {"fandisk", {0, 0}},
       {"rocker-arm", {1, 0}}, {"joint", {2, 0}}};
-  const fs::path tmp = fs::temp_directory_path() / ("hquad_shared_" + std::to_string(::getpid()));
-  fs::create_directories(tmp);
+  const test::ScratchDir tmp("cli_shared");
   int seen = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() != ".obj") continue;
     ++seen;
     const std::string name = e.path().stem().string();
-    const std::string cmd = std::string(HQUAD_CLI_PATH) + " info " + e.path().string() + " --json >" +
-                            (tmp / "o.json").string() + " 2>" + (tmp / "e.txt").string();
-    const int status = std::system(cmd.c_str());
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << name << ": " << slurp(tmp / "e.txt");
-    const json j = json::parse(slurp(tmp / "o.json"));
+    const CmdResult r = test::run_hquad("info " + e.path().string() + " --json", tmp.path());
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    const json j = json::parse(r.out);
     EXPECT_EQ(j["euler_characteristic"].get<long>(),
               [&] {
                 long chi = 0;
@@ -293,7 +260,6 @@ TEST(CliShared, InfoOnEverySharedMesh) {
       EXPECT_EQ(j["boundary_loops"], 27);
     }
   }
-  fs::remove_all(tmp);
   EXPECT_GE(seen, 1);
 }
 
@@ -426,10 +392,10 @@ TEST_F(Cli, StructureReportMatchesTheEvaluator) {
       CmdResult r = run("remesh " + in.string() + " " + out.string() + " --target-vertices 2000 --json -q" + flags);
       ASSERT_EQ(r.code, 0) << r.err;
       const json j = json::parse(r.out);
-      const std::string cmd = qmeval.string() + " " + in.string() + " " + out.string() + " --json --samples 1000 >" +
-                              (dir_ / "qe.json").string();
-      ASSERT_EQ(std::system(cmd.c_str()), 0);
-      const json e = json::parse(slurp(dir_ / "qe.json"))["output"];
+      const CmdResult q =
+          test::run_program(qmeval.string(), in.string() + " " + out.string() + " --json --samples 1000", dir_.path());
+      ASSERT_EQ(q.code, 0) << q.err;
+      const json e = json::parse(q.out)["output"];
       EXPECT_EQ(j["irregular_vertices"], e["irregular_vertices"]);
       EXPECT_EQ(j["interior_vertices"], e["interior_vertices"]);
       EXPECT_EQ(j["valence_histogram"], e["valence_histogram_interior"]);

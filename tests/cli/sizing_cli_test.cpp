@@ -13,6 +13,7 @@
 
 #include "hquad/io/read_mesh.h"
 #include "hquad/io/write_mesh.h"
+#include "cli_runner.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
@@ -20,44 +21,22 @@ using namespace hquad;
 
 namespace {
 
-struct CmdResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::CmdResult;
+using test::slurp;
 
 class SizingCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hquad_sizing_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     mesh_ = shapes::torus(48, 20).poly();
     write_mesh((dir_ / "torus.obj").string(), mesh_);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
+  // In the scratch folder, so that file names in messages are short.
   CmdResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd " + dir_.string() + " && " + std::string(HQUAD_CLI_PATH) + " " + args + " >" +
-                            out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    CmdResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    test::RunOptions in_dir;
+    in_dir.cwd = dir_.path();
+    return test::run_hquad(args, dir_.path(), in_dir);
   }
-  void write(const std::string& name, const std::string& content) const {
-    std::ofstream(dir_ / name, std::ios::binary) << content;
-  }
+  void write(const std::string& name, const std::string& content) const { dir_.write(name, content); }
   // One number per torus vertex, `bad` (text) at 0-based value `at`.
   std::string values(std::size_t count, std::size_t at = std::size_t(-1), const std::string& bad = "") const {
     std::string s;
@@ -71,7 +50,7 @@ class SizingCli : public ::testing::Test {
     EXPECT_EQ(r.err, "hquad: error: " + message + "\n");
     EXPECT_FALSE(fs::exists(dir_ / "out.obj"));
   }
-  fs::path dir_;
+  test::ScratchDir dir_{"sizing_cli"};
   PolyMesh mesh_;
 };
 

@@ -19,6 +19,7 @@
 #include "hquad/errors.h"
 #include "hquad/io/read_mesh.h"
 #include "hquad/io/write_mesh.h"
+#include "cli_runner.h"
 
 namespace hquad {
 namespace {
@@ -378,16 +379,9 @@ TEST(Gltf, FaceSizesThatDoNotMatchAreRefused) {
 
 class GltfFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hquad_gltf_files_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "sub");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { fs::create_directories(dir_ / "sub"); }
   std::string write(const std::string& name, const std::string& content) const {
-    std::ofstream(dir_ / name, std::ios::binary) << content;
-    return (dir_ / name).string();
+    return dir_.write(name, content).string();
   }
   std::string error_reading(const std::string& path) const {
     try {
@@ -397,7 +391,7 @@ class GltfFiles : public ::testing::Test {
     }
     return "(no InputError)";
   }
-  fs::path dir_;
+  test::ScratchDir dir_{"gltf_files"};
 };
 
 TEST_F(GltfFiles, ExternalBuffersOnlyInsideTheFolder) {
@@ -423,17 +417,14 @@ TEST_F(GltfFiles, ExternalBuffersOnlyInsideTheFolder) {
 
 TEST_F(GltfFiles, CliRemeshToGlbThenInfo) {
   const std::string out = (dir_ / "out.glb").string();
-  const std::string cmd = std::string(HQUAD_CLI_PATH) + " remesh " + HQUAD_SOURCE_DIR + "/data/sample.obj " + out +
-                          " --target-vertices 600 -q --json >" + (dir_ / "remesh.json").string() + " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const test::CmdResult remeshed = test::run_hquad(
+      "remesh " + std::string(HQUAD_SOURCE_DIR) + "/data/sample.obj " + out + " --target-vertices 600 -q --json",
+      dir_.path());
+  ASSERT_EQ(remeshed.code, 0) << remeshed.err;
   const PolyMesh written = read_mesh(out);
-  const std::string info = std::string(HQUAD_CLI_PATH) + " info " + out + " --json >" +
-                           (dir_ / "info.json").string() + " 2>" + (dir_ / "err.txt").string();
-  ASSERT_EQ(std::system(info.c_str()), 0);
-  std::ifstream in(dir_ / "info.json");
-  std::stringstream s;
-  s << in.rdbuf();
-  const std::string json = s.str();
+  const test::CmdResult info = test::run_hquad("info " + out + " --json", dir_.path());
+  ASSERT_EQ(info.code, 0) << info.err;
+  const std::string& json = info.out;
   EXPECT_NE(json.find("\"input_vertices\": " + std::to_string(written.num_vertices())), std::string::npos) << json;
   EXPECT_NE(json.find("\"input_faces\": " + std::to_string(written.num_faces())), std::string::npos) << json;
   EXPECT_NE(json.find("\"genus\": 1"), std::string::npos) << json;
@@ -443,14 +434,9 @@ TEST_F(GltfFiles, CliRemeshToGlbThenInfo) {
   EXPECT_GT(quads, written.num_faces() / 2);
   // A bad glTF through the program: one error line, exit 2.
   std::ofstream(dir_ / "bad.gltf") << "{\"asset\": nope}";
-  const std::string bad = std::string(HQUAD_CLI_PATH) + " info " + (dir_ / "bad.gltf").string() + " 2>" +
-                          (dir_ / "bad.txt").string();
-  const int status = std::system(bad.c_str());
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
-  std::ifstream bin(dir_ / "bad.txt");
-  std::stringstream b;
-  b << bin.rdbuf();
-  EXPECT_EQ(b.str(), "hquad: error: " + (dir_ / "bad.gltf").string() +
+  const test::CmdResult bad = test::run_hquad("info " + (dir_ / "bad.gltf").string(), dir_.path());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "hquad: error: " + (dir_ / "bad.gltf").string() +
                          ": not valid JSON: line 1, column 12: syntax error while parsing value - invalid literal; last "
                          "read: '\"asset\": no'\n");
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hquad/errors.h"
+#include "cli_runner.h"
 
 namespace hquad {
 namespace {
@@ -563,14 +564,7 @@ TEST(ReadRobustness, PrefixesAndCorruptionsOnlyThrowInputError) {
 
 class ReadMeshFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hquad_read_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  test::ScratchDir dir_{"read_test"};
 };
 
 TEST_F(ReadMeshFile, ReadsByExtensionAndReportsIoErrors) {

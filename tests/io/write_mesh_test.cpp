@@ -16,6 +16,7 @@
 
 #include "hquad/errors.h"
 #include "hquad/io/read_mesh.h"
+#include "cli_runner.h"
 
 namespace hquad {
 namespace {
@@ -157,17 +158,10 @@ TEST(WriteMesh, RejectsStlBadOptionsAndBrokenMeshes) {
 
 class WriteMeshFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hquad_write_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::vector<std::string> listing() const {
     std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(dir_.path())) names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     return names;
   }
@@ -177,7 +171,7 @@ class WriteMeshFile : public ::testing::Test {
     s << in.rdbuf();
     return s.str();
   }
-  fs::path dir_;
+  test::ScratchDir dir_{"write_test"};
 };
 
 TEST_F(WriteMeshFile, FileRoundTripLeavesNoTemporary) {

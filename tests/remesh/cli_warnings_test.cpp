@@ -14,37 +14,26 @@
 #include <nlohmann/json.hpp>
 
 #include "hquad/io/write_mesh.h"
+#include "cli_runner.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
 using namespace hquad;
 
-namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
+using test::slurp;
 
 TEST(CliWarnings, DroppedFeaturesAreWarnedAboutAndReported) {
-  const fs::path dir = fs::temp_directory_path() / ("hquad_warn_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const test::ScratchDir dir("warn");
   // The thin genus-1 slab of features_remesh_test.cpp: no net along its
   // chains cuts it into disks at 60 vertices.
   shapes::Shape s = shapes::slab_with_holes(1, 8);
   for (Vec3& p : s.positions) p.z() *= 0.1;
   write_mesh((dir / "slab.obj").string(), s.poly());
-  const std::string cmd = std::string(HQUAD_CLI_PATH) + " remesh " + (dir / "slab.obj").string() + " " +
-                          (dir / "out.obj").string() + " --target-vertices 60 --report " +
-                          (dir / "report.json").string() + " 2>" + (dir / "err.txt").string();
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(dir / "err.txt");
-  const std::string err = slurp(dir / "err.txt");
+  const test::CmdResult r = test::run_hquad("remesh " + (dir / "slab.obj").string() + " " + (dir / "out.obj").string() +
+                                                " --target-vertices 60 --report " + (dir / "report.json").string(),
+                                            dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string& err = r.err;
   EXPECT_NE(err.find("hquad: warning: no valid mesh could be built along the feature chains; features were not kept\n"),
             std::string::npos)
       << err;
@@ -52,5 +41,4 @@ TEST(CliWarnings, DroppedFeaturesAreWarnedAboutAndReported) {
   EXPECT_EQ(report.at("features").at("dropped"), true);
   EXPECT_GT(report.at("features").at("chains").get<int>(), 0);
   EXPECT_TRUE(fs::exists(dir / "out.obj"));
-  fs::remove_all(dir);
 }

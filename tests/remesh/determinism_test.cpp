@@ -23,6 +23,7 @@
 #include "hquad/field/harmonic.h"
 #include "hquad/io/write_mesh.h"
 #include "hquad/mesh/prepare.h"
+#include "cli_runner.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
@@ -30,12 +31,7 @@ using namespace hquad;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
 int cpus_available() {
   cpu_set_t set;
@@ -51,23 +47,15 @@ std::string cli() {
 
 class Determinism : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hquad_det_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Runs `prefix hquad threads remesh IN OUT args`; returns OUT's bytes.
   std::string remesh(const std::string& prefix, const std::string& threads, const fs::path& in,
                      const std::string& args, const std::string& tag) const {
-    const fs::path out = dir_ / ("out_" + tag + ".obj"), err = dir_ / ("err_" + tag + ".txt");
-    const std::string cmd = prefix + " " + cli() + " " + threads + " remesh " + in.string() + " " + out.string() +
-                            " -q " + args + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << ": " << slurp(err);
+    const fs::path out = dir_ / ("out_" + tag + ".obj");
+    test::RunOptions how;
+    how.prefix = prefix;
+    const test::CmdResult r =
+        test::run_program(cli(), threads + " remesh " + in.string() + " " + out.string() + " -q " + args, dir_.path(), how);
+    EXPECT_EQ(r.code, 0) << prefix << " " << r.command << ": " << r.err;
     return slurp(out);
   }
 
@@ -95,7 +83,7 @@ class Determinism : public ::testing::Test {
     return p;
   }
 
-  fs::path dir_;
+  test::ScratchDir dir_{"det"};
 };
 
 // A torus with bumps, 26,400 vertices: both field solves (the automatic

@@ -26,6 +26,7 @@
 
 #include "hquad/io/read_mesh.h"
 #include "hquad/io/write_mesh.h"
+#include "cli_runner.h"
 #include "shapes.h"
 
 namespace fs = std::filesystem;
@@ -46,18 +47,8 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 
-struct CmdRun {
-  int code = -1;  ///< exit code; 128+N for a signal, 124 for the timeout
-  std::string out, err;
-  std::string cmd;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::CmdResult;
+using test::slurp;
 
 std::size_t error_lines(const std::string& s) {
   std::size_t n = 0;
@@ -150,34 +141,17 @@ std::string moebius(int n) {
 
 class Robustness : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hquad_rob_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "out");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { fs::create_directories(dir_ / "out"); }
 
-  fs::path write(const std::string& name, const std::string& content) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
+  fs::path write(const std::string& name, const std::string& content) const { return dir_.write(name, content); }
   std::string in(const std::string& name) const { return (dir_ / name).string(); }
   std::string out(const std::string& name) const { return (dir_ / "out" / name).string(); }
 
-  CmdRun run(const std::string& args) const {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    CmdRun r;
-    r.cmd = "hquad " + args;
-    const std::string cmd =
-        "timeout 60 " + std::string(HQUAD_CLI_PATH) + " " + args + " >" + o.string() + " 2>" + e.string();
-    const int status = std::system(cmd.c_str());
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
+  // Under a timeout: a hang is exit 124, not a test that never ends.
+  CmdResult run(const std::string& args) const {
+    test::RunOptions limited;
+    limited.timeout_seconds = 60;
+    return test::run_hquad(args, dir_.path(), limited);
   }
   std::vector<std::string> out_files() const {
     std::vector<std::string> v;
@@ -187,9 +161,9 @@ class Robustness : public ::testing::Test {
 
   /// Runs `args`, expects failure with `code`, exactly one "error:" line on
   /// stderr, equal to `line` (the whole line), and an empty output folder.
-  CmdRun fails(const std::string& args, int code, const std::string& line) const {
-    const CmdRun r = run(args);
-    const std::string ctx = "command: " + r.cmd + "\nexit: " + std::to_string(r.code) + "\nstderr:\n" + r.err;
+  CmdResult fails(const std::string& args, int code, const std::string& line) const {
+    const CmdResult r = run(args);
+    const std::string ctx = "command: " + r.command + "\nexit: " + std::to_string(r.code) + "\nstderr:\n" + r.err;
     EXPECT_LT(r.code, 124) << "crash or hang\n" << ctx;
     EXPECT_EQ(r.code, code) << ctx;
     EXPECT_EQ(error_lines(r.err), 1u) << ctx;
@@ -200,8 +174,8 @@ class Robustness : public ::testing::Test {
   }
   /// Runs `args` (with --json), expects success and returns the JSON on stdout.
   json succeeds(const std::string& args) const {
-    const CmdRun r = run(args + " --json");
-    EXPECT_EQ(r.code, 0) << "command: " << r.cmd << "\nstderr:\n" << r.err;
+    const CmdResult r = run(args + " --json");
+    EXPECT_EQ(r.code, 0) << "command: " << r.command << "\nstderr:\n" << r.err;
     EXPECT_EQ(error_lines(r.err), 0u) << r.err;
     if (r.code != 0) return json();
     try {
@@ -212,7 +186,7 @@ class Robustness : public ::testing::Test {
     }
   }
 
-  fs::path dir_;
+  test::ScratchDir dir_{"rob"};
 };
 
 const std::string kTetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
@@ -683,7 +657,7 @@ TEST_F(Robustness, MultiValueRunIsAllOrNothing) {
   EXPECT_EQ(names, (std::vector<std::string>{"o_0.5.obj", "o_0.7.obj", "r.json"}));
   // Files already there survive a failed run with their bytes.
   const std::string before = slurp(out("o_0.5.obj")), report = slurp(out("r.json"));
-  const CmdRun r = run("remesh " + in("t.obj") + " " + out("o_{}.obj") + " --spacing 0.5,100 --report " +
+  const CmdResult r = run("remesh " + in("t.obj") + " " + out("o_{}.obj") + " --spacing 0.5,100 --report " +
                        out("r.json") + " -q");
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_EQ(error_line(r.err), err(big));
@@ -698,7 +672,7 @@ TEST_F(Robustness, FailedRunKeepsAnExistingOutput) {
   write("t.obj", obj_of(shapes::torus(24, 12)));
   std::ofstream(out("o.obj")) << "old output";
   std::ofstream(out("r.json")) << "old report";
-  const CmdRun r = run("remesh " + in("t.obj") + " " + out("o.obj") + " --spacing 100 --report " + out("r.json"));
+  const CmdResult r = run("remesh " + in("t.obj") + " " + out("o.obj") + " --spacing 100 --report " + out("r.json"));
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_EQ(error_line(r.err),
             err("spacing 100.000000 is larger than the model (bounding-box diagonal 7.764020)"));
@@ -713,7 +687,7 @@ TEST_F(Robustness, FailedRunKeepsAnExistingOutput) {
 // own failure (InternalError), mapped to "internal error" and exit 4.
 TEST_F(Robustness, NoiseFieldIsAnInternalError) {
   write("t.obj", obj_of(shapes::torus(48, 16)));
-  const CmdRun f = run("field " + in("t.obj") + " -o " + in("f.ply") + " -q");
+  const CmdResult f = run("field " + in("t.obj") + " -o " + in("f.ply") + " -q");
   ASSERT_EQ(f.code, 0) << f.err;
   std::vector<double> u;
   PolyMesh m = read_mesh(in("f.ply"), &u, "u");

@@ -16,6 +16,7 @@
 #include "hquad/symmetry/cut_by_plane.h"
 #include "hquad/symmetry/mirror_and_weld.h"
 #include "hquad/symmetry/mirror_distance.h"
+#include "cli_runner.h"
 #include "shapes.h"
 #include "shared_data.h"
 #include "symmetry_checks.h"
@@ -104,7 +105,9 @@ TEST(CutByPlane, KeepsThePositiveSideWithTheCutAsBoundaryExactlyOnThePlane) {
       ++on_plane;
       EXPECT_EQ(c.mesh.positions[v].x(), 0.1) << "on the plane exactly";
     }
-    if (c.source[v] == kInvalid) EXPECT_TRUE(c.on_planes[v] & 1u);
+    if (c.source[v] == kInvalid) {
+      EXPECT_TRUE(c.on_planes[v] & 1u);
+    }
   }
   EXPECT_GT(on_plane, 10u);
   const PreparedMesh half = prepare_mesh(c.mesh);
@@ -197,8 +200,9 @@ TEST(SymmetricRemesh, TorusCutAlongItsEquatorConformingAndTriangulated) {
     EXPECT_EQ(r.check.euler_characteristic(), 0);
     for (std::size_t k = 5; k < r.check.faces_by_size.size(); ++k)
       EXPECT_EQ(r.check.faces_by_size[k], 0u) << "a " << k << "-gon";
-    if (mode == 1)
+    if (mode == 1) {
       for (std::size_t k = 4; k < r.check.faces_by_size.size(); ++k) EXPECT_EQ(r.check.faces_by_size[k], 0u);
+    }
   }
 }
 
@@ -282,45 +286,35 @@ TEST(SymmetricRemesh, BadSymmetryOptionsAreOptionErrors) {
 // The CLI: a plane that misses the mesh is exit 3 and writes nothing; the
 // report holds the symmetry object.
 TEST(SymmetricRemeshCli, MissingPlaneIsExit3AndTheReportHasTheMirrorDistance) {
-  const fs::path dir = fs::temp_directory_path() / ("hquad_symmetry_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const test::ScratchDir dir("symmetry");
   const fs::path in = dir / "sphere.obj", out = dir / "out.obj", report = dir / "r.json";
   write_mesh(in.string(), shapes::uv_sphere(20, 32).poly());
   auto run = [&](const std::string& args) {
-    const std::string cmd = std::string(HQUAD_CLI_PATH) + " remesh " + in.string() + " " + out.string() + " -q " +
-                            args + " 2>" + (dir / "err.txt").string();
-    const int st = std::system(cmd.c_str());
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return test::run_hquad("remesh " + in.string() + " " + out.string() + " -q " + args, dir.path());
   };
-  EXPECT_EQ(run("--symmetry-plane 0,0,1,2"), 3);
+  const test::CmdResult missing = run("--symmetry-plane 0,0,1,2");
+  EXPECT_EQ(missing.code, 3);
   EXPECT_FALSE(fs::exists(out));
-  std::ifstream err(dir / "err.txt");
-  const std::string msg((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
-  EXPECT_NE(msg.find("misses the mesh"), std::string::npos) << msg;
-  EXPECT_EQ(run("--symmetry q"), 3);
-  EXPECT_EQ(run("--symmetry x --target-vertices 1500 --report " + report.string()), 0);
+  EXPECT_NE(missing.err.find("misses the mesh"), std::string::npos) << missing.err;
+  EXPECT_EQ(run("--symmetry q").code, 3);
+  EXPECT_EQ(run("--symmetry x --target-vertices 1500 --report " + report.string()).code, 0);
   ASSERT_TRUE(fs::exists(out));
-  std::ifstream rf(report);
-  const api::Json j = api::Json::parse(rf);
+  const api::Json j = api::Json::parse(test::slurp(report));
   EXPECT_EQ(j["symmetry"]["planes"][0]["axis"], "x");
   EXPECT_LT(j["symmetry"]["max_mirror_distance"].get<double>(), 1e-9);
   EXPECT_TRUE(j["symmetry"]["input_symmetric"].get<bool>());
   EXPECT_TRUE(j["closed"].get<bool>());
   // Byte-identical for any thread count, and batch passes the option on.
-  auto bytes = [](const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  };
-  const std::string first = bytes(out);
-  const std::string threads1 = std::string(HQUAD_CLI_PATH) + " --threads 1 remesh " + in.string() + " " +
-                               (dir / "t1.obj").string() + " -q --symmetry x --target-vertices 1500";
-  ASSERT_EQ(std::system(threads1.c_str()), 0);
-  EXPECT_EQ(bytes(dir / "t1.obj"), first);
-  const std::string batch = std::string(HQUAD_CLI_PATH) + " batch " + in.string() + " --out " +
-                            (dir / "batch").string() + " -q --symmetry x --target-vertices 1500";
-  ASSERT_EQ(std::system(batch.c_str()), 0);
-  EXPECT_EQ(bytes(dir / "batch" / "sphere.obj"), first);
-  fs::remove_all(dir);
+  const std::string first = test::slurp(out);
+  const test::CmdResult one_thread = test::run_hquad("--threads 1 remesh " + in.string() + " " +
+                                                         (dir / "t1.obj").string() + " -q --symmetry x --target-vertices 1500",
+                                                     dir.path());
+  ASSERT_EQ(one_thread.code, 0) << one_thread.err;
+  EXPECT_EQ(test::slurp(dir / "t1.obj"), first);
+  const test::CmdResult batch = test::run_hquad(
+      "batch " + in.string() + " --out " + (dir / "batch").string() + " -q --symmetry x --target-vertices 1500", dir.path());
+  ASSERT_EQ(batch.code, 0) << batch.err;
+  EXPECT_EQ(test::slurp(dir / "batch" / "sphere.obj"), first);
 }
 
 // The shared meshes nearest to symmetric (the report's mirror distance:
@@ -363,9 +357,9 @@ TEST_P(SharedSymmetric, NearlySymmetricMeshIsMadeExactlySymmetric) { expect_shar
 INSTANTIATE_TEST_SUITE_P(Meshes, SharedSymmetric,
                          ::testing::Values(SharedCase{"camelhead", "x", true}, SharedCase{"eight_hole", "x", true},
                                            SharedCase{"plane_holes", "y", false}),
-                         [](const auto& info) {
-                           return std::string(info.param.mesh) + "_" + info.param.axes +
-                                  (info.param.features ? "" : "_no_features");
+                         [](const auto& param_info) {
+                           return std::string(param_info.param.mesh) + "_" + param_info.param.axes +
+                                  (param_info.param.features ? "" : "_no_features");
                          });
 
 // Not met yet: plane_holes about y with features. Where the cut meets the
