@@ -122,11 +122,7 @@ double first_spacing(const TriMesh& m, const CurvatureField* curvature, const Gr
                      const CriticalSeeds& seeds, const std::vector<double>& sizing, double sizing_reference,
                      const RemeshOptions& options) {
   const bool fixed = fixed_spacing(options);
-  double area = 0;
-  for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
-  // A net of spacing h has about area / h^2 crossings, plus the ends of
-  // stopped lines and fan centres: about 8% more on the shared test meshes,
-  // hence the first estimate's factor (later attempts correct from the count).
+  // The area estimate (area_spacing); later attempts correct from the count.
   // A sizing field enters as factors of its reference spacing, which takes
   // the place of h when the field is used as given.
   // With quads_only a given spacing (or a sizing field as given) is the
@@ -134,7 +130,7 @@ double first_spacing(const TriMesh& m, const CurvatureField* curvature, const Gr
   const double net_factor = options.quads_only ? 2.0 : 1.0;
   double h = options.spacing > 0 ? net_factor * options.spacing
              : fixed            ? net_factor * sizing_reference
-                                : std::sqrt(1.08 * area / net_target_vertices(options));
+                                : area_spacing(surface_area(m), net_target_vertices(options));
   if (!fixed && options.alpha > 0) {
     // The curvature-adaptive spacing is h times a factor below 1: a net has
     // about the integral of 1 / (h1 h2) vertices; scale h so that matches.
@@ -636,15 +632,13 @@ RemeshResult remesh_once(const PreparedMesh& input, VertexData<double> u, const 
                       " at every vertex): it has no gradient lines to trace");
   if (options.refine_coarse_input) {
     // The isotropic first estimate of h (the curvature only makes it finer).
-    double area = 0;
-    for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
     double reference = 0;
     sizing_factors(m, options.sizing, &reference);
     // With quads_only a given spacing is the output's: the net is traced at twice it.
     const double net_factor = options.quads_only ? 2.0 : 1.0;
     const double h = options.spacing > 0         ? net_factor * options.spacing
                      : fixed_spacing(options) ? net_factor * reference
-                                              : std::sqrt(1.08 * area / net_target_vertices(options));
+                                              : area_spacing(surface_area(m), net_target_vertices(options));
     const int levels = coarse_input_levels(m, h, options.coarse_input);
     if (levels > 0) {
       const RefinedInput fine = refine_input(input, u, levels);

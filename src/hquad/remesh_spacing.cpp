@@ -6,6 +6,18 @@
 
 #include "hquad/mesh/ring_signs.h"
 
+namespace hquad {
+
+double surface_area(const TriMesh& m) {
+  double area = 0;
+  for (Index f = 0; f < m.num_faces(); ++f) area += m.face_area(f);
+  return area;
+}
+
+double area_spacing(double area, double vertices) { return std::sqrt(1.08 * area / vertices); }
+
+}  // namespace hquad
+
 namespace hquad::remesh_detail {
 
 CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const VertexData<double>& u) {

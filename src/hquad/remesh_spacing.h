@@ -11,6 +11,22 @@
 #include "hquad/spacing/curvature.h"
 #include "hquad/spacing/spacing_field.h"
 
+namespace hquad {
+
+/// The input's surface area (model units^2): the sum of its face areas, in
+/// face order (so every caller gets the same bits).
+double surface_area(const TriMesh& m);
+
+/// The isotropic first estimate of the spacing (model units) of a net with
+/// `vertices` vertices on `area`: a net of spacing h has about area / h^2
+/// crossings, plus the ends of stopped lines and fan centres, about 8% more
+/// on the shared test meshes: sqrt(1.08 * area / vertices). The one formula
+/// behind the first round's h, the coarse-input test and the default
+/// cluster radius of the automatic constraints (5 of it).
+double area_spacing(double area, double vertices);
+
+}  // namespace hquad
+
 namespace hquad::remesh_detail {
 
 /// Seeds for the placement from the critical sets of u (a saddle plateau is

@@ -11,6 +11,7 @@
 #include "hquad/io/read_sizing.h"
 #include "hquad/io/staged_output.h"
 #include "hquad/io/write_mesh.h"
+#include "hquad/remesh_spacing.h"
 #include "hquad/symmetry/mirror_and_weld.h"
 
 namespace hquad::api {
@@ -97,14 +98,12 @@ void check_field_source(const RemeshRequest& request) {
 // A sizing field used as given (`sizing`, per prepared vertex) gives its
 // mean square density's spacing.
 double h_estimate(const PreparedMesh& pm, const std::vector<PlannedRun>& plan, const VertexData<double>& sizing = {}) {
-  double area = 0;
-  for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
   const RemeshOptions& o0 = plan.front().options;
   double sizing_density = 0;
   for (double x : sizing) sizing_density += 1.0 / (x * x * double(sizing.size()));
   return o0.spacing > 0             ? o0.spacing
          : o0.target_vertices == 0 ? 1.0 / std::sqrt(sizing_density)
-                                   : std::sqrt(1.08 * area / double(o0.target_vertices));
+                                   : area_spacing(surface_area(pm.mesh), double(o0.target_vertices));
 }
 
 void warn_about(const RemeshResult& r, const Progress& progress) {

@@ -8,6 +8,7 @@
 
 #include "hquad/errors.h"
 #include "hquad/postprocess/check_mesh.h"
+#include "hquad/remesh_spacing.h"
 #include "hquad/symmetry/cut_by_plane.h"
 #include "hquad/symmetry/mend_seam_corners.h"
 #include "hquad/symmetry/mirror_and_weld.h"
@@ -284,7 +285,7 @@ RemeshOptions part_options(const SymmetricPart& part, RemeshOptions options) {
   // The spacing the pipeline starts from for the whole output (its area
   // estimate), and the vertices each seam shares between two copies.
   const double area = copies * part.part_area;
-  const double h = std::sqrt(1.08 * area / double(options.target_vertices));
+  const double h = area_spacing(area, double(options.target_vertices));
   double seam = 0;
   for (double l : part.seam_lengths) seam += l / (2.0 * h);
   const double target = double(options.target_vertices) / copies + seam;
