@@ -118,8 +118,7 @@ void check_sizing(const TriMesh& m, const RemeshOptions& o) {
 // The spacing the first round traces with: the one given, the sizing
 // field's reference when it is used as given, or the estimate for the
 // target count (`sizing`: the field's factors, empty = none).
-double first_spacing(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad,
-                     const CriticalSeeds& seeds, const std::vector<double>& sizing, double sizing_reference,
+double first_spacing(const TriMesh& m, const DirectionalCurvature* curvature, const CriticalSeeds& seeds, const std::vector<double>& sizing, double sizing_reference,
                      const RemeshOptions& options) {
   const bool fixed = fixed_spacing(options);
   // The area estimate (area_spacing); later attempts correct from the count.
@@ -137,7 +136,7 @@ double first_spacing(const TriMesh& m, const CurvatureField* curvature, const Gr
     const std::vector<double> ones(m.num_components(), 1.0);
     RemeshOptions unit = options;
     unit.critical_factor = 1.0;
-    const SpacingField sf = spacing_for(m, curvature, grad, h, seeds, unit, ones, nullptr, &sizing);
+    const SpacingField sf = spacing_for(m, curvature, h, seeds, unit, ones, nullptr, &sizing);
     double density = 0;
     for (Index f = 0; f < m.num_faces(); ++f) {
       double inv = 0;
@@ -162,13 +161,15 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   timer.done("gradient", std::to_string(cp.total.minima) + " minima, " + std::to_string(cp.total.maxima) +
                              " maxima, " + std::to_string(cp.total.saddles) + " saddles");
 
-  // Curvature does not change between attempts: estimate it once.
-  std::unique_ptr<CurvatureField> curvature;
-  if (options.alpha > 0) curvature = std::make_unique<CurvatureField>(estimate_curvature(m));
+  // Curvature does not change between attempts: estimate it once, and its
+  // part of eq. 13 along the field's directions with it (each round and
+  // the first estimate only scale it by their h).
+  std::unique_ptr<DirectionalCurvature> curvature;
+  if (options.alpha > 0) curvature = std::make_unique<DirectionalCurvature>(spacing_curvature(m, grad));
   double sizing_reference = 0;
   const std::vector<double> sizing = sizing_factors(m, options.sizing, &sizing_reference);
   const bool fixed_h = fixed_spacing(options);
-  double h = first_spacing(m, curvature.get(), grad, seeds, sizing, sizing_reference, options);
+  double h = first_spacing(m, curvature.get(), seeds, sizing, sizing_reference, options);
   if (!(h > 0)) throw InputError("the mesh has zero area");
   // A spacing far below the input's resolution or above the model's size is not useful.
   if (h > m.bbox_diagonal()) throw OptionError("spacing " + std::to_string(h) + " is larger than the model (bounding-box diagonal " +
@@ -179,6 +180,9 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   // a net that cannot reach the target is never traced ever finer.
   const double h_floor = std::max(h / options.max_spacing_change, 1e-6 * m.bbox_diagonal());
   const double h_ceiling = std::min(h * options.max_spacing_change, m.bbox_diagonal());
+  // Its own stage, so the features' time is their own (the curvature was
+  // counted there, 1.4 s of a 1M-vertex run without any feature).
+  if (curvature) timer.done("curvature", "first spacing " + std::to_string(h));
 
   // Features: one skeleton for all attempts, with noise measured against the first h.
   FeatureSkeleton features;
@@ -283,7 +287,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     check_cancelled(options);
     ++r.attempts;
     const SpacingField sf =
-        spacing_for(m, curvature.get(), grad, h, seeds, options, component_scale, &local_scale, &sizing);
+        spacing_for(m, curvature.get(), h, seeds, options, component_scale, &local_scale, &sizing);
     const VertexData<double>& hv = sf.h1;
     timer.done("spacing");
     const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeded, po);
@@ -675,12 +679,12 @@ VertexData<double> pipeline_sizing(const PreparedMesh& input, const VertexData<d
   check_sizing(m, options);
   const GradientField grad = compute_gradient(m, u);
   const CriticalSeeds seeds = seeds_from(m, classify_critical_points(m, u), u);
-  std::unique_ptr<CurvatureField> curvature;
+  std::unique_ptr<DirectionalCurvature> curvature;
   if (options.alpha > 0 && !fixed_spacing(options))
-    curvature = std::make_unique<CurvatureField>(estimate_curvature(m));
+    curvature = std::make_unique<DirectionalCurvature>(spacing_curvature(m, grad));
   double reference = 0;
   const std::vector<double> sizing = sizing_factors(m, options.sizing, &reference);
-  const double h = first_spacing(m, curvature.get(), grad, seeds, sizing, reference, options);
+  const double h = first_spacing(m, curvature.get(), seeds, sizing, reference, options);
   if (sizing.empty()) return VertexData<double>(m.num_vertices(), h);
   VertexData<double> out(m.num_vertices());
   for (Index v = 0; v < m.num_vertices(); ++v) out[v] = h * sizing[v];

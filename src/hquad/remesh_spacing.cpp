@@ -51,10 +51,14 @@ CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const Verte
   return s;
 }
 
+DirectionalCurvature spacing_curvature(const TriMesh& m, const GradientField& grad) {
+  return directional_curvature(m, estimate_curvature(m), grad.g1, grad.g2, SpacingOptions{}.smoothing_steps);
+}
+
 // Per-vertex spacings h1, h2 (paper section 5.3: eq. 13 and a smaller h near
 // critical points), capped on small components so each still gets a few
 // rings of lines.
-SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad, double h,
+SpacingField spacing_for(const TriMesh& m, const DirectionalCurvature* curvature, double h,
                          const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale,
                          const std::vector<double>* local, const std::vector<double>* sizing) {
   std::vector<Index> critical = seeds.minima;
@@ -64,8 +68,7 @@ SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, cons
   so.h = h;
   so.alpha = o.alpha;
   so.critical_factor = o.critical_factor;
-  SpacingField sf = curvature ? compute_spacing(m, *curvature, grad.g1, grad.g2, critical, so)
-                              : compute_spacing(m, grad.g1, grad.g2, critical, so);
+  SpacingField sf = compute_spacing(m, curvature ? *curvature : DirectionalCurvature{}, critical, so);
   std::vector<double> area(m.num_components(), 0);
   for (Index f = 0; f < m.num_faces(); ++f) area[m.face_component(f)] += m.face_area(f);
   for (Index v = 0; v < m.num_vertices(); ++v) {

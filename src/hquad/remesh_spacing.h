@@ -33,12 +33,19 @@ namespace hquad::remesh_detail {
 /// seeded at its vertex with the most sign changes).
 CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const VertexData<double>& u);
 
-/// Per-vertex spacings h1, h2 for spacing h (curvature optional), capped on
+/// The directional curvature (eq. 13's h-independent part) of the field's
+/// gradient `grad` with the spacing's default smoothing: estimated once per
+/// field for all rounds and the first estimate (spacing_for).
+DirectionalCurvature spacing_curvature(const TriMesh& m, const GradientField& grad);
+
+/// Per-vertex spacings h1, h2 for spacing h (curvature optional: the
+/// directional curvature of the field's g1, g2, computed once for every
+/// round, see DirectionalCurvature), capped on
 /// small components so each still gets a few rings of lines, times
 /// scale[component] and local[v] (optional; empty = 1). `sizing` (optional;
 /// empty = 1) is the user's field relative to h (sizing_factors): it
 /// multiplies h before the cap, as a finer or coarser h there would.
-SpacingField spacing_for(const TriMesh& m, const CurvatureField* curvature, const GradientField& grad, double h,
+SpacingField spacing_for(const TriMesh& m, const DirectionalCurvature* curvature, double h,
                          const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale,
                          const std::vector<double>* local = nullptr, const std::vector<double>* sizing = nullptr);
 

@@ -170,6 +170,38 @@ TEST(Spacing, CriticalFactorMultipliesTheCurvatureSpacing) {
   EXPECT_EQ(reused.h2, with.h2);
 }
 
+// The rounds of the vertex-count correction compute the directional
+// curvature once and only the last step per h: bit for bit what the whole
+// computation gives at each h, with and without critical points and alpha.
+TEST(Spacing, DirectionalCurvatureOnceGivesTheSameSpacingAtEveryH) {
+  const TriMesh m = shapes::torus(30, 12).mesh();
+  const GradientField g = height_gradient(m, Vec3(1.0, 0.3, 0.2).normalized());
+  const CurvatureField curvature = estimate_curvature(m);
+  for (double alpha : {0.0, 1.0, 4.0}) {
+    SpacingOptions o;
+    o.alpha = alpha;
+    const DirectionalCurvature k = alpha > 0 ? directional_curvature(m, curvature, g.g1, g.g2, o.smoothing_steps)
+                                             : DirectionalCurvature{};
+    for (double h : {0.2, 0.2 * 1.0837, 0.05}) {
+      o.h = h;
+      for (const std::vector<Index>& critical : {std::vector<Index>{}, std::vector<Index>{7, 100}}) {
+        const SpacingField whole = compute_spacing(m, curvature, g.g1, g.g2, critical, o);
+        const SpacingField once = compute_spacing(m, k, critical, o);
+        EXPECT_EQ(once.h1, whole.h1) << alpha << " " << h;
+        EXPECT_EQ(once.h2, whole.h2) << alpha << " " << h;
+        EXPECT_EQ(once.min, whole.min);
+        EXPECT_EQ(once.max, whole.max);
+      }
+    }
+  }
+  // A directional curvature of another mesh is a caller bug.
+  SpacingOptions o;
+  o.h = 0.1;
+  o.alpha = 1.0;
+  EXPECT_THROW(compute_spacing(m, DirectionalCurvature{}, {}, o), InternalError);
+  EXPECT_THROW(directional_curvature(m, curvature, g.g1, g.g2, -1), OptionError);
+}
+
 TEST(Spacing, FinitePositiveOnDegenerateMeshesWithBoundary) {
   // Open paraboloid patch with a zero-area face, a zero-length edge and an
   // unreferenced vertex; the gradient is zero on the degenerate faces.

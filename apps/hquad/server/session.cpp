@@ -57,7 +57,7 @@ const char* kind_name(hquad::CriticalKind k) {
 // The stage that runs after `done` (what the progress bar names).
 std::string next_stage(const std::string& done) {
   static const std::map<std::string, std::string> next = {
-      {"constraints", "field"}, {"field", "gradient"}, {"gradient", "spacing"}, {"features", "spacing"},
+      {"constraints", "field"}, {"field", "gradient"}, {"gradient", "spacing"}, {"curvature", "spacing"}, {"features", "spacing"},
       {"spacing", "tracing"},   {"tracing", "extraction"}, {"extraction", "post-process"}};
   const auto it = next.find(done);
   return it == next.end() ? "finishing" : it->second;

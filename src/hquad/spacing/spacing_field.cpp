@@ -94,72 +94,96 @@ SpacingField compute_spacing(const TriMesh& mesh, const FaceData<Vec3>& g1, cons
   return compute_spacing(mesh, estimate_curvature(mesh), g1, g2, critical_vertices, options);
 }
 
+DirectionalCurvature directional_curvature(const TriMesh& mesh, const CurvatureField& curvature,
+                                           const FaceData<Vec3>& g1, const FaceData<Vec3>& g2, int smoothing_steps) {
+  const Index nv = mesh.num_vertices();
+  HQUAD_ASSERT(g1.size() == mesh.num_faces() && g2.size() == mesh.num_faces(),
+               "compute_spacing: g1 and g2 need one vector per face");
+  HQUAD_ASSERT(curvature.tensor.size() == nv && curvature.normal.size() == nv,
+               "compute_spacing: curvature needs one tensor and normal per vertex");
+  if (smoothing_steps < 0) throw OptionError("spacing: smoothing_steps must be >= 0 (got " + std::to_string(smoothing_steps) + ")");
+
+  // Dimensionless |normal curvature| along g1 (k1) and g2 (k2) per vertex.
+  DirectionalCurvature out;
+  VertexData<double>& k1 = out.k1;
+  VertexData<double>& k2 = out.k2;
+  k1.assign(nv, 0.0);
+  k2.assign(nv, 0.0);
+  const double diag = mesh.bbox_diagonal();
+  FaceData<double> face_area(mesh.num_faces());
+  tbb::parallel_for(tbb::blocked_range<Index>(0, mesh.num_faces(), kGrain), [&](const tbb::blocked_range<Index>& r) {
+    for (Index f = r.begin(); f != r.end(); ++f) face_area[f] = mesh.face_area(f);
+  });
+  tbb::parallel_for(tbb::blocked_range<Index>(0, nv, kGrain), [&](const tbb::blocked_range<Index>& r) {
+    for (Index v = r.begin(); v != r.end(); ++v) {
+      const Eigen::Matrix3d& S = curvature.tensor[v];
+      const Vec3& n = curvature.normal[v];
+      // RMS of the principal curvatures: the value used where no direction is defined.
+      const double k_iso = std::sqrt(0.5 * S.squaredNorm());
+      auto along = [&](const FaceData<Vec3>& g) {
+        const auto [d, coherence] = vertex_direction(mesh, face_area, g, v, n);
+        const double beta = smoothstep((coherence - kCoherenceNone) / (kCoherenceFull - kCoherenceNone));
+        const double k_dir = beta > 0.0 ? std::abs(d.dot(S * d)) : 0.0;
+        const double k = beta * k_dir + (1.0 - beta) * k_iso;
+        return std::isfinite(k) ? k * diag : 0.0;
+      };
+      k1[v] = along(g1);
+      k2[v] = along(g2);
+    }
+  });
+
+  // Laplacian smoothing of the curvature values (paper: "a few Laplacian
+  // smoothing steps ... to remove high-frequency variations"), Jacobi-style
+  // so the result does not depend on the order or the thread count.
+  VertexData<double> t1(nv), t2(nv);
+  for (int step = 0; step < smoothing_steps; ++step) {
+    tbb::parallel_for(tbb::blocked_range<Index>(0, nv, kGrain), [&](const tbb::blocked_range<Index>& r) {
+      for (Index v = r.begin(); v != r.end(); ++v) {
+        double s1 = 0.0, s2 = 0.0;
+        Index count = 0;
+        mesh.for_each_neighbour(v, [&](Index w) {
+          s1 += k1[w];
+          s2 += k2[w];
+          ++count;
+        });
+        if (count == 0) {
+          t1[v] = k1[v];
+          t2[v] = k2[v];
+        } else {
+          t1[v] = k1[v] + kSmoothingWeight * (s1 / count - k1[v]);
+          t2[v] = k2[v] + kSmoothingWeight * (s2 / count - k2[v]);
+        }
+      }
+    });
+    k1.swap(t1);
+    k2.swap(t2);
+  }
+  return out;
+}
+
 SpacingField compute_spacing(const TriMesh& mesh, const CurvatureField& curvature, const FaceData<Vec3>& g1,
                              const FaceData<Vec3>& g2, const std::vector<Index>& critical_vertices,
                              const SpacingOptions& options) {
   check_options(options);
-  const Index nv = mesh.num_vertices();
   HQUAD_ASSERT(g1.size() == mesh.num_faces() && g2.size() == mesh.num_faces(),
                "compute_spacing: g1 and g2 need one vector per face");
+  if (options.alpha == 0.0) return compute_spacing(mesh, DirectionalCurvature{}, critical_vertices, options);
+  return compute_spacing(mesh, directional_curvature(mesh, curvature, g1, g2, options.smoothing_steps),
+                         critical_vertices, options);
+}
+
+SpacingField compute_spacing(const TriMesh& mesh, const DirectionalCurvature& curvature,
+                             const std::vector<Index>& critical_vertices, const SpacingOptions& options) {
+  check_options(options);
+  const Index nv = mesh.num_vertices();
   for (Index v : critical_vertices) HQUAD_ASSERT(v < nv, "compute_spacing: critical vertex out of range");
   const bool curved = options.alpha > 0.0;
-  if (curved)
-    HQUAD_ASSERT(curvature.tensor.size() == nv && curvature.normal.size() == nv,
-                 "compute_spacing: curvature needs one tensor and normal per vertex");
-
-  // Dimensionless |normal curvature| along g1 (k1) and g2 (k2) per vertex.
-  VertexData<double> k1(nv, 0.0), k2(nv, 0.0);
-  if (curved) {
-    const double diag = mesh.bbox_diagonal();
-    FaceData<double> face_area(mesh.num_faces());
-    tbb::parallel_for(tbb::blocked_range<Index>(0, mesh.num_faces(), kGrain), [&](const tbb::blocked_range<Index>& r) {
-      for (Index f = r.begin(); f != r.end(); ++f) face_area[f] = mesh.face_area(f);
-    });
-    tbb::parallel_for(tbb::blocked_range<Index>(0, nv, kGrain), [&](const tbb::blocked_range<Index>& r) {
-      for (Index v = r.begin(); v != r.end(); ++v) {
-        const Eigen::Matrix3d& S = curvature.tensor[v];
-        const Vec3& n = curvature.normal[v];
-        // RMS of the principal curvatures: the value used where no direction is defined.
-        const double k_iso = std::sqrt(0.5 * S.squaredNorm());
-        auto along = [&](const FaceData<Vec3>& g) {
-          const auto [d, coherence] = vertex_direction(mesh, face_area, g, v, n);
-          const double beta = smoothstep((coherence - kCoherenceNone) / (kCoherenceFull - kCoherenceNone));
-          const double k_dir = beta > 0.0 ? std::abs(d.dot(S * d)) : 0.0;
-          const double k = beta * k_dir + (1.0 - beta) * k_iso;
-          return std::isfinite(k) ? k * diag : 0.0;
-        };
-        k1[v] = along(g1);
-        k2[v] = along(g2);
-      }
-    });
-
-    // Laplacian smoothing of the curvature values (paper: "a few Laplacian
-    // smoothing steps ... to remove high-frequency variations"), Jacobi-style
-    // so the result does not depend on the order or the thread count.
-    VertexData<double> t1(nv), t2(nv);
-    for (int step = 0; step < options.smoothing_steps; ++step) {
-      tbb::parallel_for(tbb::blocked_range<Index>(0, nv, kGrain), [&](const tbb::blocked_range<Index>& r) {
-        for (Index v = r.begin(); v != r.end(); ++v) {
-          double s1 = 0.0, s2 = 0.0;
-          Index count = 0;
-          mesh.for_each_neighbour(v, [&](Index w) {
-            s1 += k1[w];
-            s2 += k2[w];
-            ++count;
-          });
-          if (count == 0) {
-            t1[v] = k1[v];
-            t2[v] = k2[v];
-          } else {
-            t1[v] = k1[v] + kSmoothingWeight * (s1 / count - k1[v]);
-            t2[v] = k2[v] + kSmoothingWeight * (s2 / count - k2[v]);
-          }
-        }
-      });
-      k1.swap(t1);
-      k2.swap(t2);
-    }
-  }
+  HQUAD_ASSERT(!curved || (curvature.k1.size() == nv && curvature.k2.size() == nv),
+               "compute_spacing: the directional curvature needs one k1 and k2 per vertex");
+  // Without curvature both are 0 (h1 = h2 = h away from critical points).
+  const VertexData<double> zero = curved ? VertexData<double>() : VertexData<double>(nv, 0.0);
+  const VertexData<double>& k1 = curved ? curvature.k1 : zero;
+  const VertexData<double>& k2 = curved ? curvature.k2 : zero;
 
   // Critical-point factor: critical_factor at distance 0, smoothstep back to 1
   // at critical_radius * h.

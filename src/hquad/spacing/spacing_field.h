@@ -83,6 +83,33 @@ SpacingField compute_spacing(const TriMesh& mesh, const CurvatureField& curvatur
                              const FaceData<Vec3>& g2, const std::vector<Index>& critical_vertices,
                              const SpacingOptions& options);
 
+/// The part of eq. 13 that does not depend on h: the dimensionless
+/// |normal curvature| along g1 (k1) and along g2 (k2) per vertex, as
+/// compute_spacing describes them (times the bounding-box diagonal, blended
+/// towards the isotropic value where the directions disagree, smoothed).
+/// The rounds of the vertex-count correction trace the same field with
+/// another h: they compute this once and only the cheap last step per h.
+struct DirectionalCurvature {
+  VertexData<double> k1;  ///< #V, along g1 (sets h2)
+  VertexData<double> k2;  ///< #V, along g2 (sets h1)
+};
+
+/// k1, k2 of `curvature` (from estimate_curvature) and the per-face g1, g2,
+/// after `smoothing_steps` Laplacian steps (SpacingOptions::smoothing_steps).
+/// Throws OptionError for smoothing_steps < 0; InternalError when g1/g2 do not
+/// have #F entries or `curvature` not #V (caller bugs).
+DirectionalCurvature directional_curvature(const TriMesh& mesh, const CurvatureField& curvature,
+                                           const FaceData<Vec3>& g1, const FaceData<Vec3>& g2, int smoothing_steps);
+
+/// The spacing from a directional curvature computed once (bit for bit the
+/// same as compute_spacing with the curvature it came from, for any h).
+/// `curvature` may be empty when options.alpha == 0; options.smoothing_steps
+/// is the one `curvature` was computed with and is not read again. Throws as
+/// compute_spacing, and InternalError if a non-empty one does not have #V
+/// entries.
+SpacingField compute_spacing(const TriMesh& mesh, const DirectionalCurvature& curvature,
+                             const std::vector<Index>& critical_vertices, const SpacingOptions& options);
+
 /// Linear interpolation of a per-vertex value (#V entries, e.g. SpacingField::h1)
 /// at the point of face f with barycentric coordinates b (in the corner order
 /// of mesh.triangle(f); not renormalised). Helper for the flow-line tracers.
