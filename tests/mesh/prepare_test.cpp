@@ -173,6 +173,32 @@ TEST(Prepare, SplitsPinchedVertex) {
   EXPECT_EQ(pm.mesh_to_input[7], 0u);
 }
 
+// A mesh that needs neither an edge cut nor a zero-area repair reuses its
+// first pairing (flipped where oriented) for the pinched vertices: with faces
+// to flip on both sheets of the pinch, the split and the orientation are
+// those of a fresh pairing (each tetrahedron closed, outward or inward as a whole).
+TEST(Prepare, SplitsPinchedVertexOfFlippedFaces) {
+  PolyMesh p;
+  p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+  // Face 1 of the first and face 6 of the second tetrahedron wound the other way.
+  for (const auto& t : std::vector<Triangle>{{0, 2, 1}, {0, 3, 1}, {0, 3, 2}, {1, 2, 3}})
+    p.add_face({t[0], t[1], t[2]});
+  for (const auto& t : std::vector<Triangle>{{0, 5, 4}, {0, 4, 6}, {0, 5, 6}, {4, 5, 6}})
+    p.add_face({t[0], t[1], t[2]});
+  const PreparedMesh pm = prepare_mesh(p);
+  EXPECT_EQ(pm.repairs.flipped, 2u);
+  EXPECT_EQ(pm.repairs.split_vertices, 1u);
+  EXPECT_EQ(pm.repairs.degenerate_faces, 0u);
+  ASSERT_EQ(pm.mesh.num_components(), 2u);
+  for (const auto& c : pm.mesh.components()) {
+    EXPECT_EQ(c.euler_characteristic, 2);
+    EXPECT_EQ(c.vertices, 4u);
+  }
+  EXPECT_TRUE(pm.mesh.boundary_loops().empty());
+  EXPECT_EQ(pm.mesh.num_vertices(), 8u);
+  EXPECT_EQ(pm.mesh_to_input[7], 0u);
+}
+
 TEST(Prepare, SplitsBowtie) {
   PolyMesh p;
   p.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};

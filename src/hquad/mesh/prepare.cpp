@@ -406,13 +406,19 @@ PreparedMesh prepare_mesh(const PolyMesh& input, const PrepareOptions& options) 
       rep.split_vertices += detach_extra_sheets(pos, tris, origin_of, again);
     }
   }
+  const std::size_t collinear_before = rep.degenerate_faces + rep.edge_splits;
   repair_collinear_faces(pos, tris, source_face, rep);
   if (tris.empty()) throw InputError("no usable face is left after removing zero-area faces");
 
   // Where a cut sheet comes back to the same edge through its own fans, the
   // edge stays shared by more than two faces: refused here, naming input vertices.
-  rep.split_vertices +=
-      split_pinched_vertices(pos, tris, origin_of, pair_halfedges(pos, tris, false, origin_of).partner);
+  // A mesh that needed neither cut nor repair (the usual case) has the
+  // triangles the first pairing saw, flipped where oriented: its pairing is
+  // that one's, so the second pass over every edge is skipped.
+  const bool unchanged = pairing.non_manifold_edges == 0 && rep.degenerate_faces + rep.edge_splits == collinear_before;
+  rep.split_vertices += split_pinched_vertices(
+      pos, tris, origin_of,
+      unchanged ? after_flips(pairing.partner, flipped_faces) : pair_halfedges(pos, tris, false, origin_of).partner);
 
   // Compact: keep used vertices in their input order, then the split copies.
   std::vector<Index> new_id(pos.size(), kInvalid);
