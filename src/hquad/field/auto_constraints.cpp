@@ -5,14 +5,12 @@
 #include <queue>
 #include <string>
 
+#include <tbb/parallel_invoke.h>
+
 #include "hquad/errors.h"
 #include "hquad/mesh/edge_paths.h"
 
 namespace hquad {
-
-namespace {
-
-}  // namespace
 
 AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& options) {
   AutoConstraints out;
@@ -28,25 +26,32 @@ AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& 
                             " lie on the same component; give one seed per component");
     slot = s;
   }
-  for (Index v = 0; v < nv; ++v) {
-    const Index c = m.vertex_component(v);
-    if (c == kInvalid || seed_of[c] != kInvalid) continue;
-    // The farthest vertex from an arbitrary one lies on the tip of a protrusion.
-    const std::vector<double> d = edge_distances(m, {v});
-    Index far = v;
-    for (Index w = 0; w < nv; ++w)
-      if (m.vertex_component(w) == c && d[w] > d[far]) far = w;
-    seed_of[c] = far;
-  }
-  out.seeds = seed_of;
-
-  // Right-hand side |L x|: the mean-curvature normal's length times the vertex area.
-  const Eigen::SparseMatrix<double> L = laplacian(m);
-  Eigen::MatrixXd X(nv, 3);
-  for (Index v = 0; v < nv; ++v) X.row(v) = m.position(v).transpose();
-  const Eigen::MatrixXd LX = L * X;
+  // The seed sweeps (a serial Dijkstra each) and the right-hand side do not
+  // depend on each other: on two cores the one runs beside the other. Each
+  // writes only its own data, so the result is the same on any thread count.
   VertexData<double> rhs(nv);
-  for (Index v = 0; v < nv; ++v) rhs[v] = LX.row(v).norm();
+  tbb::parallel_invoke(
+      [&] {
+        for (Index v = 0; v < nv; ++v) {
+          const Index c = m.vertex_component(v);
+          if (c == kInvalid || seed_of[c] != kInvalid) continue;
+          // The farthest vertex from an arbitrary one lies on the tip of a protrusion.
+          const std::vector<double> d = edge_distances(m, {v});
+          Index far = v;
+          for (Index w = 0; w < nv; ++w)
+            if (m.vertex_component(w) == c && d[w] > d[far]) far = w;
+          seed_of[c] = far;
+        }
+      },
+      [&] {
+        // Right-hand side |L x|: the mean-curvature normal's length times the vertex area.
+        const Eigen::SparseMatrix<double> L = laplacian(m);
+        Eigen::MatrixXd X(nv, 3);
+        for (Index v = 0; v < nv; ++v) X.row(v) = m.position(v).transpose();
+        const Eigen::MatrixXd LX = L * X;
+        for (Index v = 0; v < nv; ++v) rhs[v] = LX.row(v).norm();
+      });
+  out.seeds = seed_of;
 
   HarmonicOptions ho;
   ho.weights = options.weights;
