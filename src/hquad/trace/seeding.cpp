@@ -1,11 +1,16 @@
 #include "hquad/trace/seeding.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <thread>
 #include <unordered_map>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "hquad/errors.h"
 #include "hquad/trace/gradient_flow.h"
@@ -15,6 +20,10 @@
 namespace hquad {
 
 namespace {
+
+// Seed sites per task: a site's two walks cross a few faces each (a few
+// microseconds), so a task of 8 outweighs its scheduling.
+constexpr std::size_t kSiteGrain = 8;
 
 struct Seed {
   double key;
@@ -199,6 +208,13 @@ class FamilyPlacer {
 
   // Seeds at the local spacing on both sides of `line`, along the orthogonal flow.
   void seed_sides(const FlowLine& line) {
+    // Where the seeds go depends on the line alone: every seed_step * h of
+    // arc length, at an edge point.
+    struct Site {
+      std::size_t point;
+      double h;
+    };
+    std::vector<Site> sites;
     double since = 0;
     double next_at = 0;
     for (std::size_t i = 0; i < line.points.size(); ++i) {
@@ -208,27 +224,51 @@ class FamilyPlacer {
       if (q.kind != SurfacePoint::Kind::Edge) continue;
       const double h = h_at(q);
       next_at = since + opt_.seed_step * h;
-      TraceOptions walk;
-      walk.max_length = h;
-      walk.min_gradient = trace_opt_.min_gradient;
-      if (family_ == Family::Gradient) {
-        // Walk along the isoline through q, both ways.
-        const double level = line.u[i];
-        const Index e = q.element;
-        if (!level_crosses(u_[m_.from(e)], u_[m_.to(e)], level)) continue;
-        const SurfacePoint start = SurfacePoint::on_edge(m_, e, level_parameter(m_, u_, e, level));
-        for (Index side : {e, m_.twin(e)}) {
-          if (side == kInvalid) continue;
-          const FlowLine w = trace_isoline_half(m_, u_, start, level, side, walk);
-          if (w.end_reason == StopReason::MaxLength) push(w.points.back(), h);
-        }
-      } else {
-        for (int sign : {+1, -1}) {
-          const FlowLine w = trace_gradient(m_, u_, g1_, q, sign, walk);
-          if (w.end_reason == StopReason::MaxLength) push(w.points.back(), h);
-        }
+      sites.push_back({i, h});
+    }
+    // The walks to the seeds (about 40% of the placement's time) read
+    // neither the grid nor the queue, so they run in parallel into fixed
+    // slots; the seeds are queued in the sites' order afterwards, so the
+    // queue, and the net, are the same on any number of threads.
+    std::vector<std::array<std::optional<SurfacePoint>, 2>> ends(sites.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sites.size(), kSiteGrain),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t k = r.begin(); k != r.end(); ++k)
+                          ends[k] = walk_to_seeds(line, sites[k].point, sites[k].h);
+                      });
+    for (std::size_t k = 0; k < sites.size(); ++k)
+      for (const std::optional<SurfacePoint>& e : ends[k])
+        if (e) push(*e, sites[k].h);
+  }
+
+  // The ends of the two walks of length h from line point `i` along the
+  // other family's flow (none where a walk stopped short).
+  std::array<std::optional<SurfacePoint>, 2> walk_to_seeds(const FlowLine& line, std::size_t i, double h) const {
+    std::array<std::optional<SurfacePoint>, 2> out;
+    const SurfacePoint& q = line.points[i];
+    TraceOptions walk;
+    walk.max_length = h;
+    walk.min_gradient = trace_opt_.min_gradient;
+    if (family_ == Family::Gradient) {
+      // Walk along the isoline through q, both ways.
+      const double level = line.u[i];
+      const Index e = q.element;
+      if (!level_crosses(u_[m_.from(e)], u_[m_.to(e)], level)) return out;
+      const SurfacePoint start = SurfacePoint::on_edge(m_, e, level_parameter(m_, u_, e, level));
+      const Index sides[2] = {e, m_.twin(e)};
+      for (int k = 0; k < 2; ++k) {
+        if (sides[k] == kInvalid) continue;
+        const FlowLine w = trace_isoline_half(m_, u_, start, level, sides[k], walk);
+        if (w.end_reason == StopReason::MaxLength) out[k] = w.points.back();
+      }
+    } else {
+      const int signs[2] = {+1, -1};
+      for (int k = 0; k < 2; ++k) {
+        const FlowLine w = trace_gradient(m_, u_, g1_, q, signs[k], walk);
+        if (w.end_reason == StopReason::MaxLength) out[k] = w.points.back();
       }
     }
+    return out;
   }
 
   FlowLine trace_full(const SurfacePoint& s, double h_seed) {
