@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/task_arena.h>
+
 #include "hquad/trace/gradient_flow.h"
 #include "hquad/trace/isoline_flow.h"
 #include "hquad/trace/proximity_grid.h"
@@ -242,4 +244,53 @@ TEST(Placement, StoppedGradientLinesEndAtTheStopDistance) {
   // The last sample that passed is at least tau * h away; the stop is found to
   // 1/32 of a sampling step (0.25 tau h) beyond it.
   EXPECT_LT(worst, po.tau * h * 1.02);
+}
+
+TEST(Placement, SameNetOnOneThreadAsOnSeveral) {
+  // The walks to each line's side seeds run in parallel; the seeds must still
+  // be queued in the line's order, or the net would change with the number
+  // of threads. A torus with u = x + z / 2 (saddles and extrema, long lines
+  // of a hundred seed sites and more) and a constant spacing, so seeds tie
+  // on their key and the queue's order decides which comes first.
+  const TriMesh m = shapes::torus(120, 50).mesh();
+  VertexData<double> u(m.num_vertices());
+  for (Index v = 0; v < m.num_vertices(); ++v) u[v] = m.position(v).x() + 0.5 * m.position(v).z();
+  const VertexData<double> h(m.num_vertices(), 0.08);
+  const auto g = face_gradient(m, u);
+  CriticalSeeds crit;
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    bool lower = false, higher = false;
+    m.for_each_outgoing(v, [&](Index e) { (u[m.to(e)] < u[v] ? lower : higher) = true; });
+    if (!lower) crit.minima.push_back(v);
+    if (!higher) crit.maxima.push_back(v);
+  }
+  ASSERT_FALSE(crit.minima.empty());
+  const PlacementOptions po;
+  auto place_on = [&](int threads) {
+    tbb::task_arena arena(threads);
+    FlowNet net;
+    arena.execute([&] { net = place_flow_lines(m, u, g, h, h, crit, po); });
+    return net;
+  };
+  const FlowNet one = place_on(1);
+  ASSERT_GT(one.gradient.size() + one.isolines.size(), 50u);
+  for (int threads : {2, 4}) {
+    const FlowNet many = place_on(threads);
+    for (const auto& [a, b] : {std::make_pair(&one.gradient, &many.gradient), std::make_pair(&one.isolines, &many.isolines)}) {
+      ASSERT_EQ(a->size(), b->size()) << threads << " threads";
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const FlowLine& la = (*a)[i];
+        const FlowLine& lb = (*b)[i];
+        ASSERT_EQ(la.points.size(), lb.points.size()) << "line " << i << ", " << threads << " threads";
+        EXPECT_EQ(la.faces, lb.faces);
+        EXPECT_EQ(la.u, lb.u);
+        for (std::size_t k = 0; k < la.points.size(); ++k) {
+          EXPECT_EQ(la.points[k].kind, lb.points[k].kind);
+          EXPECT_EQ(la.points[k].element, lb.points[k].element);
+          EXPECT_EQ(la.points[k].t, lb.points[k].t);
+          EXPECT_EQ(la.points[k].bary, lb.points[k].bary);
+        }
+      }
+    }
+  }
 }

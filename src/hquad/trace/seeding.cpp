@@ -1,7 +1,6 @@
 #include "hquad/trace/seeding.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -9,26 +8,27 @@
 #include <thread>
 #include <unordered_map>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "hquad/errors.h"
 #include "hquad/trace/gradient_flow.h"
 #include "hquad/trace/isoline_flow.h"
 #include "hquad/trace/proximity_grid.h"
+#include "hquad/trace/side_seed_walks.h"
 
 namespace hquad {
 
 namespace {
 
-// Seed sites per task: a site's two walks cross a few faces each (a few
-// microseconds), so a task of 8 outweighs its scheduling.
-constexpr std::size_t kSiteGrain = 8;
+constexpr std::size_t kNoWalk = std::numeric_limits<std::size_t>::max();
 
 struct Seed {
   double key;
   std::uint64_t order;
   SurfacePoint point;
+  // A side seed: its place is the end of this walk's `side` (a seed whose
+  // walk stopped short is dropped when popped; the orders of those that
+  // remain compare as if it had never been queued).
+  std::size_t walk = kNoWalk;
+  int side = 0;
   bool operator<(const Seed& o) const {
     // Largest spacing first; among equals the oldest first, so propagation
     // spreads evenly from the initial lines.
@@ -120,6 +120,7 @@ class FamilyPlacer {
 
   std::vector<FlowLine> run(const CriticalSeeds& crit, const std::vector<FlowLine>* other_family,
                             PlacementStats* stats) {
+    walks_.emplace(m_, u_, g1_, family_, trace_opt_.min_gradient);
     if (family_ == Family::Gradient) seed_critical(crit);
     else if (other_family) seed_from_gradient_lines(*other_family);
     seed_corners(crit);
@@ -142,6 +143,7 @@ class FamilyPlacer {
         drain(stats);
       }
     }
+    walks_.reset();
     return std::move(lines_);
   }
 
@@ -180,7 +182,7 @@ class FamilyPlacer {
     };
   }
 
-  void push(const SurfacePoint& p, double key) { queue_.push({key, order_++, p}); }
+  void push(const SurfacePoint& p, double key) { queue_.push({key, order_++, p, kNoWalk, 0}); }
 
   bool anchored(StopReason r) const {
     return r == StopReason::ReachedExtremum || r == StopReason::HitBoundary || r == StopReason::Closed;
@@ -206,15 +208,11 @@ class FamilyPlacer {
     lines_.push_back(std::move(line));
   }
 
-  // Seeds at the local spacing on both sides of `line`, along the orthogonal flow.
+  // Seeds at the local spacing on both sides of `line`, along the orthogonal
+  // flow: every seed_step * h of arc length, at an edge point. Their walks go
+  // to the helper (side_seed_walks.h); each seed is queued now with its key
+  // and order and gets its place when it is popped.
   void seed_sides(const FlowLine& line) {
-    // Where the seeds go depends on the line alone: every seed_step * h of
-    // arc length, at an edge point.
-    struct Site {
-      std::size_t point;
-      double h;
-    };
-    std::vector<Site> sites;
     double since = 0;
     double next_at = 0;
     for (std::size_t i = 0; i < line.points.size(); ++i) {
@@ -224,51 +222,10 @@ class FamilyPlacer {
       if (q.kind != SurfacePoint::Kind::Edge) continue;
       const double h = h_at(q);
       next_at = since + opt_.seed_step * h;
-      sites.push_back({i, h});
+      const std::size_t walk = walks_->add(q, line.u[i], h);
+      for (int side = 0; side < 2; ++side) queue_.push({h, order_++, q, walk, side});
     }
-    // The walks to the seeds (about 40% of the placement's time) read
-    // neither the grid nor the queue, so they run in parallel into fixed
-    // slots; the seeds are queued in the sites' order afterwards, so the
-    // queue, and the net, are the same on any number of threads.
-    std::vector<std::array<std::optional<SurfacePoint>, 2>> ends(sites.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sites.size(), kSiteGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t k = r.begin(); k != r.end(); ++k)
-                          ends[k] = walk_to_seeds(line, sites[k].point, sites[k].h);
-                      });
-    for (std::size_t k = 0; k < sites.size(); ++k)
-      for (const std::optional<SurfacePoint>& e : ends[k])
-        if (e) push(*e, sites[k].h);
-  }
-
-  // The ends of the two walks of length h from line point `i` along the
-  // other family's flow (none where a walk stopped short).
-  std::array<std::optional<SurfacePoint>, 2> walk_to_seeds(const FlowLine& line, std::size_t i, double h) const {
-    std::array<std::optional<SurfacePoint>, 2> out;
-    const SurfacePoint& q = line.points[i];
-    TraceOptions walk;
-    walk.max_length = h;
-    walk.min_gradient = trace_opt_.min_gradient;
-    if (family_ == Family::Gradient) {
-      // Walk along the isoline through q, both ways.
-      const double level = line.u[i];
-      const Index e = q.element;
-      if (!level_crosses(u_[m_.from(e)], u_[m_.to(e)], level)) return out;
-      const SurfacePoint start = SurfacePoint::on_edge(m_, e, level_parameter(m_, u_, e, level));
-      const Index sides[2] = {e, m_.twin(e)};
-      for (int k = 0; k < 2; ++k) {
-        if (sides[k] == kInvalid) continue;
-        const FlowLine w = trace_isoline_half(m_, u_, start, level, sides[k], walk);
-        if (w.end_reason == StopReason::MaxLength) out[k] = w.points.back();
-      }
-    } else {
-      const int signs[2] = {+1, -1};
-      for (int k = 0; k < 2; ++k) {
-        const FlowLine w = trace_gradient(m_, u_, g1_, q, signs[k], walk);
-        if (w.end_reason == StopReason::MaxLength) out[k] = w.points.back();
-      }
-    }
-    return out;
+    walks_->start();
   }
 
   FlowLine trace_full(const SurfacePoint& s, double h_seed) {
@@ -281,8 +238,13 @@ class FamilyPlacer {
 
   void drain(PlacementStats* stats) {
     while (!queue_.empty()) {
-      const Seed s = queue_.top();
+      Seed s = queue_.top();
       queue_.pop();
+      if (s.walk != kNoWalk) {
+        const auto ends = walks_->ends(s.walk);
+        if (!ends[s.side]) continue;
+        s.point = *ends[s.side];
+      }
       if (stats) ++stats->seeds_popped[int(family_)];
       const double h = h_at(s.point);
       if (grid_.any_within(s.point.position(m_), normal_at(s.point), opt_.seed_factor * h)) {
@@ -418,6 +380,7 @@ class FamilyPlacer {
   FaceData<double> face_h_;
   FaceData<Vec3> face_n_;
   std::priority_queue<Seed> queue_;
+  std::optional<SideSeedWalks> walks_;  // during run()
   std::uint64_t order_ = 0;
   double h_median_ = 0;
   std::vector<FlowLine> lines_;
