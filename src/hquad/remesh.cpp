@@ -166,9 +166,15 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   timer.done("gradient", std::to_string(cp.total.minima) + " minima, " + std::to_string(cp.total.maxima) +
                              " maxima, " + std::to_string(cp.total.saddles) + " saddles");
 
-  // Curvature does not change between attempts: estimate it once.
-  std::unique_ptr<CurvatureField> curvature;
-  if (options.alpha > 0) curvature = std::make_unique<CurvatureField>(estimate_curvature(m));
+  // Curvature does not change between attempts: estimate it once (or take
+  // the one the caller estimated beside the field solve).
+  std::shared_ptr<const CurvatureField> curvature;
+  if (options.alpha > 0) {
+    curvature = options.curvature;
+    if (curvature && curvature->tensor.size() != m.num_vertices())
+      throw InternalError("remesh: the given curvature is of another mesh");
+    if (!curvature) curvature = std::make_shared<const CurvatureField>(estimate_curvature(m));
+  }
   double sizing_reference = 0;
   const std::vector<double> sizing = sizing_factors(m, options.sizing, &sizing_reference);
   const bool fixed_h = fixed_spacing(options);
@@ -649,6 +655,7 @@ RemeshResult remesh_once(const PreparedMesh& input, VertexData<double> u, const 
     if (levels > 0) {
       const RefinedInput fine = refine_input(input, u, levels);
       RemeshOptions fine_options = options;
+      fine_options.curvature.reset();  // of the coarse mesh
       if (!options.sizing.empty()) fine_options.sizing = sizing_on_refined(m, fine, options.sizing);
       RemeshResult r = remesh_to_target(fine.prepared, fine.u, fine_options);
       for (SurfacePoint& p : r.vertex_points) p = to_input_point(m, fine, p);

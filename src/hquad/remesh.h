@@ -3,6 +3,7 @@
 // extraction -> checks. Each stage is its own module; this file only chains
 // them and times each one.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "hquad/field/harmonic.h"
 #include "hquad/mesh/prepare.h"
 #include "hquad/refine_coarse_input.h"
+#include "hquad/spacing/curvature.h"
 #include "hquad/trace/seeding.h"
 
 namespace hquad {
@@ -183,6 +185,12 @@ struct RemeshOptions {
   /// RemeshResult::flow_lines (a viewer's overlay). Default false: they cost
   /// memory and nothing else reads them.
   bool keep_flow_lines = false;
+  /// The curvature of the prepared mesh the remesh is given, when it was
+  /// estimated already (the API estimates it beside the field solve, which
+  /// it does not depend on); empty = estimated here. It must be of that
+  /// mesh: one with another vertex count is an InternalError. Not an input
+  /// a user sets: the output is the same with or without it.
+  std::shared_ptr<const CurvatureField> curvature;
 };
 
 /// One traced flow line as a polyline, for display.

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+
+#include <tbb/task_group.h>
 
 #include "hquad/api/outputs.h"
 #include "hquad/api/report.h"
@@ -11,6 +14,7 @@
 #include "hquad/io/read_sizing.h"
 #include "hquad/io/staged_output.h"
 #include "hquad/io/write_mesh.h"
+#include "hquad/spacing/curvature.h"
 #include "hquad/symmetry/mirror_and_weld.h"
 
 namespace hquad::api {
@@ -207,18 +211,10 @@ RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& requ
   return out;
 }
 
-// Solves (or reads, or takes) the one field of every run, then computes the
-// runs in order, handing each to `on_run` (which stages its file) before the
-// next, so progress lines keep their order.
-template <class OnRun>
-RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, const std::vector<PlannedRun>& plan,
-                         const Progress& progress, OnRun on_run) {
-  HQUAD_ASSERT(!plan.empty(), "remesh_runs needs at least one planned run");
-  RemeshRunsResult out;
-  RemeshOptions base = request.options;
-  base.progress = progress.stage;
-  base.cancelled = progress.cancelled;
-  if (request.symmetry.enabled()) return run_symmetric(mesh, request, plan, progress, base, on_run);
+// The field every run uses (given, read or solved) and the constraints it
+// was solved for, into `out`; `base.sizing` gets the request's sizing field.
+void find_field(const LoadedMesh& mesh, const RemeshRequest& request, const std::vector<PlannedRun>& plan,
+                const Progress& progress, RemeshOptions& base, RemeshRunsResult& out) {
   const PreparedMesh& pm = mesh.prepared;
   const VertexData<double> sizing = request_sizing(mesh, request);
   base.sizing = sizing;  // the options' checks in the field solve see it
@@ -245,11 +241,44 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
     out.constraints = choose_constraints(request.constraints, mesh, 5.0 * h_estimate(pm, plan, sizing), progress);
     out.field = solve_remesh_field(pm, out.constraints.vertex, base);
   }
+}
+
+// Solves (or reads, or takes) the one field of every run, then computes the
+// runs in order, handing each to `on_run` (which stages its file) before the
+// next, so progress lines keep their order.
+template <class OnRun>
+RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, const std::vector<PlannedRun>& plan,
+                         const Progress& progress, OnRun on_run) {
+  HQUAD_ASSERT(!plan.empty(), "remesh_runs needs at least one planned run");
+  RemeshRunsResult out;
+  RemeshOptions base = request.options;
+  base.progress = progress.stage;
+  base.cancelled = progress.cancelled;
+  if (request.symmetry.enabled()) return run_symmetric(mesh, request, plan, progress, base, on_run);
+  const PreparedMesh& pm = mesh.prepared;
+  // The curvature depends on the mesh alone: it is estimated on another core
+  // while the constraints and the field are found, which do not need it.
+  tbb::task_group beside;
+  std::shared_ptr<const CurvatureField> curvature;
+  if (base.alpha > 0)
+    beside.run([&] { curvature = std::make_shared<const CurvatureField>(estimate_curvature(pm.mesh)); });
+  try {
+    find_field(mesh, request, plan, progress, base, out);
+  } catch (...) {
+    // Not left running on a mesh the caller may free.
+    try {
+      beside.wait();
+    } catch (...) {
+    }
+    throw;
+  }
+  beside.wait();
   for (const PlannedRun& run : plan) {
     RemeshOptions o = run.options;
     o.progress = progress.stage;
     o.cancelled = progress.cancelled;
-    o.sizing = sizing;
+    o.sizing = base.sizing;
+    o.curvature = curvature;
     RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
     warn_about(rec.result, progress);
     on_run(rec);
