@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hquad/errors.h"
 #include "hquad/field/resolve_constraints.h"
 #include "hquad/mesh/closest_point.h"
 #include "remesh_checks.h"
@@ -265,4 +266,24 @@ TEST(Remesh, ConstraintIndicesAreMappedThroughPreparation) {
   EXPECT_EQ(u_at(equator), 0.75);
   EXPECT_GE(*std::min_element(r.u.begin(), r.u.end()), 0.25 - 1e-12);
   EXPECT_LE(*std::max_element(r.u.begin(), r.u.end()), 0.75 + 1e-12);
+}
+
+TEST(Remesh, GivenCurvatureGivesTheSameOutputAndMustBeOfTheMesh) {
+  // The API estimates the curvature beside the field solve and hands it on
+  // (RemeshOptions::curvature): the output must be the one remesh makes
+  // when it estimates the curvature itself, and a curvature of another mesh
+  // is refused rather than read out of bounds.
+  const auto s = shapes::torus(80, 30);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  const VertexData<double> u = solve_harmonic(pm.mesh, torus_loops());
+  RemeshOptions o;
+  o.target_vertices = 800;
+  const RemeshResult own = remesh_with_field(pm, u, o);
+  o.curvature = std::make_shared<const CurvatureField>(estimate_curvature(pm.mesh));
+  const RemeshResult given = remesh_with_field(pm, u, o);
+  EXPECT_EQ(given.mesh.positions, own.mesh.positions);
+  EXPECT_EQ(given.mesh.face_start, own.mesh.face_start);
+  EXPECT_EQ(given.mesh.face_vertices, own.mesh.face_vertices);
+  o.curvature = std::make_shared<const CurvatureField>(estimate_curvature(prepare_mesh(shapes::torus(40, 20).poly()).mesh));
+  EXPECT_THROW(remesh_with_field(pm, u, o), InternalError);
 }
