@@ -8,6 +8,8 @@
 #include <thread>
 #include <unordered_map>
 
+#include <tbb/task_group.h>
+
 #include "hquad/errors.h"
 #include "hquad/trace/gradient_flow.h"
 #include "hquad/trace/isoline_flow.h"
@@ -394,10 +396,24 @@ FlowNet place_flow_lines(const TriMesh& mesh, const VertexData<double>& u, const
   HQUAD_ASSERT(u.size() == mesh.num_vertices() && h1.size() == mesh.num_vertices() && h2.size() == mesh.num_vertices(),
                "place_flow_lines: per-vertex data of the wrong size");
   FlowNet net;
-  FamilyPlacer gradient(mesh, u, g1, h1, Family::Gradient, options);
-  net.gradient = gradient.run(critical, nullptr, stats);
-  FamilyPlacer iso(mesh, u, g1, h2, Family::Isoline, options);
-  net.isolines = iso.run(critical, &net.gradient, stats);
+  // The isolines' placer (smoothed normals, per-face spacing, the grid's
+  // size) needs nothing of the gradient lines: it is set up on another core
+  // while they are placed.
+  std::optional<FamilyPlacer> iso;
+  tbb::task_group setup;
+  setup.run([&] { iso.emplace(mesh, u, g1, h2, Family::Isoline, options); });
+  try {
+    FamilyPlacer gradient(mesh, u, g1, h1, Family::Gradient, options);
+    net.gradient = gradient.run(critical, nullptr, stats);
+  } catch (...) {
+    try {
+      setup.wait();
+    } catch (...) {
+    }
+    throw;
+  }
+  setup.wait();
+  net.isolines = iso->run(critical, &net.gradient, stats);
   return net;
 }
 
