@@ -6,8 +6,9 @@
 #include <optional>
 #include <queue>
 #include <thread>
-#include <unordered_map>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
 #include "hquad/errors.h"
@@ -127,29 +128,74 @@ class FamilyPlacer {
     else if (other_family) seed_from_gradient_lines(*other_family);
     seed_corners(crit);
     drain(stats);
-    if (opt_.coverage_pass) {
-      // Any face whose centroid is farther than h from every line gets a seed,
-      // so no region is left empty however the propagation went. One face per
-      // cell of a grid a third of the spacing wide is enough to find every gap.
-      std::unordered_map<std::uint64_t, char> seen;
-      const double cell = std::max(1e-12, h_median_ / 3.0);
-      for (Index f = 0; f < m_.num_faces(); ++f) {
-        const Triangle& t = m_.triangle(f);
-        const Vec3 c = (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
-        const std::uint64_t key = (std::uint64_t(std::int64_t(std::floor(c.x() / cell)) & 0x1fffff)) |
-                                  (std::uint64_t(std::int64_t(std::floor(c.y() / cell)) & 0x1fffff) << 21) |
-                                  (std::uint64_t(std::int64_t(std::floor(c.z() / cell)) & 0x1fffff) << 42);
-        if (!seen.emplace(key, 1).second) continue;
-        if (grid_.any_within(c, face_n_[f], face_h_[f])) continue;
-        push(SurfacePoint::in_face(f, Vec3::Constant(1.0 / 3)), face_h_[f]);
-        drain(stats);
-      }
-    }
+    if (opt_.coverage_pass) cover_gaps(stats);
     walks_.reset();
     return std::move(lines_);
   }
 
  private:
+  // Any face whose centroid is farther than h from every line gets a seed,
+  // so no region is left empty however the propagation went. One face per
+  // cell of a grid a third of the spacing wide (the first in face order) is
+  // enough to find every gap.
+  void cover_gaps(PlacementStats* stats) {
+    const Index nf = m_.num_faces();
+    const double cell = std::max(1e-12, h_median_ / 3.0);
+    std::vector<Vec3> centre(nf);
+    std::vector<std::uint64_t> key(nf);
+    tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
+      for (Index f = r.begin(); f != r.end(); ++f) {
+        const Triangle& t = m_.triangle(f);
+        const Vec3 c = (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
+        centre[f] = c;
+        key[f] = (std::uint64_t(std::int64_t(std::floor(c.x() / cell)) & 0x1fffff)) |
+                 (std::uint64_t(std::int64_t(std::floor(c.y() / cell)) & 0x1fffff) << 21) |
+                 (std::uint64_t(std::int64_t(std::floor(c.z() / cell)) & 0x1fffff) << 42);
+      }
+    });
+    const std::vector<Index> first = first_of_each_key(key);
+    // The proximity queries (most of the pass; it places a line only where
+    // propagation left a gap) run in parallel on the grid as it is now. Lines
+    // are only ever added, so a face found covered stays covered; one found
+    // uncovered is asked again, in order, only if lines were added since.
+    std::vector<char> covered(first.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, first.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                          const Index f = first[k];
+                          covered[k] = grid_.any_within(centre[f], face_n_[f], face_h_[f]);
+                        }
+                      });
+    const std::size_t lines_before = lines_.size();
+    for (std::size_t k = 0; k < first.size(); ++k) {
+      if (covered[k]) continue;
+      const Index f = first[k];
+      if (lines_.size() != lines_before && grid_.any_within(centre[f], face_n_[f], face_h_[f])) continue;
+      push(SurfacePoint::in_face(f, Vec3::Constant(1.0 / 3)), face_h_[f]);
+      drain(stats);
+    }
+  }
+
+  // The indices whose key no earlier index has, in increasing order (an
+  // open-addressing set at most half full).
+  static std::vector<Index> first_of_each_key(const std::vector<std::uint64_t>& key) {
+    std::size_t size = 64;
+    while (size < 2 * key.size()) size *= 2;
+    const std::size_t mask = size - 1;
+    std::vector<std::uint64_t> table(size);
+    std::vector<char> used(size, 0);
+    std::vector<Index> first;
+    for (Index i = 0; i < Index(key.size()); ++i) {
+      std::size_t s = std::size_t((key[i] * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+      while (used[s] && table[s] != key[i]) s = (s + 1) & mask;
+      if (used[s]) continue;
+      used[s] = 1;
+      table[s] = key[i];
+      first.push_back(i);
+    }
+    return first;
+  }
+
   double h_at(const SurfacePoint& p) const { return p.interpolate(m_, h_); }
 
   Vec3 normal_at(const SurfacePoint& p) const {
