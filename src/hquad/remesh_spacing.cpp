@@ -51,7 +51,8 @@ CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const Verte
   return s;
 }
 
-DirectionalCurvature spacing_curvature(const TriMesh& m, const GradientField& grad) {
+DirectionalCurvature spacing_curvature(const TriMesh& m, const GradientField& grad, const CurvatureField* given) {
+  if (given) return directional_curvature(m, *given, grad.g1, grad.g2, SpacingOptions{}.smoothing_steps);
   return directional_curvature(m, estimate_curvature(m), grad.g1, grad.g2, SpacingOptions{}.smoothing_steps);
 }
 

@@ -35,8 +35,10 @@ CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const Verte
 
 /// The directional curvature (eq. 13's h-independent part) of the field's
 /// gradient `grad` with the spacing's default smoothing: estimated once per
-/// field for all rounds and the first estimate (spacing_for).
-DirectionalCurvature spacing_curvature(const TriMesh& m, const GradientField& grad);
+/// field for all rounds and the first estimate (spacing_for). `given`
+/// (optional) is the mesh's curvature when the caller already estimated it.
+DirectionalCurvature spacing_curvature(const TriMesh& m, const GradientField& grad,
+                                       const CurvatureField* given = nullptr);
 
 /// Per-vertex spacings h1, h2 for spacing h (curvature optional: the
 /// directional curvature of the field's g1, g2, computed once for every

@@ -3,23 +3,35 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <thread>
-#include <unordered_map>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include "hquad/errors.h"
 #include "hquad/trace/gradient_flow.h"
 #include "hquad/trace/isoline_flow.h"
 #include "hquad/trace/proximity_grid.h"
+#include "hquad/trace/side_seed_walks.h"
 
 namespace hquad {
 
 namespace {
 
+constexpr std::size_t kNoWalk = std::numeric_limits<std::size_t>::max();
+
 struct Seed {
   double key;
   std::uint64_t order;
   SurfacePoint point;
+  // A side seed: its place is the end of this walk's `side` (a seed whose
+  // walk stopped short is dropped when popped; the orders of those that
+  // remain compare as if it had never been queued).
+  std::size_t walk = kNoWalk;
+  int side = 0;
   bool operator<(const Seed& o) const {
     // Largest spacing first; among equals the oldest first, so propagation
     // spreads evenly from the initial lines.
@@ -111,32 +123,79 @@ class FamilyPlacer {
 
   std::vector<FlowLine> run(const CriticalSeeds& crit, const std::vector<FlowLine>* other_family,
                             PlacementStats* stats) {
+    walks_.emplace(m_, u_, g1_, family_, trace_opt_.min_gradient);
     if (family_ == Family::Gradient) seed_critical(crit);
     else if (other_family) seed_from_gradient_lines(*other_family);
     seed_corners(crit);
     drain(stats);
-    if (opt_.coverage_pass) {
-      // Any face whose centroid is farther than h from every line gets a seed,
-      // so no region is left empty however the propagation went. One face per
-      // cell of a grid a third of the spacing wide is enough to find every gap.
-      std::unordered_map<std::uint64_t, char> seen;
-      const double cell = std::max(1e-12, h_median_ / 3.0);
-      for (Index f = 0; f < m_.num_faces(); ++f) {
-        const Triangle& t = m_.triangle(f);
-        const Vec3 c = (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
-        const std::uint64_t key = (std::uint64_t(std::int64_t(std::floor(c.x() / cell)) & 0x1fffff)) |
-                                  (std::uint64_t(std::int64_t(std::floor(c.y() / cell)) & 0x1fffff) << 21) |
-                                  (std::uint64_t(std::int64_t(std::floor(c.z() / cell)) & 0x1fffff) << 42);
-        if (!seen.emplace(key, 1).second) continue;
-        if (grid_.any_within(c, face_n_[f], face_h_[f])) continue;
-        push(SurfacePoint::in_face(f, Vec3::Constant(1.0 / 3)), face_h_[f]);
-        drain(stats);
-      }
-    }
+    if (opt_.coverage_pass) cover_gaps(stats);
+    walks_.reset();
     return std::move(lines_);
   }
 
  private:
+  // Any face whose centroid is farther than h from every line gets a seed,
+  // so no region is left empty however the propagation went. One face per
+  // cell of a grid a third of the spacing wide (the first in face order) is
+  // enough to find every gap.
+  void cover_gaps(PlacementStats* stats) {
+    const Index nf = m_.num_faces();
+    const double cell = std::max(1e-12, h_median_ / 3.0);
+    std::vector<Vec3> centre(nf);
+    std::vector<std::uint64_t> key(nf);
+    tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
+      for (Index f = r.begin(); f != r.end(); ++f) {
+        const Triangle& t = m_.triangle(f);
+        const Vec3 c = (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
+        centre[f] = c;
+        key[f] = (std::uint64_t(std::int64_t(std::floor(c.x() / cell)) & 0x1fffff)) |
+                 (std::uint64_t(std::int64_t(std::floor(c.y() / cell)) & 0x1fffff) << 21) |
+                 (std::uint64_t(std::int64_t(std::floor(c.z() / cell)) & 0x1fffff) << 42);
+      }
+    });
+    const std::vector<Index> first = first_of_each_key(key);
+    // The proximity queries (most of the pass; it places a line only where
+    // propagation left a gap) run in parallel on the grid as it is now. Lines
+    // are only ever added, so a face found covered stays covered; one found
+    // uncovered is asked again, in order, only if lines were added since.
+    std::vector<char> covered(first.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, first.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                          const Index f = first[k];
+                          covered[k] = grid_.any_within(centre[f], face_n_[f], face_h_[f]);
+                        }
+                      });
+    const std::size_t lines_before = lines_.size();
+    for (std::size_t k = 0; k < first.size(); ++k) {
+      if (covered[k]) continue;
+      const Index f = first[k];
+      if (lines_.size() != lines_before && grid_.any_within(centre[f], face_n_[f], face_h_[f])) continue;
+      push(SurfacePoint::in_face(f, Vec3::Constant(1.0 / 3)), face_h_[f]);
+      drain(stats);
+    }
+  }
+
+  // The indices whose key no earlier index has, in increasing order (an
+  // open-addressing set at most half full).
+  static std::vector<Index> first_of_each_key(const std::vector<std::uint64_t>& key) {
+    std::size_t size = 64;
+    while (size < 2 * key.size()) size *= 2;
+    const std::size_t mask = size - 1;
+    std::vector<std::uint64_t> table(size);
+    std::vector<char> used(size, 0);
+    std::vector<Index> first;
+    for (Index i = 0; i < Index(key.size()); ++i) {
+      std::size_t s = std::size_t((key[i] * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+      while (used[s] && table[s] != key[i]) s = (s + 1) & mask;
+      if (used[s]) continue;
+      used[s] = 1;
+      table[s] = key[i];
+      first.push_back(i);
+    }
+    return first;
+  }
+
   double h_at(const SurfacePoint& p) const { return p.interpolate(m_, h_); }
 
   Vec3 normal_at(const SurfacePoint& p) const {
@@ -171,7 +230,7 @@ class FamilyPlacer {
     };
   }
 
-  void push(const SurfacePoint& p, double key) { queue_.push({key, order_++, p}); }
+  void push(const SurfacePoint& p, double key) { queue_.push({key, order_++, p, kNoWalk, 0}); }
 
   bool anchored(StopReason r) const {
     return r == StopReason::ReachedExtremum || r == StopReason::HitBoundary || r == StopReason::Closed;
@@ -197,7 +256,10 @@ class FamilyPlacer {
     lines_.push_back(std::move(line));
   }
 
-  // Seeds at the local spacing on both sides of `line`, along the orthogonal flow.
+  // Seeds at the local spacing on both sides of `line`, along the orthogonal
+  // flow: every seed_step * h of arc length, at an edge point. Their walks go
+  // to the helper (side_seed_walks.h); each seed is queued now with its key
+  // and order and gets its place when it is popped.
   void seed_sides(const FlowLine& line) {
     double since = 0;
     double next_at = 0;
@@ -208,27 +270,10 @@ class FamilyPlacer {
       if (q.kind != SurfacePoint::Kind::Edge) continue;
       const double h = h_at(q);
       next_at = since + opt_.seed_step * h;
-      TraceOptions walk;
-      walk.max_length = h;
-      walk.min_gradient = trace_opt_.min_gradient;
-      if (family_ == Family::Gradient) {
-        // Walk along the isoline through q, both ways.
-        const double level = line.u[i];
-        const Index e = q.element;
-        if (!level_crosses(u_[m_.from(e)], u_[m_.to(e)], level)) continue;
-        const SurfacePoint start = SurfacePoint::on_edge(m_, e, level_parameter(m_, u_, e, level));
-        for (Index side : {e, m_.twin(e)}) {
-          if (side == kInvalid) continue;
-          const FlowLine w = trace_isoline_half(m_, u_, start, level, side, walk);
-          if (w.end_reason == StopReason::MaxLength) push(w.points.back(), h);
-        }
-      } else {
-        for (int sign : {+1, -1}) {
-          const FlowLine w = trace_gradient(m_, u_, g1_, q, sign, walk);
-          if (w.end_reason == StopReason::MaxLength) push(w.points.back(), h);
-        }
-      }
+      const std::size_t walk = walks_->add(q, line.u[i], h);
+      for (int side = 0; side < 2; ++side) queue_.push({h, order_++, q, walk, side});
     }
+    walks_->start();
   }
 
   FlowLine trace_full(const SurfacePoint& s, double h_seed) {
@@ -241,8 +286,13 @@ class FamilyPlacer {
 
   void drain(PlacementStats* stats) {
     while (!queue_.empty()) {
-      const Seed s = queue_.top();
+      Seed s = queue_.top();
       queue_.pop();
+      if (s.walk != kNoWalk) {
+        const auto ends = walks_->ends(s.walk);
+        if (!ends[s.side]) continue;
+        s.point = *ends[s.side];
+      }
       if (stats) ++stats->seeds_popped[int(family_)];
       const double h = h_at(s.point);
       if (grid_.any_within(s.point.position(m_), normal_at(s.point), opt_.seed_factor * h)) {
@@ -378,6 +428,7 @@ class FamilyPlacer {
   FaceData<double> face_h_;
   FaceData<Vec3> face_n_;
   std::priority_queue<Seed> queue_;
+  std::optional<SideSeedWalks> walks_;  // during run()
   std::uint64_t order_ = 0;
   double h_median_ = 0;
   std::vector<FlowLine> lines_;
@@ -391,10 +442,24 @@ FlowNet place_flow_lines(const TriMesh& mesh, const VertexData<double>& u, const
   HQUAD_ASSERT(u.size() == mesh.num_vertices() && h1.size() == mesh.num_vertices() && h2.size() == mesh.num_vertices(),
                "place_flow_lines: per-vertex data of the wrong size");
   FlowNet net;
-  FamilyPlacer gradient(mesh, u, g1, h1, Family::Gradient, options);
-  net.gradient = gradient.run(critical, nullptr, stats);
-  FamilyPlacer iso(mesh, u, g1, h2, Family::Isoline, options);
-  net.isolines = iso.run(critical, &net.gradient, stats);
+  // The isolines' placer (smoothed normals, per-face spacing, the grid's
+  // size) needs nothing of the gradient lines: it is set up on another core
+  // while they are placed.
+  std::optional<FamilyPlacer> iso;
+  tbb::task_group setup;
+  setup.run([&] { iso.emplace(mesh, u, g1, h2, Family::Isoline, options); });
+  try {
+    FamilyPlacer gradient(mesh, u, g1, h1, Family::Gradient, options);
+    net.gradient = gradient.run(critical, nullptr, stats);
+  } catch (...) {
+    try {
+      setup.wait();
+    } catch (...) {
+    }
+    throw;
+  }
+  setup.wait();
+  net.isolines = iso->run(critical, &net.gradient, stats);
   return net;
 }
 
