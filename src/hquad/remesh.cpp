@@ -95,8 +95,20 @@ void check_options(const RemeshOptions& o) {
 // The vertex count the net itself should have for the target: with
 // quads_only every polygon is split into quads afterwards, V + E + F
 // vertices, about four times the net's (E ~ 2V and F ~ V in a quad net).
+// With the pairing of triangles the net is the output's, a few percent
+// short of it (the strips' new vertices), which the count below includes.
+bool split_every_face(const RemeshOptions& o) {
+  return o.quads_only && o.quads_method == RemeshOptions::QuadsMethod::SplitEveryFace;
+}
 double net_target_vertices(const RemeshOptions& o) {
-  return o.quads_only ? double(o.target_vertices) / 4.0 : double(o.target_vertices);
+  return split_every_face(o) ? double(o.target_vertices) / 4.0 : double(o.target_vertices);
+}
+
+// The output's vertex count with quads_only, exact for a conforming mesh
+// (`marks`: its feature vertices, or null).
+double quads_only_count(const PolyMesh& mesh, const std::vector<char>* marks, const RemeshOptions& o) {
+  return split_every_face(o) ? double(quads_only_vertex_count(mesh, marks, o.quads_split))
+                             : double(pair_odd_faces_vertex_count(mesh, marks, o.quads_pairing));
 }
 
 // h stays as given (no correction towards a count): a spacing, or a sizing
@@ -131,7 +143,7 @@ double first_spacing(const TriMesh& m, const CurvatureField* curvature, const Gr
   // the place of h when the field is used as given.
   // With quads_only a given spacing (or a sizing field as given) is the
   // output's: the net is traced at twice it, and the split halves every edge.
-  const double net_factor = options.quads_only ? 2.0 : 1.0;
+  const double net_factor = split_every_face(options) ? 2.0 : 1.0;
   double h = options.spacing > 0 ? net_factor * options.spacing
              : fixed            ? net_factor * sizing_reference
                                 : std::sqrt(1.08 * area / net_target_vertices(options));
@@ -300,7 +312,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     // below are local, and letting them steer would change which nets are
     // tried for reasons that have nothing to do with the spacing.
     // With quads_only, the count after the split into quads, which is exact.
-    const double count = options.quads_only ? double(quads_only_vertex_count(ex.mesh, nullptr, options.quads_split)) : double(ex.mesh.num_vertices());
+    const double count = options.quads_only ? quads_only_count(ex.mesh, nullptr, options) : double(ex.mesh.num_vertices());
     ChainSimplifyStats simplified;
     if (feature_ptr && options.simplify_chain_faces)
       simplified = simplify_chain_faces(m, feature_ptr, ex.mesh, ex.vertex_points, ex.straight_vertices, ex.features,
@@ -410,7 +422,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     }
     // With components kept as input triangles, the count is the output's.
     double total = fixed == 0 ? count
-                         : options.quads_only ? double(quads_only_vertex_count(ex.mesh, nullptr, options.quads_split))
+                         : options.quads_only ? quads_only_count(ex.mesh, nullptr, options)
                                               : double(ex.mesh.num_vertices());
     auto target_error = [&](double n) {
       return fixed_h ? 0.0 : std::abs(n - double(options.target_vertices)) / double(options.target_vertices);
@@ -442,7 +454,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       if (processed && options.quads_only) {
         const std::vector<char> marks =
             skeleton ? feature_marks(m, *skeleton, cand.vertex_points) : std::vector<char>{};
-        total = double(quads_only_vertex_count(cand.mesh, skeleton ? &marks : nullptr, options.quads_split));
+        total = quads_only_count(cand.mesh, skeleton ? &marks : nullptr, options);
         err = target_error(total);
       }
       timer.done("conforming", processed ? std::to_string(cand.mesh.num_vertices()) + " vertices, " +
@@ -641,7 +653,7 @@ RemeshResult remesh_once(const PreparedMesh& input, VertexData<double> u, const 
     double reference = 0;
     sizing_factors(m, options.sizing, &reference);
     // With quads_only a given spacing is the output's: the net is traced at twice it.
-    const double net_factor = options.quads_only ? 2.0 : 1.0;
+    const double net_factor = split_every_face(options) ? 2.0 : 1.0;
     const double h = options.spacing > 0         ? net_factor * options.spacing
                      : fixed_spacing(options) ? net_factor * reference
                                               : std::sqrt(1.08 * area / net_target_vertices(options));

@@ -7,6 +7,7 @@
 #include "hquad/postprocess/conforming.h"
 #include "hquad/extract/output_features.h"
 #include "hquad/postprocess/repair_faces.h"
+#include "hquad/postprocess/pair_odd_faces.h"
 #include "hquad/postprocess/split_into_quads.h"
 
 namespace hquad::remesh_detail {
@@ -165,11 +166,31 @@ void split_quads_only(const TriMesh& m, const std::vector<long>& want_chi, const
                       RemeshResult& r) {
   std::vector<char> marks;
   if (features) marks = feature_marks(m, *features, r.vertex_points);
-  SplitIntoQuadsResult q =
-      split_into_quads(m, r.mesh, r.vertex_points, features, features ? &marks : nullptr, o.quads_split);
-  r.mesh = std::move(q.mesh);
-  r.vertex_points = std::move(q.vertex_points);
-  r.quads_split = q.stats;
+  std::vector<char> new_marks;
+  if (o.quads_method == RemeshOptions::QuadsMethod::SplitEveryFace) {
+    SplitIntoQuadsResult q =
+        split_into_quads(m, r.mesh, r.vertex_points, features, features ? &marks : nullptr, o.quads_split);
+    r.mesh = std::move(q.mesh);
+    r.vertex_points = std::move(q.vertex_points);
+    r.quads_split = q.stats;
+    new_marks = std::move(q.feature_vertices);
+  } else {
+    PairOddFacesResult q =
+        pair_odd_faces(m, r.mesh, r.vertex_points, features, features ? &marks : nullptr, o.quads_pairing);
+    if (q.stats.unpaired > 0)
+      throw InternalError("the pairing of triangles left " + std::to_string(q.stats.unpaired) +
+                          " faces that are not quads");
+    r.mesh = std::move(q.mesh);
+    r.vertex_points = std::move(q.vertex_points);
+    r.quads_pairing = q.stats;
+    // The report's figures of the split, for both methods: faces cut, new vertices.
+    r.quads_split = {};
+    r.quads_split.faces_split = q.stats.strip_quads + q.stats.merged_ends + q.stats.centre_splits;
+    r.quads_split.edge_vertices = q.stats.edge_vertices;
+    r.quads_split.curve_vertices = q.stats.curve_vertices;
+    r.quads_split.centre_vertices = q.stats.centre_vertices;
+    new_marks = std::move(q.feature_vertices);
+  }
   // The ends of stopped lines stay where they were; the new vertices are none.
   r.straight_vertices.resize(r.mesh.num_vertices(), 0);
   if (!keeps_topology(m, want_chi, r.mesh, r.vertex_points, &r.check))
@@ -184,7 +205,7 @@ void split_quads_only(const TriMesh& m, const std::vector<long>& want_chi, const
   const FaceDefects left = find_face_defects(m, r.mesh, ro, grid);
   r.repair.after = left;
   if (left.inverted.empty() && left.degenerate.empty()) return;
-  if (features) marks = q.feature_vertices;
+  if (features) marks = std::move(new_marks);
   const RepairFacesStats st = repair_keeping_topology(m, want_chi, ro, grid, r.mesh, r.vertex_points,
                                                       r.straight_vertices, features ? &marks : nullptr, r.check);
   r.repair.relocations += st.relocations;

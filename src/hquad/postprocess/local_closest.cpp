@@ -96,4 +96,19 @@ void LocalClosest::seed(const SurfacePoint& s, std::vector<Index>& queue) {
   }
 }
 
+SurfacePoint edge_midpoint(LocalClosest& closest, const TriMesh& m, const SurfacePoint& a, const SurfacePoint& b,
+                           const std::vector<char>* curve, double curve_snap, bool& on_curve) {
+  const Vec3 pa = a.position(m), pb = b.position(m);
+  const Vec3 p = 0.5 * (pa + pb);
+  const SurfacePoint seeds[2] = {a, b};
+  SurfacePoint sp;
+  on_curve = false;
+  if (curve) sp = closest.near_on_curve(seeds, 2, p, *curve, on_curve);
+  const double length = (pb - pa).norm();
+  on_curve = on_curve && (sp.position(m) - p).norm() <= curve_snap * length &&
+             (sp.position(m) - pa).norm() >= 0.25 * length && (sp.position(m) - pb).norm() >= 0.25 * length;
+  if (!on_curve) sp = closest.near(seeds, 2, p);
+  return sp;
+}
+
 }  // namespace hquad

@@ -43,4 +43,14 @@ class LocalClosest {
   std::vector<Index> queue_;
 };
 
+/// Where a new vertex on the output edge a-b goes (the split into quads and
+/// the strips of pair_odd_faces): on the curve `curve` marks (input halfedge
+/// mask of the boundary or of the feature chains; null: none) where that
+/// runs within `curve_snap` times the edge's length of the chord midpoint
+/// and at least a quarter of that length from either end (nearer would make
+/// an edge of no length), else the surface point nearest the chord
+/// midpoint. `on_curve` tells which it is.
+SurfacePoint edge_midpoint(LocalClosest& closest, const TriMesh& m, const SurfacePoint& a, const SurfacePoint& b,
+                           const std::vector<char>* curve, double curve_snap, bool& on_curve);
+
 }  // namespace hquad

@@ -179,28 +179,20 @@ SplitIntoQuadsResult split_into_quads(const TriMesh& m, const PolyMesh& given, c
     const std::uint64_t key = edge_key(a, b);
     const auto it = midpoint.find(key);
     if (it != midpoint.end()) return it->second;
-    const Vec3 pa = points[a].position(m), pb = points[b].position(m);
-    const Vec3 p = 0.5 * (pa + pb);
-    const SurfacePoint seeds[2] = {points[a], points[b]};
-    SurfacePoint sp;
     bool on_curve = false;
     char mark = 0;
     // A boundary edge of the output follows a boundary loop of the input,
     // an edge between chain vertices may follow a chain: the midpoint goes
     // onto that curve where it runs close to the chord.
+    const std::vector<char>* curve = nullptr;
     if (sides[key] == 1) {
-      sp = closest.near_on_curve(seeds, 2, p, boundary_halfedge, on_curve);
+      curve = &boundary_halfedge;
     } else if (chain_halfedge && marks && (*feature_vertices)[a] && (*feature_vertices)[b]) {
-      sp = closest.near_on_curve(seeds, 2, p, *chain_halfedge, on_curve);
+      curve = chain_halfedge;
       mark = 1;
     }
-    // Not where the curve's nearest point is (near) an end of the edge: that
-    // would make an edge of no length.
-    const double length = (pb - pa).norm();
-    on_curve = on_curve && (sp.position(m) - p).norm() <= options.curve_snap * length &&
-               (sp.position(m) - pa).norm() >= 0.25 * length && (sp.position(m) - pb).norm() >= 0.25 * length;
+    const SurfacePoint sp = edge_midpoint(closest, m, points[a], points[b], curve, options.curve_snap, on_curve);
     if (!on_curve) mark = 0;
-    if (!on_curve) sp = closest.near(seeds, 2, p);
     r.stats.curve_vertices += on_curve;
     ++r.stats.edge_vertices;
     const Index w = add_vertex(sp, mark);
