@@ -65,6 +65,12 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
   keep(cmd->add_flag("--quads-only", a.quads_only,
                      "All-quad output: the net traced at twice the spacing, made conforming, and every face split "
                      "into quads around its centre, new vertices on the surface (not with --triangulate)"));
+  keep(cmd->add_option("--quads-method", a.quads_method,
+                       "How --quads-only makes every face a quad: split (the net at twice the spacing, every face "
+                       "split; fewer irregular vertices) or pair (the net at the output's density, its triangles "
+                       "paired through strips of quads; the default output's fidelity, fewer folded faces)")
+           ->check(CLI::IsMember({"split", "pair"}))
+           ->capture_default_str());
   const std::size_t before = cmd->get_options().size();
   add_auto(cmd, a.autoc);
   const std::vector<CLI::Option*> opts = cmd->get_options();
@@ -118,6 +124,8 @@ hquad::api::RemeshRequest remesh_request_of(const RemeshOptionArgs& a, bool spac
   o.conforming = a.conforming;
   o.triangulate = a.triangulate;
   o.quads_only = a.quads_only;
+  o.quads_method = a.quads_method == "pair" ? hquad::RemeshOptions::QuadsMethod::PairTriangles
+                                            : hquad::RemeshOptions::QuadsMethod::SplitEveryFace;
   o.join_t_junctions = !a.keep_t_junctions;
   request.vary = spacing_given ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
   request.values = spacing_given ? parse_number_list(a.spacing, "--spacing")

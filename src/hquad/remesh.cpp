@@ -100,6 +100,9 @@ void check_options(const RemeshOptions& o) {
 bool split_every_face(const RemeshOptions& o) {
   return o.quads_only && o.quads_method == RemeshOptions::QuadsMethod::SplitEveryFace;
 }
+bool pairs_triangles(const RemeshOptions& o) {
+  return o.quads_only && o.quads_method == RemeshOptions::QuadsMethod::PairTriangles;
+}
 double net_target_vertices(const RemeshOptions& o) {
   return split_every_face(o) ? double(o.target_vertices) / 4.0 : double(o.target_vertices);
 }
@@ -295,6 +298,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     h = next;
     return true;
   };
+  double pairing_growth = 1.0;  // quads_only by pairing: output count over the extraction's, last measured
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
     check_cancelled(options);
     ++r.attempts;
@@ -312,7 +316,12 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     // below are local, and letting them steer would change which nets are
     // tried for reasons that have nothing to do with the spacing.
     // With quads_only, the count after the split into quads, which is exact.
-    const double count = options.quads_only ? quads_only_count(ex.mesh, nullptr, options) : double(ex.mesh.num_vertices());
+    const double net_count =
+        options.quads_only ? quads_only_count(ex.mesh, nullptr, options) : double(ex.mesh.num_vertices());
+    // The pairing's strips add to the conforming mesh's count, which only a
+    // round post-processed here has: the others take the growth measured on
+    // the last that was (a quarter more on nefertiti, where rounds alternate).
+    const double count = pairs_triangles(options) ? pairing_growth * net_count : net_count;
     ChainSimplifyStats simplified;
     if (feature_ptr && options.simplify_chain_faces)
       simplified = simplify_chain_faces(m, feature_ptr, ex.mesh, ex.vertex_points, ex.straight_vertices, ex.features,
@@ -422,7 +431,8 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     }
     // With components kept as input triangles, the count is the output's.
     double total = fixed == 0 ? count
-                         : options.quads_only ? quads_only_count(ex.mesh, nullptr, options)
+                         : options.quads_only ? (pairs_triangles(options) ? pairing_growth : 1.0) *
+                                                    quads_only_count(ex.mesh, nullptr, options)
                                               : double(ex.mesh.num_vertices());
     auto target_error = [&](double n) {
       return fixed_h ? 0.0 : std::abs(n - double(options.target_vertices)) / double(options.target_vertices);
@@ -455,6 +465,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
         const std::vector<char> marks =
             skeleton ? feature_marks(m, *skeleton, cand.vertex_points) : std::vector<char>{};
         total = quads_only_count(cand.mesh, skeleton ? &marks : nullptr, options);
+        if (pairs_triangles(options) && fixed == 0 && net_count > 0) pairing_growth = total / net_count;
         err = target_error(total);
       }
       timer.done("conforming", processed ? std::to_string(cand.mesh.num_vertices()) + " vertices, " +

@@ -145,15 +145,18 @@ struct RemeshOptions {
   bool quads_only = false;
   /// How quads_only makes every face a quad.
   enum class QuadsMethod {
-    /// The net at the output's density; its conforming mesh's triangles
-    /// paired through strips of quads (postprocess/pair_odd_faces.h): the
-    /// default's fidelity, a few percent more vertices. The default.
-    PairTriangles,
     /// The net at twice the spacing; every polygon split into quads around
-    /// its centre through its edge midpoints (postprocess/split_into_quads.h).
+    /// its centre through its edge midpoints (postprocess/split_into_quads.h):
+    /// fewer irregular vertices than the default output. The default.
     SplitEveryFace,
+    /// The net at the output's density; its conforming mesh's triangles
+    /// paired through strips of quads (postprocess/pair_odd_faces.h): about
+    /// the default output's fidelity and far fewer folded faces than the
+    /// split, but more irregular vertices than the default output
+    /// (docs/PERFORMANCE.md). `--quads-method pair`.
+    PairTriangles,
   };
-  QuadsMethod quads_method = QuadsMethod::PairTriangles;
+  QuadsMethod quads_method = QuadsMethod::SplitEveryFace;
   SplitIntoQuadsOptions quads_split;
   PairOddFacesOptions quads_pairing;
   PlacementOptions placement;

@@ -285,6 +285,13 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
                          {"centres_moved", r.quads_split.centres_moved},
                          {"triangle_pairs", r.quads_split.triangle_pairs},
                          {"faces_split", r.quads_split.faces_split}};
+  if (o.quads_only && o.quads_method == RemeshOptions::QuadsMethod::PairTriangles)
+    rep["quads_only"]["pairing"] = {{"triangles", r.quads_pairing.triangles},
+                                    {"strips", r.quads_pairing.strips},
+                                    {"strip_quads", r.quads_pairing.strip_quads},
+                                    {"merged_ends", r.quads_pairing.merged_ends},
+                                    {"straight_corners", r.quads_pairing.straight_corners},
+                                    {"centre_splits", r.quads_pairing.centre_splits}};
   // Only with a bound, so reports without one keep their keys.
   if (o.max_deviation > 0) {
     rep["options"]["max_deviation"] = o.max_deviation;

@@ -191,6 +191,30 @@ Plan make_plan(const PolyMesh& mesh, const std::vector<char>* marks, const PairO
   std::size_t triangles = 0;
   for (std::size_t f = 0; f < nf; ++f)
     if (mesh.face_size(f) == 3) node_of[f] = Index(triangles++);
+  // Valence (distinct edges) of every vertex, and which lie on the boundary
+  // (their valence is not counted: qmeval counts interior vertices).
+  std::vector<int> valence(mesh.num_vertices(), 0);
+  std::vector<char> on_boundary(mesh.num_vertices(), 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const Index n = mesh.face_size(f);
+    for (Index i = 0; i < n; ++i) {
+      const Index side = mesh.face_start[f] + i, a = mesh.face(f)[i], b = mesh.face(f)[(i + 1) % n];
+      if (s.opp[side] == kInvalid) on_boundary[a] = on_boundary[b] = 1;
+      if (s.opp[side] == kInvalid || side < s.opp[side]) {
+        ++valence[a];
+        ++valence[b];
+      }
+    }
+  }
+  auto irregular = [&](Index v, int change) {
+    return on_boundary[v] ? 0 : int(valence[v] + change != 4) - int(valence[v] != 4);
+  };
+  // Irregular vertices a merge across `side` (of a triangle) adds.
+  auto merge_change = [&](Index side, bool apex_gains) {
+    const Index f = s.face[side], i = side - mesh.face_start[f];
+    const Index* fv = mesh.face(f);
+    return irregular(fv[i], -1) + irregular(fv[(i + 1) % 3], -1) + (apex_gains ? irregular(fv[(i + 2) % 3], 1) : 0);
+  };
   // Every triangle side starts a strip (a strip from t to u is traced once,
   // from the lower of its two end sides). The walk is reversible, so it
   // cannot cycle without coming back to its start, a triangle: it ends.
@@ -223,6 +247,11 @@ Plan make_plan(const PolyMesh& mesh, const std::vector<char>* marks, const PairO
       const bool end_straight = st.u != kInvalid && chain_side(mesh, marks, st.cut.back());
       st.cost = double(st.quads.size()) + 1.0 + o.chain_crossing_cost * chains +
                 o.straight_corner_cost * (double(start_straight) + double(end_straight));
+      // Two triangles merged into a quad keep their far corners' valence.
+      const bool apex_gains = !st.quads.empty();
+      if (!start_straight) st.cost += o.valence_cost * merge_change(st.cut.front(), apex_gains);
+      if (st.u != kInvalid && !end_straight)
+        st.cost += o.valence_cost * merge_change(s.opp[st.cut.back()], apex_gains);
       p.strips.push_back(std::move(st));
     }
   }

@@ -37,6 +37,11 @@ struct PairOddFacesOptions {
   /// side is a chain edge): that triangle becomes a quad with a straight
   /// corner at the new vertex. Default 4.
   double straight_corner_cost = 4.0;
+  /// Added to a strip's cost for every interior vertex that its merged
+  /// ends make irregular (valence other than 4), taken off for every one
+  /// they make regular: merging a triangle across its side (a, b) takes an
+  /// edge from a and b and gives one to its far corner. Default 2.
+  double valence_cost = 2.0;
   /// Rounds of the improvement of the chosen strips (a cycle of the strip
   /// graph flipped where that makes them shorter). Default 16.
   int improvement_rounds = 16;
