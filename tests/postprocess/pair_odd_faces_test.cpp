@@ -9,6 +9,7 @@
 #include "hquad/mesh/closest_point.h"
 #include "hquad/postprocess/check_mesh.h"
 #include "hquad/postprocess/split_into_quads.h"
+#include "hquad/postprocess/valence_stats.h"
 #include "shapes.h"
 
 using namespace hquad;
@@ -113,6 +114,11 @@ TEST(PairOddFaces, ClosedQuadDominantMeshesBecomeQuadsWithTheirTopology) {
       EXPECT_LT(double(r.mesh.num_vertices()), 1.5 * double(o.mesh.num_vertices()));
     }
     EXPECT_LT(r.mesh.num_vertices(), quads_only_vertex_count(o.mesh) / 2);
+    // No merge takes an edge from an interior vertex of three: none is left
+    // with two (a straight corner) or one (inside a face, which broke the
+    // topology on fandisk).
+    const ValenceStats vs = valence_stats(r.mesh);
+    EXPECT_EQ(vs.histogram.count(1) + vs.histogram.count(2), 0u);
   }
 }
 

@@ -12,6 +12,7 @@
 #include "hquad/errors.h"
 #include "hquad/io/read_mesh.h"
 #include "hquad/postprocess/repair_faces.h"
+#include "hquad/postprocess/surface_deviation.h"
 #include "hquad/postprocess/valence_stats.h"
 #include "hquad/remesh.h"
 #include "remesh_checks.h"
@@ -56,8 +57,12 @@ void expect_no_worse_than_default(const PreparedMesh& pm, const VertexConstraint
       << "irregular vertices, quads-only vs default";
   if (!defects) return;
   const FaceDefects dd = find_face_defects(pm.mesh, def.mesh), dq = find_face_defects(pm.mesh, q.mesh);
-  if (dd.inverted.empty()) EXPECT_EQ(dq.inverted.size(), 0u) << "inverted faces";
-  if (dd.degenerate.empty()) EXPECT_EQ(dq.degenerate.size(), 0u) << "degenerate faces";
+  if (dd.inverted.empty()) {
+    EXPECT_EQ(dq.inverted.size(), 0u) << "inverted faces";
+  }
+  if (dd.degenerate.empty()) {
+    EXPECT_EQ(dq.degenerate.size(), 0u) << "degenerate faces";
+  }
 }
 
 // Distance from p to the nearest output edge (model coordinates).
@@ -201,6 +206,62 @@ TEST(QuadsOnly, CentresAvoidQuadsTurnedAgainstTheSurface) {
   EXPECT_LT(inverted_with, inverted_without);
   EXPECT_GT(inverted_without, 0u);
 }
+
+// --quads-method pair on generated shapes: every face a quad, the topology
+// and the surface kept, on target, with its pairing's stats.
+TEST(QuadsOnly, PairingTrianglesGivesQuadsOnClosedAndOpenShapes) {
+  for (const auto& [name, shape] : {std::make_pair("torus", shapes::torus(60, 24)),
+                                    std::make_pair("genus 2", shapes::slab_with_holes(2, 6)),
+                                    std::make_pair("open cylinder", shapes::cylinder(48, 24))}) {
+    SCOPED_TRACE(name);
+    const PreparedMesh pm = prepare_mesh(shape.poly());
+    RemeshOptions o;
+    o.target_vertices = 1500;
+    o.quads_only = true;
+    o.quads_method = RemeshOptions::QuadsMethod::PairTriangles;
+    const RemeshResult q = remesh(pm, cli_default_constraints(pm, 1500), o);
+    expect_valid(pm, q);
+    expect_all_quads(q.mesh);
+    EXPECT_NEAR(double(q.mesh.num_vertices()), 1500.0, 150.0);
+    EXPECT_EQ(q.quads_pairing.unpaired, 0u);
+  }
+}
+
+namespace {
+class QuadsOnlyPairShared : public ::testing::TestWithParam<std::string> {};
+}  // namespace
+
+// --quads-method pair at 5000 vertices on the three shared meshes where the
+// split of every face folds most (docs/PERFORMANCE.md): every face a quad,
+// valid, on the surface, within 10% of the target, no degenerate face, and
+// fewer inverted faces and a smaller Hausdorff distance than the split's.
+TEST_P(QuadsOnlyPairShared, FewerFoldsAndCloserToTheSurfaceThanTheSplit) {
+  const fs::path path = shared_data("meshes/" + GetParam() + ".obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
+  SCOPED_TRACE(GetParam());
+  const VertexConstraints c = cli_default_constraints(pm, 5000);
+  RemeshOptions o;
+  o.target_vertices = 5000;
+  o.quads_only = true;
+  const RemeshResult split = remesh(pm, c, o);
+  o.quads_method = RemeshOptions::QuadsMethod::PairTriangles;
+  const RemeshResult pair = remesh(pm, c, o);
+  expect_valid(pm, pair);
+  expect_all_quads(pair.mesh);
+  EXPECT_NEAR(double(pair.mesh.num_vertices()), 5000.0, 500.0);
+  const FaceDefects ds = find_face_defects(pm.mesh, split.mesh), dp = find_face_defects(pm.mesh, pair.mesh);
+  EXPECT_EQ(dp.degenerate.size(), 0u);
+  EXPECT_LT(dp.inverted.size(), ds.inverted.size());
+  SurfaceDeviationOptions so;
+  so.samples = 50000;
+  const SurfaceDeviation es = measure_surface_deviation(pm.mesh, split.mesh, so),
+                         ep = measure_surface_deviation(pm.mesh, pair.mesh, so);
+  EXPECT_LT(std::max(ep.input_to_output, ep.output_to_input), std::max(es.input_to_output, es.output_to_input));
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, QuadsOnlyPairShared, ::testing::Values("nefertiti", "octopus", "plane_holes"),
+                         [](const auto& param_info) { return param_info.param; });
 
 INSTANTIATE_TEST_SUITE_P(Meshes, QuadsOnlyShared,
                          ::testing::Values("botijo", "camelhead", "eight_hole", "fandisk", "fertility", "hand", "joint",

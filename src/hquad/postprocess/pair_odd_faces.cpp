@@ -265,7 +265,24 @@ Plan make_plan(const PolyMesh& mesh, const std::vector<char>* marks, const PairO
     if (st.u != kInvalid) ++p.ends[st.u];
     for (Index q : st.quads) ++p.crossings[q];
   }
-  // Which ends are merged into the quad (or triangle) beyond.
+  // Which ends are merged into the quad (or triangle) beyond. A merge takes
+  // the side's edge from both its ends: never from an interior vertex of
+  // three edges or fewer (two would leave a straight corner of two edges,
+  // one a vertex inside a face; fandisk had one) nor from a boundary vertex
+  // of two, counted as the merges are made.
+  auto side_ends = [&](Index side) {
+    const Index f = s.face[side], i = side - mesh.face_start[f], n = mesh.face_size(f);
+    return std::make_pair(mesh.face(f)[i], mesh.face(f)[(i + 1) % n]);
+  };
+  auto can_take_edge = [&](Index side) {
+    const auto [a, b] = side_ends(side);
+    return valence[a] > 3 - on_boundary[a] && valence[b] > 3 - on_boundary[b];
+  };
+  auto take_edge = [&](Index side) {
+    const auto [a, b] = side_ends(side);
+    --valence[a];
+    --valence[b];
+  };
   p.merged.assign(nf, 0);
   p.merge_start.assign(p.strips.size(), 0);
   p.merge_end.assign(p.strips.size(), 0);
@@ -277,15 +294,21 @@ Plan make_plan(const PolyMesh& mesh, const std::vector<char>* marks, const PairO
     if (st.quads.empty()) {
       if (st.u == kInvalid) continue;
       const Index d = apex(mesh, s, s.opp[st.cut.front()]);
-      if (t_ok && p.ends[st.u] == 1 && c != d) p.merge_start[e] = p.merge_end[e] = 1;
+      if (t_ok && p.ends[st.u] == 1 && c != d && can_take_edge(st.cut.front())) {
+        p.merge_start[e] = p.merge_end[e] = 1;
+        take_edge(st.cut.front());
+      }
       continue;
     }
     const Index q0 = st.quads.front(), qk = st.quads.back();
-    p.merge_start[e] = t_ok && p.crossings[q0] == 1 && !contains(mesh, q0, c);
+    p.merge_start[e] = t_ok && p.crossings[q0] == 1 && !contains(mesh, q0, c) && can_take_edge(st.cut.front());
+    if (p.merge_start[e]) take_edge(st.cut.front());
     if (st.u != kInvalid) {
       const Index d = apex(mesh, s, s.opp[st.cut.back()]);
       p.merge_end[e] = p.ends[st.u] == 1 && !chain_side(mesh, marks, st.cut.back()) && p.crossings[qk] == 1 &&
-                       !contains(mesh, qk, d) && !(st.quads.size() == 1 && p.merge_start[e] && c == d);
+                       !contains(mesh, qk, d) && !(st.quads.size() == 1 && p.merge_start[e] && c == d) &&
+                       can_take_edge(st.cut.back());
+      if (p.merge_end[e]) take_edge(st.cut.back());
     }
   }
   for (std::size_t e = 0; e < p.strips.size(); ++e) {
