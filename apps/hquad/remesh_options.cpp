@@ -67,8 +67,8 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
                      "into quads around its centre, new vertices on the surface (not with --triangulate)"));
   keep(cmd->add_option("--quads-method", a.quads_method,
                        "How --quads-only makes every face a quad: split (the net at twice the spacing, every face "
-                       "split; fewer irregular vertices) or pair (the net at the output's density, its triangles "
-                       "paired through strips of quads; the default output's fidelity, fewer folded faces)")
+                       "split; fewer irregular vertices) or pair (the net finer, its triangles paired through strips "
+                       "of quads; fewer folded faces and mostly a lower Hausdorff distance, more irregular vertices)")
            ->check(CLI::IsMember({"split", "pair"}))
            ->capture_default_str());
   const std::size_t before = cmd->get_options().size();

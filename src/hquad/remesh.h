@@ -149,10 +149,11 @@ struct RemeshOptions {
     /// its centre through its edge midpoints (postprocess/split_into_quads.h):
     /// fewer irregular vertices than the default output. The default.
     SplitEveryFace,
-    /// The net at the output's density; its conforming mesh's triangles
-    /// paired through strips of quads (postprocess/pair_odd_faces.h): about
-    /// the default output's fidelity and far fewer folded faces than the
-    /// split, but more irregular vertices than the default output
+    /// The net at the count the output's steering leaves room for (the
+    /// strips add 29-56% on the shared meshes); its conforming mesh's
+    /// triangles paired through strips of quads (postprocess/pair_odd_faces.h):
+    /// fewer folded faces than the split and mostly a lower Hausdorff
+    /// distance, but more irregular vertices than the default output
     /// (docs/PERFORMANCE.md). `--quads-method pair`.
     PairTriangles,
   };

@@ -14,9 +14,9 @@
 // a triangle ending three, and a quad crossed twice, are split around a
 // centre (the connectivity of a Catmull-Clark step). No old vertex moves,
 // new vertices lie on the input surface (on the boundary or chain for
-// sides along one), and the topology is kept. Unlike split_into_quads the
-// vertex count grows by a few percent only, so the net is traced at the
-// output's density and keeps its fidelity.
+// sides along one), and the topology is kept. Unlike split_into_quads (four
+// times the vertices) the count grows by a third or so (29-56% on the
+// shared meshes, the strips being long), so the net is traced much finer.
 #include <vector>
 
 #include "hquad/mesh/features.h"
