@@ -367,6 +367,29 @@ TEST_F(Cli, FeaturesConformingAndTriangulate) {
   for (std::size_t f = 0; f < t.num_faces(); ++f) ASSERT_EQ(t.face_size(f), 3u);
 }
 
+// --quads-method pair: every face a quad (on a box with creases, so the
+// strips meet chains), the pairing in the report; an unknown method is a
+// usage error before any work.
+TEST_F(Cli, QuadsMethodPair) {
+  const fs::path in = write_mesh_file("bumpy.obj", shapes::box(16, 1.0, 0.06, 7).poly());
+  CmdResult r = run("remesh " + in.string() + " " + (dir_ / "p.obj").string() +
+                    " --target-vertices 1500 --quads-only --quads-method pair --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["options"]["quads_method"], "pair");
+  EXPECT_EQ(j["faces_by_size"].size(), 1u);
+  EXPECT_TRUE(j["faces_by_size"].contains("4"));
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  EXPECT_GT(j["quads_only"]["pairing"]["strips"].get<int>(), 0);
+  EXPECT_NEAR(j["vertices"].get<double>(), 1500.0, 150.0);
+  const PolyMesh p = read_mesh((dir_ / "p.obj").string());
+  for (std::size_t f = 0; f < p.num_faces(); ++f) ASSERT_EQ(p.face_size(f), 4u);
+  r = run("remesh " + in.string() + " " + (dir_ / "x.obj").string() + " --quads-only --quads-method blossom");
+  EXPECT_EQ(r.code, 1) << r.err;  // a usage error (docs/ERRORS.md)
+  EXPECT_NE(r.err.find("--quads-method"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.obj"));
+}
+
 TEST_F(Cli, QuadsOnlyAndTheStructureReport) {
   const fs::path in = write_mesh_file("bumpy.obj", shapes::box(16, 1.0, 0.06, 7).poly());
   // Every face a quad; the report's structure keys; the split's object.
