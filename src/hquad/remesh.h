@@ -12,6 +12,7 @@
 #include "hquad/extract/flow_graph.h"
 #include "hquad/postprocess/repair_faces.h"
 #include "hquad/postprocess/simplify_chain_faces.h"
+#include "hquad/postprocess/pair_odd_faces.h"
 #include "hquad/postprocess/split_into_quads.h"
 #include "hquad/field/critical_points.h"
 #include "hquad/field/harmonic.h"
@@ -138,15 +139,29 @@ struct RemeshOptions {
   /// Split every face into triangles at the end (quads along the shorter
   /// diagonal), after the conforming step when both are asked. Default false.
   bool triangulate = false;
-  /// Every output face a quad (postprocess/split_into_quads.h): the net is
-  /// traced at about twice the spacing and every polygon split into quads
-  /// around its centre through its edge midpoints, all new vertices on the
-  /// input surface (on the chain or boundary for edges along one). The net
-  /// is made conforming first (as with `conforming`, which it implies) and
-  /// the target count steers on the split's vertex count. Contradicts
-  /// `triangulate` (OptionError). Default false.
+  /// Every output face a quad, all new vertices on the input surface (on
+  /// the chain or boundary for edges along one). The net is made conforming
+  /// first (as with `conforming`, which it implies), made all quads as
+  /// `quads_method` says, and the target count steers on the final vertex
+  /// count. Contradicts `triangulate` (OptionError). Default false.
   bool quads_only = false;
+  /// How quads_only makes every face a quad.
+  enum class QuadsMethod {
+    /// The net at twice the spacing; every polygon split into quads around
+    /// its centre through its edge midpoints (postprocess/split_into_quads.h):
+    /// fewer irregular vertices than the default output. The default.
+    SplitEveryFace,
+    /// The net at the count the output's steering leaves room for (the
+    /// strips add 29-56% on the shared meshes); its conforming mesh's
+    /// triangles paired through strips of quads (postprocess/pair_odd_faces.h):
+    /// fewer folded faces than the split and mostly a lower Hausdorff
+    /// distance, but more irregular vertices than the default output
+    /// (docs/PERFORMANCE.md). `--quads-method pair`.
+    PairTriangles,
+  };
+  QuadsMethod quads_method = QuadsMethod::SplitEveryFace;
   SplitIntoQuadsOptions quads_split;
+  PairOddFacesOptions quads_pairing;
   PlacementOptions placement;
   ExtractOptions extraction;
   /// Triangles and pentagons left where feature chains cut the net are made
@@ -215,7 +230,8 @@ struct RemeshResult {
   ChainSimplifyStats chain_simplify;  ///< of the pass along feature chains
   ConformStats conform;  ///< of the conforming step, when it ran
   std::size_t joined_t_junctions = 0;  ///< strips joining stopped lines (join_t_junctions)
-  SplitIntoQuadsStats quads_split;     ///< of the split into quads, with quads_only
+  SplitIntoQuadsStats quads_split;     ///< of the split into quads, with quads_only (SplitEveryFace)
+  PairOddFacesStats quads_pairing;     ///< of the pairing of triangles, with quads_only (PairTriangles)
   RepairFacesStats repair;  ///< of the face repair of the output kept
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
