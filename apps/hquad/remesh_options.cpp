@@ -68,9 +68,9 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
   keep(cmd->add_option("--quads-method", a.quads_method,
                        "How --quads-only makes every face a quad: split (the net at twice the spacing, every face "
                        "split; fewer irregular vertices) or pair (the net finer, its triangles paired through strips "
-                       "of quads; fewer folded faces and mostly a lower Hausdorff distance, more irregular vertices)")
-           ->check(CLI::IsMember({"split", "pair"}))
-           ->capture_default_str());
+                       "of quads; fewer folded faces and mostly a lower Hausdorff distance, more irregular vertices); "
+                       "default split")
+           ->check(CLI::IsMember({"split", "pair"})));
   const std::size_t before = cmd->get_options().size();
   add_auto(cmd, a.autoc);
   const std::vector<CLI::Option*> opts = cmd->get_options();
@@ -124,8 +124,7 @@ hquad::api::RemeshRequest remesh_request_of(const RemeshOptionArgs& a, bool spac
   o.conforming = a.conforming;
   o.triangulate = a.triangulate;
   o.quads_only = a.quads_only;
-  o.quads_method = a.quads_method == "pair" ? hquad::RemeshOptions::QuadsMethod::PairTriangles
-                                            : hquad::RemeshOptions::QuadsMethod::SplitEveryFace;
+  o.quads_method = api::parse_quads_method(a.quads_method, a.quads_only);
   o.join_t_junctions = !a.keep_t_junctions;
   request.vary = spacing_given ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
   request.values = spacing_given ? parse_number_list(a.spacing, "--spacing")

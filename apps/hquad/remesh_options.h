@@ -31,7 +31,7 @@ struct RemeshOptionArgs {
   bool conforming = false;
   bool triangulate = false;
   bool quads_only = false;
-  std::string quads_method = "split";  // split (every face split) or pair (triangles paired by strips)
+  std::string quads_method;  // split (every face split; the default) or pair (triangles paired by strips)
   bool keep_t_junctions = false;
   std::string symmetry;        // x, y, z or a list x,y
   std::string symmetry_plane;  // nx,ny,nz,d

@@ -107,6 +107,7 @@ def remesh(
     symmetry_plane: Optional[Sequence[float]] = None,
     symmetry_tolerance: float = 0.001,
     quads_only: bool = False,
+    quads_method: str = "",
     sizing: Optional[npt.ArrayLike] = None,
     sizing_scale: float = 1,
     max_deviation: float = 0,

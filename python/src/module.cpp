@@ -188,8 +188,8 @@ RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object
                       const py::object& field, const py::object& progress_cb, const py::object& auto_seed,
                       const std::optional<double>& cluster_radius, bool diameter, double weld, bool strict,
                       const std::string& symmetry, const std::optional<std::vector<double>>& symmetry_plane,
-                      double symmetry_tolerance, bool quads_only, const py::object& sizing,
-                      double sizing_scale, double max_deviation, long long max_vertices) {
+                      double symmetry_tolerance, bool quads_only, const std::string& quads_method,
+                      const py::object& sizing, double sizing_scale, double max_deviation, long long max_vertices) {
   const api::Progress progress = python_progress(progress_cb);
   api::RemeshRequest request;
   request.symmetry.axes = symmetry;
@@ -210,6 +210,7 @@ RemeshValue remesh_py(const py::handle& V, const py::handle& F, const py::object
   o.conforming = conforming;
   o.triangulate = triangulate;
   o.quads_only = quads_only;
+  o.quads_method = api::parse_quads_method(quads_method, quads_only);
   o.join_t_junctions = !keep_t_junctions;
   request.vary = spacing ? api::RunParameter::Spacing : api::RunParameter::TargetVertices;
   if (!sizing.is_none()) request.sizing_values = values_from_array(sizing, "sizing");
@@ -324,13 +325,13 @@ PYBIND11_MODULE(_hquad, m) {
         py::arg("cluster_radius") = py::none(), py::arg("diameter") = false, py::arg("weld") = default_weld,
         py::arg("strict") = false, py::arg("symmetry") = "", py::arg("symmetry_plane") = py::none(),
         py::arg("symmetry_tolerance") = hquad::SymmetryOptions().tolerance, py::arg("quads_only") = defaults.quads_only,
-        py::arg("sizing") = py::none(), py::arg("sizing_scale") = 1.0,
+        py::arg("quads_method") = "", py::arg("sizing") = py::none(), py::arg("sizing_scale") = 1.0,
         py::arg("max_deviation") = defaults.max_deviation, py::arg("max_vertices") = 0,
         "remesh(V, F, constraints=None, target_vertices=5000, spacing=None, alpha=1, tau=0.5,\n"
         "       weights='cotan', features=True, feature_angle=40, conforming=False, triangulate=False,\n"
         "       keep_t_junctions=False, field=None, progress=None, *, auto_seed=None,\n"
         "       cluster_radius=None, diameter=False, weld, strict=False, symmetry='',\n"
-        "       symmetry_plane=None, symmetry_tolerance=0.001, quads_only=False,\n"
+        "       symmetry_plane=None, symmetry_tolerance=0.001, quads_only=False, quads_method='',\n"
         "       sizing=None, sizing_scale=1, max_deviation=0, max_vertices=0) -> RemeshResult\n\n"
         "sizing: the wanted edge length per input vertex (numpy array), replacing the constant h;\n"
         "scaled to target_vertices, or used as given with target_vertices=None (times sizing_scale).\n"
@@ -340,7 +341,8 @@ PYBIND11_MODULE(_hquad, m) {
         "int32/int64 (or polygons, triangulated). Options as the CLI's: spacing h in model units, or\n"
         "target_vertices when spacing is None; alpha (curvature sensitivity), tau (stop distance),\n"
         "features and feature_angle (sharp edges kept), conforming (quads and triangles only),\n"
-        "triangulate, keep_t_junctions, quads_only (every face a quad; not with triangulate); symmetry ('x', 'x,y', ...) or symmetry_plane (nx, ny, nz, d) for a\n"
+        "triangulate, keep_t_junctions, quads_only (every face a quad; not with triangulate) and quads_method ('split', the\n"
+        "default, or 'pair', as --quads-method); symmetry ('x', 'x,y', ...) or symmetry_plane (nx, ny, nz, d) for a\n"
         "mirror-symmetric output as --symmetry / --symmetry-plane (report['symmetry'] has the input's mirror\n"
         "distance). constraints: dict or path as for field(); field: a Field or u\n"
         "per input vertex, used instead of solving. progress: callable(stage, seconds) after each stage.\n"

@@ -15,6 +15,8 @@ OPTION_SETS = [
     ({"spacing": 0.25, "conforming": True}, ["--spacing", "0.25", "--conforming"]),
     ({"target_vertices": 800, "triangulate": True, "alpha": 0.0}, ["--target-vertices", "800", "--triangulate", "--alpha", "0"]),
     ({"target_vertices": 1000, "quads_only": True}, ["--target-vertices", "1000", "--quads-only"]),
+    ({"target_vertices": 1000, "quads_only": True, "quads_method": "pair"},
+     ["--target-vertices", "1000", "--quads-only", "--quads-method", "pair"]),
 ]
 
 
@@ -164,3 +166,7 @@ def test_result_helpers(sample, sample_constraints_path):
     assert quads.report["irregular_vertices"] == sum(n for k, n in quads.report["valence_histogram"].items() if k != "4")
     with pytest.raises(hquad.OptionError, match="contradict"):
         hquad.remesh(V, F, constraints=sample_constraints_path, target_vertices=600, quads_only=True, triangulate=True)
+    with pytest.raises(hquad.OptionError, match="add --quads-only"):
+        hquad.remesh(V, F, constraints=sample_constraints_path, target_vertices=600, quads_method="pair")
+    with pytest.raises(hquad.OptionError, match="split or pair"):
+        hquad.remesh(V, F, constraints=sample_constraints_path, target_vertices=600, quads_only=True, quads_method="x")

@@ -354,6 +354,11 @@ TEST_F(Cli, QuadsMethodPair) {
   EXPECT_EQ(r.code, 1) << r.err;  // a usage error (docs/ERRORS.md)
   EXPECT_NE(r.err.find("--quads-method"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "x.obj"));
+  // Without --quads-only the method would be ignored: refused instead.
+  r = run("remesh " + in.string() + " " + (dir_ / "x.obj").string() + " --quads-method pair");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(r.err, "hquad: error: --quads-method pair applies to --quads-only output: add --quads-only\n");
+  EXPECT_FALSE(fs::exists(dir_ / "x.obj"));
 }
 
 TEST_F(Cli, QuadsOnlyAndTheStructureReport) {

@@ -310,6 +310,18 @@ VertexData<double> request_sizing(const LoadedMesh& mesh, const RemeshRequest& r
   return out;
 }
 
+RemeshOptions::QuadsMethod parse_quads_method(const std::string& name, bool quads_only) {
+  if (name.empty()) return RemeshOptions::QuadsMethod::SplitEveryFace;
+  if (!quads_only) throw OptionError("--quads-method " + name + " applies to --quads-only output: add --quads-only");
+  if (name == "split") return RemeshOptions::QuadsMethod::SplitEveryFace;
+  if (name == "pair") return RemeshOptions::QuadsMethod::PairTriangles;
+  throw OptionError("--quads-method must be split or pair, not '" + name + "'");
+}
+
+const char* quads_method_name(RemeshOptions::QuadsMethod method) {
+  return method == RemeshOptions::QuadsMethod::PairTriangles ? "pair" : "split";
+}
+
 std::vector<PlannedRun> plan_runs(const RemeshRequest& request) {
   std::vector<PlannedRun> runs = plan_values(request);
   if (runs.size() > 1 && request.output.find("{}") == std::string::npos)

@@ -78,6 +78,14 @@ struct PlannedRun {
   RemeshOptions options;
 };
 
+/// The --quads-only method named `name`: "split" or "pair"; "" is the
+/// default (split). A method given without quads_only is an OptionError, not
+/// an option silently ignored; so is an unknown name.
+RemeshOptions::QuadsMethod parse_quads_method(const std::string& name, bool quads_only);
+
+/// The name parse_quads_method reads for `method` (reports, help).
+const char* quads_method_name(RemeshOptions::QuadsMethod method);
+
 /// Checks the request and expands it into runs, before the mesh is read:
 /// values (positive spacings; whole target counts in [4, 1e8]), the "{}"
 /// a list needs, every output and report path (writable, a mesh extension),

@@ -286,7 +286,7 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
                          {"triangle_pairs", r.quads_split.triangle_pairs},
                          {"faces_split", r.quads_split.faces_split}};
   if (o.quads_only)
-    rep["options"]["quads_method"] = o.quads_method == RemeshOptions::QuadsMethod::PairTriangles ? "pair" : "split";
+    rep["options"]["quads_method"] = quads_method_name(o.quads_method);
   if (o.quads_only && o.quads_method == RemeshOptions::QuadsMethod::PairTriangles)
     rep["quads_only"]["pairing"] = {{"triangles", r.quads_pairing.triangles},
                                     {"strips", r.quads_pairing.strips},
