@@ -20,36 +20,6 @@ using namespace hquad;
 
 namespace {
 
-// `s` with `holes` round holes of radius `radius` (a fraction of the
-// bounding-box diagonal) around vertices spread by farthest-point sampling
-// from vertex 0: the faces whose centroid is inside are removed.
-shapes::Shape with_holes(shapes::Shape s, int holes, double radius) {
-  if (holes == 0) return s;
-  Vec3 lo = s.positions[0], hi = lo;
-  for (const Vec3& p : s.positions) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double r = radius * (hi - lo).norm();
-  std::vector<Index> centres{0};
-  std::vector<double> d(s.positions.size());
-  for (std::size_t v = 0; v < d.size(); ++v) d[v] = (s.positions[v] - s.positions[0]).norm();
-  while (int(centres.size()) < holes) {
-    const Index c = Index(std::max_element(d.begin(), d.end()) - d.begin());
-    centres.push_back(c);
-    for (std::size_t v = 0; v < d.size(); ++v) d[v] = std::min(d[v], (s.positions[v] - s.positions[c]).norm());
-  }
-  std::vector<Triangle> kept;
-  for (const Triangle& t : s.triangles) {
-    const Vec3 m = (s.positions[t[0]] + s.positions[t[1]] + s.positions[t[2]]) / 3.0;
-    bool cut = false;
-    for (Index c : centres) cut = cut || (m - s.positions[c]).norm() < r;
-    if (!cut) kept.push_back(t);
-  }
-  s.triangles = std::move(kept);
-  return s;
-}
-
 const PreparedMesh& holed(int shape, int holes) {
   static std::map<std::pair<int, int>, PreparedMesh> cache;
   const auto key = std::make_pair(shape, holes);
@@ -59,7 +29,7 @@ const PreparedMesh& holed(int shape, int holes) {
   // 1: a cube of 29k vertices with sharp edges (holes at its corners, then
   // the centres of its sides, where the automatic constraints put extrema).
   const shapes::Shape base = shape == 0 ? shapes::uv_sphere(140, 175) : shapes::box(70);
-  return cache.emplace(key, prepare_mesh(with_holes(base, holes, shape == 0 ? 0.015 : 0.01).poly()))
+  return cache.emplace(key, prepare_mesh(shapes::with_holes(base, holes, shape == 0 ? 0.015 : 0.01).poly()))
       .first->second;
 }
 
@@ -82,6 +52,7 @@ void BM_RemeshWithHoles(benchmark::State& state) {
   state.counters["output_vertices"] = double(r.mesh.num_vertices());
   state.counters["attempts"] = r.attempts;
   state.counters["fold_refinements"] = double(r.fold_refinements);
+  state.counters["boundary_refinements"] = double(r.boundary_refinements);
   state.counters["inverted_after"] = double(r.repair.after.inverted.size());
   double total = 0;
   for (const auto& [stage, s] : r.stage_seconds) {

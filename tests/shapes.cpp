@@ -292,4 +292,31 @@ Shape perturbed(Shape s, double amplitude, unsigned seed) {
   return s;
 }
 
+Shape with_holes(Shape s, int holes, double radius) {
+  if (holes == 0 || s.positions.empty()) return s;
+  Vec3 lo = s.positions[0], hi = lo;
+  for (const Vec3& p : s.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double r = radius * (hi - lo).norm();
+  std::vector<Index> centres{0};
+  std::vector<double> d(s.positions.size());
+  for (std::size_t v = 0; v < d.size(); ++v) d[v] = (s.positions[v] - s.positions[0]).norm();
+  while (int(centres.size()) < holes) {
+    const Index c = Index(std::max_element(d.begin(), d.end()) - d.begin());
+    centres.push_back(c);
+    for (std::size_t v = 0; v < d.size(); ++v) d[v] = std::min(d[v], (s.positions[v] - s.positions[c]).norm());
+  }
+  std::vector<Triangle> kept;
+  for (const Triangle& t : s.triangles) {
+    const Vec3 m = (s.positions[t[0]] + s.positions[t[1]] + s.positions[t[2]]) / 3.0;
+    bool cut = false;
+    for (Index c : centres) cut = cut || (m - s.positions[c]).norm() < r;
+    if (!cut) kept.push_back(t);
+  }
+  s.triangles = std::move(kept);
+  return s;
+}
+
 }  // namespace hquad::shapes

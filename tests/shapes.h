@@ -55,5 +55,11 @@ Shape ridge_sheet(int nx, int ny, const std::vector<Segment2>& segments, double 
 /// Moves every vertex by a random offset of up to `amplitude` times the local
 /// edge scale in each coordinate (deterministic for a seed).
 Shape perturbed(Shape s, double amplitude, unsigned seed);
+/// `s` with `holes` round holes of radius `radius` (a fraction of the
+/// bounding-box diagonal) around vertices spread by farthest-point sampling
+/// from vertex 0: the triangles whose centroid is inside are removed (the
+/// vertices stay, unreferenced where a hole took all their triangles). The
+/// same cut as scripts/cut_holes.py.
+Shape with_holes(Shape s, int holes, double radius);
 
 }  // namespace hquad::shapes

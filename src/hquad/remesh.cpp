@@ -381,6 +381,28 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
         r.features_dropped = true;
         seeded.corners.clear();
       }
+      // Near a boundary loop smaller than h the lines ending on it can cross
+      // each other: the net is not a manifold there, or it is one with the
+      // Euler characteristic off and faces turned against the input (joint
+      // with 38 holes: one such face, at the same place in every failed
+      // round). A perturbed stop distance or a finer component keeps such a
+      // tangle and moves the vertex count (every later round a new chance to
+      // fail at another hole); a finer spacing around it, as around folded
+      // faces, clears it where it is, from the first failure on. Failures
+      // away from the boundary keep the schedule below.
+      if (options.refine_near_boundary_defects && !m.boundary_loops().empty()) {
+        std::vector<Index> located = topology_defect_vertices(ex.mesh);
+        if (located.empty() && chk.manifold())
+          for (Index f : find_face_defects(m, ex.mesh, options.repair, repair_grid()).inverted)
+            for (Index k = 0; k < ex.mesh.face_size(f); ++k) located.push_back(ex.mesh.face(f)[k]);
+        const std::vector<Index> near = near_input_boundary(m, ex.vertex_points, located, 1.5 * h);
+        if (!near.empty()) {
+          po.tau = options.tau;
+          refine_around(m, ex.vertex_points, near, 1.5 * h, 0.8, local_scale);
+          ++r.boundary_refinements;
+          continue;
+        }
+      }
       // First a slightly different net at the same density (a perturbed stop
       // distance); if that fails too, a finer spacing where the output was wrong.
       if (retries % 2 == 1) {
@@ -593,6 +615,7 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
     RemeshResult s = remesh_net(input, u, again);
     s.attempts += r.attempts;
     s.fold_refinements += r.fold_refinements;
+    s.boundary_refinements += r.boundary_refinements;
     for (const auto& [stage, seconds] : r.stage_seconds) {
       bool found = false;
       for (auto& e : s.stage_seconds)
@@ -605,6 +628,7 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
     if (std::abs(double(s.mesh.num_vertices()) - target) < std::abs(got - target)) return s;
     r.attempts = s.attempts;
     r.fold_refinements = s.fold_refinements;
+    r.boundary_refinements = s.boundary_refinements;
     r.stage_seconds = std::move(s.stage_seconds);
   } catch (const InternalError&) {
     // The first output stands.

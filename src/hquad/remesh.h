@@ -123,6 +123,15 @@ struct RemeshOptions {
   /// Hausdorff distance). Defaults true and 6.
   bool refine_around_defects = true;
   int defect_refinement_after = 6;
+  /// After a failed round on an input with boundary loops, make the
+  /// spacing 0.8 times finer within 1.5 h of the failure at once, where it
+  /// lies within 1.5 h of a boundary loop: the output's non-manifold
+  /// vertices or, in an output that is a manifold with the wrong Euler
+  /// characteristic, the corners of its faces turned against the input
+  /// (lines ending on a loop smaller than h that cross each other). Such a
+  /// round perturbs nothing else (report: boundary_refinements). Default
+  /// true.
+  bool refine_near_boundary_defects = true;
   /// Split the input's triangles 1-to-4 first where they are many spacings
   /// wide (refine_coarse_input.h), so the net can be seeded densely enough;
   /// the output still lies on (and refers to) the input. Default true.
@@ -212,6 +221,7 @@ struct RemeshResult {
   std::size_t gradient_lines = 0, isolines = 0;
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
   std::size_t fold_refinements = 0;         ///< rounds made finer around faces left folded
+  std::size_t boundary_refinements = 0;     ///< failed rounds made finer around a failure near a boundary loop
   /// Input components written as their own input triangles (no net fitted them).
   std::size_t input_components_kept = 0;
   /// Of those, components that are not small but whose net failed in every

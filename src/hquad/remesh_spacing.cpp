@@ -124,4 +124,40 @@ void refine_around(const TriMesh& m, const std::vector<SurfacePoint>& points, co
     if (dist[v] <= radius) local[v] = std::max(0.3, local[v] * factor);
 }
 
+std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<SurfacePoint>& points,
+                                       const std::vector<Index>& vertices, double radius) {
+  if (vertices.empty()) return {};
+  std::vector<double> dist(m.num_vertices(), std::numeric_limits<double>::infinity());
+  std::vector<Index> queue;
+  for (const auto& loop : m.boundary_loops())
+    for (Index he : loop) {
+      dist[m.from(he)] = 0;
+      queue.push_back(m.from(he));
+    }
+  // Breadth first over the input's edges from every boundary vertex, as in
+  // refine_around; a surface point is as near as the nearest corner of its
+  // edge or face.
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    const Index v = queue[k];
+    m.for_each_neighbour(v, [&](Index w) {
+      const double d = dist[v] + (m.position(w) - m.position(v)).norm();
+      if (d < dist[w] && d <= radius) {
+        dist[w] = d;
+        queue.push_back(w);
+      }
+    });
+  }
+  std::vector<Index> out;
+  for (Index v : vertices) {
+    const SurfacePoint& p = points[v];
+    bool near = false;
+    if (p.kind == SurfacePoint::Kind::Vertex) near = dist[p.element] <= radius;
+    else if (p.kind == SurfacePoint::Kind::Edge) near = dist[m.from(p.element)] <= radius || dist[m.to(p.element)] <= radius;
+    else
+      for (Index c : m.triangle(p.element)) near = near || dist[c] <= radius;
+    if (near) out.push_back(v);
+  }
+  return out;
+}
+
 }  // namespace hquad::remesh_detail

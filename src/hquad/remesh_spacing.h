@@ -39,4 +39,10 @@ std::vector<double> sizing_factors(const TriMesh& m, const VertexData<double>& s
 void refine_around(const TriMesh& m, const std::vector<SurfacePoint>& points, const std::vector<Index>& vertices,
                    double radius, double factor, std::vector<double>& local);
 
+/// Those of the given output vertices (`points[k]` on the input) within
+/// `radius` along the input's edges of a boundary vertex of the input, in
+/// the order given.
+std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<SurfacePoint>& points,
+                                       const std::vector<Index>& vertices, double radius);
+
 }  // namespace hquad::remesh_detail

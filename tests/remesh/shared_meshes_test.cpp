@@ -14,6 +14,7 @@
 #include "hquad/postprocess/repair_faces.h"
 #include "hquad/remesh.h"
 #include "remesh_checks.h"
+#include "shapes.h"
 #include "shared_data.h"
 
 namespace fs = std::filesystem;
@@ -117,6 +118,34 @@ TEST(SharedGenusOne, TwoLoopsOnTheKnotGiveNoSingularVertex) {
   for (Index v = 0; v < r.mesh.num_vertices(); ++v)
     if (!r.straight_vertices[v] && val[v] != 4) ++singular;
   EXPECT_EQ(singular, 0);
+}
+
+// Many boundary loops smaller than the spacing (issue 12): joint with 38
+// holes cut as scripts/cut_holes.py does (radius 0.01 of the diagonal, about
+// one output spacing). Lines ending on such a hole crossed each other there:
+// the net was a manifold with chi -42 for -40 at the same hole in every
+// round, the retries perturbed the whole net (10 rounds, then the feature
+// chains were dropped). Refined around the tangle it passes on the next
+// round and keeps its chains.
+TEST(SharedBoundaryLoops, JointWith38HolesKeepsItsFeaturesInFewRounds) {
+  const fs::path path = shared_data("meshes/joint.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  const PolyMesh in = read_mesh(path.string());
+  shapes::Shape s;
+  s.positions = in.positions;
+  for (std::size_t f = 0; f < in.num_faces(); ++f) {
+    ASSERT_EQ(in.face_size(f), 3u);
+    s.triangles.push_back({in.face(f)[0], in.face(f)[1], in.face(f)[2]});
+  }
+  const PreparedMesh pm = prepare_mesh(shapes::with_holes(s, 38, 0.01).poly());
+  ASSERT_EQ(pm.mesh.boundary_loops().size(), 38u);
+  const RemeshResult r = remesh(pm, cli_default_constraints(pm, 5000), RemeshOptions{});
+  expect_valid(pm, r);
+  EXPECT_NEAR(double(r.mesh.num_vertices()), 5000.0, 500.0);
+  EXPECT_GT(r.boundary_refinements, 0u);
+  EXPECT_FALSE(r.features_dropped);
+  EXPECT_LE(r.attempts, 6);
+  EXPECT_EQ(find_face_defects(pm.mesh, r.mesh).inverted.size(), 0u);
 }
 
 // The awkward real meshes: each is repaired and remeshed, or refused cleanly.

@@ -266,6 +266,7 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"straight_vertices", std::count(r.straight_vertices.begin(), r.straight_vertices.end(), 1)},
               {"joined_t_junctions", r.joined_t_junctions},
               {"fold_refinements", r.fold_refinements},
+              {"boundary_refinements", r.boundary_refinements},
               {"input_components_kept", r.input_components_kept},
               {"input_subdivisions", r.input_subdivisions},
               {"features", features_report(r)},
