@@ -392,9 +392,16 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       // away from the boundary keep the schedule below.
       if (options.refine_near_boundary_defects && !m.boundary_loops().empty()) {
         std::vector<Index> located = topology_defect_vertices(ex.mesh);
+        // Turned faces only count in a component whose Euler characteristic
+        // is off: elsewhere they are the repair's business, and refining
+        // there would leave the failure where it is (ogre: a closed part
+        // failing while the turned faces lie by another part's rim).
         if (located.empty() && chk.manifold())
-          for (Index f : find_face_defects(m, ex.mesh, options.repair, repair_grid()).inverted)
+          for (Index f : find_face_defects(m, ex.mesh, options.repair, repair_grid()).inverted) {
+            const Index c = component_of(m, ex.vertex_points[ex.mesh.face(f)[0]]);
+            if (got_chi[c] == want_chi[c]) continue;
             for (Index k = 0; k < ex.mesh.face_size(f); ++k) located.push_back(ex.mesh.face(f)[k]);
+          }
         const std::vector<Index> near = near_input_boundary(m, ex.vertex_points, located, 1.5 * h);
         if (!near.empty()) {
           po.tau = options.tau;
