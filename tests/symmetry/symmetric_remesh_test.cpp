@@ -511,6 +511,24 @@ TEST(SharedSymmetricCoarse, AnEdgeAcrossThePartBetweenSeamVerticesIsMadeFinerAwa
   EXPECT_TRUE(noted) << "the finer remesh is noted";
 }
 
+// The seam is a boundary of the part, not of the input: the part's rounds
+// keep the whole-part refinement there. With the local refinement by
+// boundary loops (RemeshOptions::refine_near_boundary_defects) on in the
+// part, the octopus about y at the default target failed every round by a
+// cut eye and ended in exit 4 (the seam not welded whole).
+TEST(SharedSymmetricSeam, OctopusAboutYAtTheDefaultTargetIsWelded) {
+  const fs::path path = shared_data("meshes/octopus.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  SymRun run{api::load_mesh(path.string()), {}, {}};
+  api::RemeshRequest request;
+  request.symmetry = axes("y");
+  ASSERT_NO_THROW(run.result = api::compute_runs(run.mesh, request, api::plan_memory_runs(request)));
+  const RemeshResult& r = run.result.runs.at(0).result;
+  expect_exact_mirror(r.mesh, run.result.symmetry.planes.at(0).plane);
+  EXPECT_TRUE(r.check.manifold() && r.check.closed());
+  EXPECT_EQ(r.boundary_refinements, 0u);
+}
+
 // --quads-only cannot mend a seam corner (it would make triangles), so an
 // inner vertex of the part on the plane, whose mirror copy would coincide
 // with it, makes the part finer and, failing that, the run an error: never

@@ -279,6 +279,11 @@ AutoConstraintSummary summary_on_input(const SymmetricPart& part, const LoadedMe
 }
 
 RemeshOptions part_options(const SymmetricPart& part, RemeshOptions options) {
+  // The seam is a boundary of the cut, not of the input: a failure by it (an
+  // octopus eye cut in half, smaller than the net) needs the whole part
+  // finer, which the local refinement by boundary loops would put off round
+  // after round (octopus about y: exit 4 with it).
+  options.refine_near_boundary_defects = false;
   if (options.spacing > 0) return options;
   const double copies = double(1u << part.report.planes.size());
   // The spacing the pipeline starts from for the whole output (its area
