@@ -55,8 +55,9 @@ void expect_all_quads_same_topology(const OnSurface& o, const SplitIntoQuadsResu
   EXPECT_EQ(after.boundary_loops, before.boundary_loops);
   EXPECT_EQ(after.euler_characteristic(), before.euler_characteristic());
   EXPECT_EQ(r.mesh.num_vertices(), quads_only_vertex_count(o.mesh, nullptr, options));
-  if (!options.pair_triangles)
+  if (!options.pair_triangles) {
     EXPECT_EQ(r.mesh.num_vertices(), o.mesh.num_vertices() + edges_of(o.mesh) + o.mesh.num_faces());
+  }
   ASSERT_EQ(r.vertex_points.size(), r.mesh.num_vertices());
   // The old vertices are unchanged and first; every new one lies on the
   // input surface where its surface point says.
