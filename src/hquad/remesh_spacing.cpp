@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "hquad/mesh/ring_signs.h"
+#include "hquad/postprocess/pair_odd_faces.h"
+#include "hquad/postprocess/split_into_quads.h"
 
 namespace hquad {
 
@@ -174,6 +176,53 @@ std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<Surfa
     if (near) out.push_back(v);
   }
   return out;
+}
+
+bool split_every_face(const RemeshOptions& o) {
+  return o.quads_only && o.quads_method == RemeshOptions::QuadsMethod::SplitEveryFace;
+}
+bool pairs_triangles(const RemeshOptions& o) {
+  return o.quads_only && o.quads_method == RemeshOptions::QuadsMethod::PairTriangles;
+}
+double net_target_vertices(const RemeshOptions& o) {
+  return split_every_face(o) ? double(o.target_vertices) / 4.0 : double(o.target_vertices);
+}
+
+double quads_only_count(const PolyMesh& mesh, const std::vector<char>* marks, const RemeshOptions& o) {
+  return split_every_face(o) ? double(quads_only_vertex_count(mesh, marks, o.quads_split))
+                             : double(pair_odd_faces_vertex_count(mesh, marks, o.quads_pairing));
+}
+
+bool fixed_spacing(const RemeshOptions& o) { return o.spacing > 0 || (!o.sizing.empty() && o.target_vertices == 0); }
+
+double first_spacing(const TriMesh& m, const DirectionalCurvature* curvature, const CriticalSeeds& seeds,
+                     const std::vector<double>& sizing, double sizing_reference, const RemeshOptions& options) {
+  const bool fixed = fixed_spacing(options);
+  // The area estimate (area_spacing); later attempts correct from the count.
+  // A sizing field enters as factors of its reference spacing, which takes
+  // the place of h when the field is used as given.
+  // With quads_only a given spacing (or a sizing field as given) is the
+  // output's: the net is traced at twice it, and the split halves every edge.
+  const double net_factor = split_every_face(options) ? 2.0 : 1.0;
+  double h = options.spacing > 0 ? net_factor * options.spacing
+             : fixed            ? net_factor * sizing_reference
+                                : area_spacing(surface_area(m), net_target_vertices(options));
+  if (!fixed && options.alpha > 0) {
+    // The curvature-adaptive spacing is h times a factor below 1: a net has
+    // about the integral of 1 / (h1 h2) vertices; scale h so that matches.
+    const std::vector<double> ones(m.num_components(), 1.0);
+    RemeshOptions unit = options;
+    unit.critical_factor = 1.0;
+    const SpacingField sf = spacing_for(m, curvature, h, seeds, unit, ones, nullptr, &sizing);
+    double density = 0;
+    for (Index f = 0; f < m.num_faces(); ++f) {
+      double inv = 0;
+      for (Index v : m.triangle(f)) inv += 1.0 / (sf.h1[v] * sf.h2[v]);
+      density += m.face_area(f) * inv / 3.0;
+    }
+    if (density > 0) h *= std::sqrt(1.08 * density / net_target_vertices(options));
+  }
+  return h;
 }
 
 }  // namespace hquad::remesh_detail

@@ -70,4 +70,31 @@ void refine_around(const TriMesh& m, const std::vector<SurfacePoint>& points, co
 std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<SurfacePoint>& points,
                                        const std::vector<Index>& vertices, double radius);
 
+/// With quads_only and the split of every face (the default method).
+bool split_every_face(const RemeshOptions& o);
+/// With quads_only and the pairing of triangles (--quads-method pair).
+bool pairs_triangles(const RemeshOptions& o);
+
+/// The vertex count the net itself should have for the target: with
+/// quads_only every polygon is split into quads afterwards, V + E + F
+/// vertices, about four times the net's (E ~ 2V and F ~ V in a quad net).
+/// With the pairing of triangles the net is the output's, a few percent
+/// short of it (the strips' new vertices), which quads_only_count includes.
+double net_target_vertices(const RemeshOptions& o);
+
+/// The output's vertex count with quads_only, exact for a conforming mesh
+/// (`marks`: its feature vertices, or null).
+double quads_only_count(const PolyMesh& mesh, const std::vector<char>* marks, const RemeshOptions& o);
+
+/// h stays as given (no correction towards a count): a spacing, or a sizing
+/// field without a target.
+bool fixed_spacing(const RemeshOptions& o);
+
+/// The spacing the first round traces with: the one given, the sizing
+/// field's reference when it is used as given, or the estimate for the
+/// target count (`sizing`: the field's factors, empty = none; `curvature`:
+/// see spacing_curvature, null with alpha 0).
+double first_spacing(const TriMesh& m, const DirectionalCurvature* curvature, const CriticalSeeds& seeds,
+                     const std::vector<double>& sizing, double sizing_reference, const RemeshOptions& options);
+
 }  // namespace hquad::remesh_detail
