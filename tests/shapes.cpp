@@ -10,6 +10,20 @@
 
 namespace hquad::shapes {
 
+std::vector<double> Shape::xyz() const {
+  std::vector<double> out;
+  out.reserve(3 * positions.size());
+  for (const Vec3& p : positions) out.insert(out.end(), {p.x(), p.y(), p.z()});
+  return out;
+}
+
+std::vector<std::vector<Index>> Shape::face_lists() const {
+  std::vector<std::vector<Index>> out;
+  out.reserve(triangles.size());
+  for (const Triangle& t : triangles) out.push_back({t[0], t[1], t[2]});
+  return out;
+}
+
 PolyMesh Shape::poly() const {
   PolyMesh p;
   p.positions = positions;

@@ -13,6 +13,10 @@ struct Shape {
   std::vector<Triangle> triangles;
   TriMesh mesh() const { return TriMesh::build(positions, triangles); }
   PolyMesh poly() const;
+  /// The positions as x, y, z of each vertex in turn, and the triangles as
+  /// face lists: the arrays api::load_mesh (and the Python module) take.
+  std::vector<double> xyz() const;
+  std::vector<std::vector<Index>> face_lists() const;
 };
 
 /// Flat nx-by-ny grid over [0,w]x[0,h] at z = 0; `alternate` flips every other

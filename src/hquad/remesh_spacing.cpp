@@ -22,6 +22,27 @@ double area_spacing(double area, double vertices) { return std::sqrt(1.08 * area
 
 namespace hquad::remesh_detail {
 
+namespace {
+
+// Distances along the input's edges from the vertices in `queue` (at their
+// `dist`), breadth first up to `radius`; `queue` grows with every vertex
+// reached. Not a shortest path search: a vertex is queued again whenever it
+// is reached shorter, which within a few spacings costs less than a heap.
+void spread_distances(const TriMesh& m, double radius, std::vector<double>& dist, std::vector<Index>& queue) {
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    const Index v = queue[k];
+    m.for_each_neighbour(v, [&](Index w) {
+      const double d = dist[v] + (m.position(w) - m.position(v)).norm();
+      if (d < dist[w] && d <= radius) {
+        dist[w] = d;
+        queue.push_back(w);
+      }
+    });
+  }
+}
+
+}  // namespace
+
 CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const VertexData<double>& u) {
   CriticalSeeds s;
   for (const CriticalSet& set : cp.sets) {
@@ -127,17 +148,7 @@ void refine_around(const TriMesh& m, const std::vector<SurfacePoint>& points, co
     dist[seed] = 0;
     queue.push_back(seed);
   }
-  // Breadth first over the input's edges, with distances along them.
-  for (std::size_t k = 0; k < queue.size(); ++k) {
-    const Index v = queue[k];
-    m.for_each_neighbour(v, [&](Index w) {
-      const double d = dist[v] + (m.position(w) - m.position(v)).norm();
-      if (d < dist[w] && d <= radius) {
-        dist[w] = d;
-        queue.push_back(w);
-      }
-    });
-  }
+  spread_distances(m, radius, dist, queue);
   for (Index v = 0; v < m.num_vertices(); ++v)
     if (dist[v] <= radius) local[v] = std::max(0.3, local[v] * factor);
 }
@@ -152,19 +163,8 @@ std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<Surfa
       dist[m.from(he)] = 0;
       queue.push_back(m.from(he));
     }
-  // Breadth first over the input's edges from every boundary vertex, as in
-  // refine_around; a surface point is as near as the nearest corner of its
-  // edge or face.
-  for (std::size_t k = 0; k < queue.size(); ++k) {
-    const Index v = queue[k];
-    m.for_each_neighbour(v, [&](Index w) {
-      const double d = dist[v] + (m.position(w) - m.position(v)).norm();
-      if (d < dist[w] && d <= radius) {
-        dist[w] = d;
-        queue.push_back(w);
-      }
-    });
-  }
+  // A surface point is as near as the nearest corner of its edge or face.
+  spread_distances(m, radius, dist, queue);
   std::vector<Index> out;
   for (Index v : vertices) {
     const SurfacePoint& p = points[v];

@@ -36,17 +36,6 @@ class Api : public ::testing::Test {
   test::ScratchDir dir_{"api"};
 };
 
-std::vector<double> xyz_of(const shapes::Shape& s) {
-  std::vector<double> xyz;
-  for (const Vec3& p : s.positions) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
-  return xyz;
-}
-std::vector<std::vector<Index>> faces_of(const shapes::Shape& s) {
-  std::vector<std::vector<Index>> f;
-  for (const Triangle& t : s.triangles) f.push_back({t[0], t[1], t[2]});
-  return f;
-}
-
 template <class E, class F>
 std::string message_of(F&& f) {
   try {
@@ -73,7 +62,7 @@ TEST_F(Api, ArraysLoadLikeTheFileAndBadArraysNameTheItem) {
   };
   const api::LoadedMesh from_file = api::load_mesh(p.string(), {}, progress);
   EXPECT_EQ(stages, (std::vector<std::string>{"read", "prepare"}));
-  const api::LoadedMesh from_arrays = api::load_mesh(xyz_of(s), faces_of(s), "arrays");
+  const api::LoadedMesh from_arrays = api::load_mesh(s.xyz(), s.face_lists(), "arrays");
   api::Json a = api::mesh_report(from_file), b = api::mesh_report(from_arrays);
   EXPECT_EQ(b["file"], "arrays");
   a.erase("file");
@@ -81,21 +70,21 @@ TEST_F(Api, ArraysLoadLikeTheFileAndBadArraysNameTheItem) {
   EXPECT_EQ(a, b);
   EXPECT_EQ(a["genus"], 1);
 
-  std::vector<double> xyz = xyz_of(s);
+  std::vector<double> xyz = s.xyz();
   xyz[4] = std::nan("");
-  EXPECT_EQ(message_of<InputError>([&] { api::mesh_from_arrays(xyz, faces_of(s), "m"); }),
+  EXPECT_EQ(message_of<InputError>([&] { api::mesh_from_arrays(xyz, s.face_lists(), "m"); }),
             "m: vertex 1 has a NaN or infinite y coordinate");
-  auto faces = faces_of(s);
+  auto faces = s.face_lists();
   faces[7][2] = 9999;
-  EXPECT_EQ(message_of<InputError>([&] { api::mesh_from_arrays(xyz_of(s), faces, "m"); }),
+  EXPECT_EQ(message_of<InputError>([&] { api::mesh_from_arrays(s.xyz(), faces, "m"); }),
             "m: face 7 refers to vertex 9999 but there are only 288 vertices");
-  faces = faces_of(s);
+  faces = s.face_lists();
   faces[3].pop_back();
-  EXPECT_EQ(message_of<InputError>([&] { api::mesh_from_arrays(xyz_of(s), faces, "m"); }),
+  EXPECT_EQ(message_of<InputError>([&] { api::mesh_from_arrays(s.xyz(), faces, "m"); }),
             "m: face 3 has 2 vertices; a face needs at least 3");
-  xyz = xyz_of(s);
+  xyz = s.xyz();
   xyz.pop_back();
-  EXPECT_EQ(message_of<InputError>([&] { api::mesh_from_arrays(xyz, faces_of(s), "m"); }),
+  EXPECT_EQ(message_of<InputError>([&] { api::mesh_from_arrays(xyz, s.face_lists(), "m"); }),
             "m: 863 coordinates is not a whole number of vertices (3 per vertex)");
 }
 
@@ -126,7 +115,7 @@ TEST_F(Api, RepairReportHasEveryCountOnce) {
 
 TEST_F(Api, ConstraintChoices) {
   const auto s = shapes::cylinder(12, 30, 1.0, 8.0);
-  const api::LoadedMesh l = api::load_mesh(xyz_of(s), faces_of(s), "cyl");
+  const api::LoadedMesh l = api::load_mesh(s.xyz(), s.face_lists(), "cyl");
   std::vector<std::string> notes;
   api::Progress progress;
   progress.note = [&](const std::string& t) { notes.push_back(t); };
@@ -170,7 +159,7 @@ TEST_F(Api, ConstraintChoices) {
 
 TEST_F(Api, FieldFileRoundTripAndMismatch) {
   const auto s = shapes::torus(40, 16);
-  const api::LoadedMesh l = api::load_mesh(xyz_of(s), faces_of(s), "torus");
+  const api::LoadedMesh l = api::load_mesh(s.xyz(), s.face_lists(), "torus");
   api::ConstraintRequest d;
   d.diameter = true;
   const api::ChosenConstraints c = api::choose_constraints(d, l, 0);
@@ -184,7 +173,7 @@ TEST_F(Api, FieldFileRoundTripAndMismatch) {
   write_file_atomically(p.string(), api::field_file_contents(p.string(), l, f.u));
   EXPECT_EQ(api::read_field_for(p.string(), l.prepared), f.u);
   const auto other = shapes::torus(30, 12);
-  const api::LoadedMesh lo = api::load_mesh(xyz_of(other), faces_of(other), "other");
+  const api::LoadedMesh lo = api::load_mesh(other.xyz(), other.face_lists(), "other");
   const std::string m = message_of<OptionError>([&] { api::read_field_for(p.string(), lo.prepared); });
   EXPECT_NE(m.find("does not belong to this mesh: 640 vertices, the prepared mesh has 360"), std::string::npos) << m;
   // The report of the field has the keys `hquad field --json` prints.
@@ -225,7 +214,7 @@ TEST_F(Api, StagedOutputWritesAllOrNothing) {
 
 TEST_F(Api, MultiValueRunsWriteEveryOutputOrNone) {
   const auto s = shapes::torus(60, 24);
-  const api::LoadedMesh l = api::load_mesh(xyz_of(s), faces_of(s), "torus");
+  const api::LoadedMesh l = api::load_mesh(s.xyz(), s.face_lists(), "torus");
   api::RemeshRequest req;
   req.output = (dir_ / "m_{}.obj").string();
   req.report = (dir_ / "m.json").string();

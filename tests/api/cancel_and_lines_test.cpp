@@ -16,11 +16,7 @@ namespace {
 
 api::LoadedMesh torus() {
   const auto s = shapes::torus(60, 24);
-  std::vector<double> xyz;
-  for (const Vec3& p : s.positions) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
-  std::vector<std::vector<Index>> faces;
-  for (const Triangle& t : s.triangles) faces.push_back({t[0], t[1], t[2]});
-  return api::load_mesh(xyz, faces, "torus");
+  return api::load_mesh(s.xyz(), s.face_lists(), "torus");
 }
 
 }  // namespace

@@ -14,24 +14,9 @@
 namespace fs = std::filesystem;
 using namespace hquad;
 
-namespace {
-
-std::vector<double> xyz_of(const shapes::Shape& s) {
-  std::vector<double> xyz;
-  for (const Vec3& p : s.positions) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
-  return xyz;
-}
-std::vector<std::vector<Index>> faces_of(const shapes::Shape& s) {
-  std::vector<std::vector<Index>> f;
-  for (const Triangle& t : s.triangles) f.push_back({t[0], t[1], t[2]});
-  return f;
-}
-
-}  // namespace
-
 TEST(MemoryRuns, SameMeshAsTheWrittenRunAndNoFile) {
   const auto s = shapes::torus(60, 24);
-  const api::LoadedMesh l = api::load_mesh(xyz_of(s), faces_of(s), "torus");
+  const api::LoadedMesh l = api::load_mesh(s.xyz(), s.face_lists(), "torus");
   const fs::path dir = fs::temp_directory_path() / ("hquad_memory_runs_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   api::RemeshRequest file_req;
@@ -62,7 +47,7 @@ TEST(MemoryRuns, SameMeshAsTheWrittenRunAndNoFile) {
 
 TEST(MemoryRuns, GivenFieldIsUsedAndChecked) {
   const auto s = shapes::torus(60, 24);
-  const api::LoadedMesh l = api::load_mesh(xyz_of(s), faces_of(s), "torus");
+  const api::LoadedMesh l = api::load_mesh(s.xyz(), s.face_lists(), "torus");
   api::ConstraintRequest creq;
   creq.diameter = true;
   const api::ChosenConstraints chosen = api::choose_constraints(creq, l, 0);

@@ -27,18 +27,6 @@ using namespace hquad::testing_util;
 
 namespace {
 
-std::vector<double> xyz_of(const shapes::Shape& s) {
-  std::vector<double> xyz;
-  for (const Vec3& p : s.positions) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
-  return xyz;
-}
-
-std::vector<std::vector<Index>> faces_of(const shapes::Shape& s) {
-  std::vector<std::vector<Index>> f;
-  for (const Triangle& t : s.triangles) f.push_back({t[0], t[1], t[2]});
-  return f;
-}
-
 SymmetryPlane axis_plane(int axis, double offset) {
   SymmetryPlane p;
   p.axis = axis;
@@ -55,7 +43,7 @@ struct SymRun {
 
 SymRun symmetric_run(const shapes::Shape& s, const SymmetryOptions& sym, std::size_t target = 3000,
                   bool conforming = false, bool triangulate = false, bool features = true) {
-  SymRun run{api::load_mesh(xyz_of(s), faces_of(s), "shape"), {}, {}};
+  SymRun run{api::load_mesh(s.xyz(), s.face_lists(), "shape"), {}, {}};
   api::RemeshRequest request;
   request.options.target_vertices = target;
   request.options.conforming = conforming;
@@ -426,7 +414,7 @@ TEST(SymmetricRemesh, WholeInputConstraintsAreMovedOntoThePart) {
   const shapes::Shape torus = shapes::torus(64, 24);
   for (int mode = 0; mode < 3; ++mode) {
     SCOPED_TRACE(mode == 0 ? "diameter" : mode == 1 ? "file" : "auto seed");
-    api::LoadedMesh l = api::load_mesh(xyz_of(torus), faces_of(torus), "torus");
+    api::LoadedMesh l = api::load_mesh(torus.xyz(), torus.face_lists(), "torus");
     api::RemeshRequest request;
     request.options.target_vertices = 2000;
     request.symmetry = axes("x");
@@ -471,7 +459,7 @@ TEST(SymmetricRemesh, ANegativeAxisNormalKeepsTheOtherSide) {
   EXPECT_GT(p.signed_distance(Vec3(0, 0, 0)), 0);
   EXPECT_EQ(p.project(Vec3(1, 2, 3)), Vec3(1, 2, 0.25));
   const shapes::Shape s = shapes::uv_sphere(16, 24);
-  api::LoadedMesh l = api::load_mesh(xyz_of(s), faces_of(s), "sphere");
+  api::LoadedMesh l = api::load_mesh(s.xyz(), s.face_lists(), "sphere");
   api::RemeshRequest request;
   request.options.target_vertices = 800;
   request.symmetry = o;
