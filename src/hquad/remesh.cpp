@@ -117,6 +117,7 @@ RemeshResult remesh_once(const PreparedMesh& input, VertexData<double> u, const 
       const RefinedInput fine = refine_input(input, u, levels);
       RemeshOptions fine_options = options;
       fine_options.curvature.reset();  // of the coarse mesh
+      fine_options.input_grid.reset();
       if (!options.sizing.empty()) fine_options.sizing = sizing_on_refined(m, fine, options.sizing);
       RemeshResult r = remesh_to_target(fine.prepared, fine.u, fine_options);
       for (SurfacePoint& p : r.vertex_points) p = to_input_point(m, fine, p);

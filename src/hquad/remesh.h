@@ -215,6 +215,12 @@ struct RemeshOptions {
   /// mesh: one with another vertex count is an InternalError. Not an input
   /// a user sets: the output is the same with or without it.
   std::shared_ptr<const CurvatureField> curvature;
+  /// The input's triangles in a grid for the face repair's closest-triangle
+  /// queries, when it was built already (the API builds it beside the field
+  /// solve, which it does not depend on); empty, or one built on another
+  /// mesh = built here when the repair first needs it. Not an input a user
+  /// sets: the output is the same with or without it.
+  std::shared_ptr<const InputTriangleGrid> input_grid;
 };
 
 /// One traced flow line as a polyline, for display.

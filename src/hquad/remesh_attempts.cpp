@@ -9,6 +9,7 @@
 #include "hquad/errors.h"
 #include "hquad/keep_input_components.h"
 #include "hquad/postprocess/collapse_short_edges.h"
+#include "hquad/postprocess/input_triangle_grid.h"
 #include "hquad/remesh_option_checks.h"
 #include "hquad/remesh_post_process.h"
 #include "hquad/remesh_spacing.h"
@@ -131,8 +132,10 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     return c;
   }();
 
-  // The input's triangles in a grid for the repair's defect test, built once.
+  // The input's triangles in a grid for the repair's defect test, built once
+  // (or taken from the caller, who built it beside the field solve).
   std::shared_ptr<const InputTriangleGrid> grid;
+  if (options.input_grid && &options.input_grid->mesh() == &m) grid = options.input_grid;
   auto repair_grid = [&] {
     if (!grid) grid = make_input_triangle_grid(m);
     return grid;

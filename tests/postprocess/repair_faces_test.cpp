@@ -1,6 +1,7 @@
 #include "hquad/postprocess/repair_faces.h"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include "hquad/postprocess/check_mesh.h"
 #include "../shapes.h"
@@ -358,4 +359,41 @@ TEST(RepairFaces, VertexWhoseNeighboursMeanDoesNotUnfoldItMovesAlongAnEdge) {
   EXPECT_LT(m.positions[6].y(), 1.8);
   EXPECT_NEAR(m.positions[6].z(), 0.0, 1e-12);
   EXPECT_NEAR((pts[6].position(in) + in.origin() - m.positions[6]).norm(), 0.0, 1e-12);
+}
+
+// The defect scan judges blocks of faces on all cores: the lists are the
+// faces wound against the input and those of no area, in increasing order,
+// whatever the thread count.
+TEST(RepairFaces, DefectListsAreTheSameOnOneThreadAsOnSeveral) {
+  const TriMesh in = flat_input();
+  // 60 x 60 quads over the square (3600 faces, many blocks of the scan);
+  // every 7th wound the other way, every 11th squashed to a segment.
+  const int n = 60;
+  PolyMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.positions.push_back(Vec3(4.0 * i / n, 4.0 * j / n, 0));
+  std::vector<Index> want_inverted, want_degenerate;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Index v = Index((n + 1) * j + i), f = Index(m.num_faces());
+      if (f % 11 == 5) {
+        // Corners on one side of the cell only: a face of no area.
+        const Index w = Index(m.positions.size());
+        m.positions.push_back(0.5 * (m.positions[v] + m.positions[v + 1]));
+        m.add_face({v, w, v + 1});
+        want_degenerate.push_back(f);
+      } else if (f % 7 == 3) {
+        m.add_face({v, v + Index(n + 1), v + Index(n + 2), v + 1});
+        want_inverted.push_back(f);
+      } else {
+        m.add_face({v, v + 1, v + Index(n + 2), v + Index(n + 1)});
+      }
+    }
+  for (int threads : {1, 2, 4}) {
+    tbb::task_arena arena(threads);
+    FaceDefects d;
+    arena.execute([&] { d = find_face_defects(in, m); });
+    EXPECT_EQ(d.inverted, want_inverted) << threads << " threads";
+    EXPECT_EQ(d.degenerate, want_degenerate) << threads << " threads";
+  }
 }

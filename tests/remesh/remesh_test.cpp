@@ -287,3 +287,29 @@ TEST(Remesh, GivenCurvatureGivesTheSameOutputAndMustBeOfTheMesh) {
   o.curvature = std::make_shared<const CurvatureField>(estimate_curvature(prepare_mesh(shapes::torus(40, 20).poly()).mesh));
   EXPECT_THROW(remesh_with_field(pm, u, o), InternalError);
 }
+
+TEST(Remesh, GivenInputGridGivesTheSameOutputAndOneOfAnotherMeshIsNotUsed) {
+  // The API builds the face repair's grid of input triangles beside the
+  // field solve (RemeshOptions::input_grid): the output must be the one
+  // remesh makes with its own grid, and a grid of another mesh (here a
+  // torus with as many triangles, numbered the other way round) is left
+  // aside, not queried.
+  const auto s = shapes::torus(80, 30);
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  const VertexData<double> u = solve_harmonic(pm.mesh, torus_loops());
+  RemeshOptions o;
+  o.target_vertices = 800;
+  const RemeshResult own = remesh_with_field(pm, u, o);
+  o.input_grid = make_input_triangle_grid(pm.mesh);
+  const RemeshResult given = remesh_with_field(pm, u, o);
+  EXPECT_EQ(given.mesh.positions, own.mesh.positions);
+  EXPECT_EQ(given.mesh.face_start, own.mesh.face_start);
+  EXPECT_EQ(given.mesh.face_vertices, own.mesh.face_vertices);
+  const PreparedMesh other_mesh = prepare_mesh(shapes::torus(30, 80).poly());
+  ASSERT_EQ(other_mesh.mesh.num_faces(), pm.mesh.num_faces());
+  o.input_grid = make_input_triangle_grid(other_mesh.mesh);
+  const RemeshResult other = remesh_with_field(pm, u, o);
+  EXPECT_EQ(other.mesh.positions, own.mesh.positions);
+  EXPECT_EQ(other.mesh.face_start, own.mesh.face_start);
+  EXPECT_EQ(other.mesh.face_vertices, own.mesh.face_vertices);
+}

@@ -255,12 +255,15 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
   base.cancelled = progress.cancelled;
   if (request.symmetry.enabled()) return run_symmetric(mesh, request, plan, progress, base, on_run);
   const PreparedMesh& pm = mesh.prepared;
-  // The curvature depends on the mesh alone: it is estimated on another core
-  // while the constraints and the field are found, which do not need it.
+  // The curvature and the face repair's grid of input triangles depend on
+  // the mesh alone: they are made on another core while the constraints and
+  // the field are found, which do not need them.
   tbb::task_group beside;
   std::shared_ptr<const CurvatureField> curvature;
+  std::shared_ptr<const InputTriangleGrid> input_grid;
   if (base.alpha > 0)
     beside.run([&] { curvature = std::make_shared<const CurvatureField>(estimate_curvature(pm.mesh)); });
+  if (base.repair_faces) beside.run([&] { input_grid = make_input_triangle_grid(pm.mesh); });
   try {
     find_field(mesh, request, plan, progress, base, out);
   } catch (...) {
@@ -278,6 +281,7 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
     o.cancelled = progress.cancelled;
     o.sizing = base.sizing;
     o.curvature = curvature;
+    o.input_grid = input_grid;
     RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
     warn_about(rec.result, progress);
     on_run(rec);

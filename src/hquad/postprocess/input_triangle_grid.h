@@ -30,6 +30,8 @@ class InputTriangleGrid {
   Index closest(const Vec3& p, double bound, std::vector<Index>* ties = nullptr) const;
 
   double cell_size() const { return cell_; }
+  /// The mesh whose triangles the grid holds (it keeps a reference).
+  const TriMesh& mesh() const { return m_; }
 
  private:
   struct Range {

@@ -9,6 +9,9 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "hquad/postprocess/face_edits.h"
 #include "hquad/postprocess/input_triangle_grid.h"
 #include "hquad/mesh/closest_point.h"
@@ -101,6 +104,28 @@ class Judge {
   double diag_ = 0;
 };
 
+// The degenerate and inverted faces among `faces`, in increasing face order.
+// Every face's test is independent of the others' (one closest-triangle
+// query each, most of a repair's time on a net with few defects), so blocks
+// of faces are judged on all cores and the lists gathered in face order
+// afterwards: the same lists whatever the thread count.
+FaceDefects scan_defects(const Judge& judge, const std::vector<Vec3>& pos, const std::vector<Face>& faces) {
+  const std::size_t count = faces.size();
+  // Per face: bit 0 degenerate, bit 1 inverted.
+  std::vector<unsigned char> flag(count, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 256), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f) {
+      flag[f] = (judge.degenerate(pos, faces[f]) ? 1 : 0) | (judge.inverted(pos, faces[f]) ? 2 : 0);
+    }
+  });
+  FaceDefects d;
+  for (std::size_t f = 0; f < count; ++f) {
+    if (flag[f] & 1) d.degenerate.push_back(Index(f));
+    if (flag[f] & 2) d.inverted.push_back(Index(f));
+  }
+  return d;
+}
+
 std::uint64_t edge_key(Index a, Index b) {
   if (a > b) std::swap(a, b);
   return (std::uint64_t(a) << 32) | std::uint64_t(b);
@@ -149,12 +174,7 @@ class Repairer {
 
  private:
   FaceDefects defects() const {
-    FaceDefects d;
-    for (Index f = 0; f < faces_.size(); ++f) {
-      if (judge_.degenerate(mesh_.positions, faces_[f])) d.degenerate.push_back(f);
-      if (judge_.inverted(mesh_.positions, faces_[f])) d.inverted.push_back(f);
-    }
-    return d;
+    return scan_defects(judge_, mesh_.positions, faces_);
   }
 
   int bad(const Face& f) const {
@@ -570,13 +590,10 @@ class Repairer {
 FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options,
                               std::shared_ptr<const InputTriangleGrid> grid) {
   const Judge judge(m, mesh, options, std::move(grid));
-  FaceDefects d;
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-    const Face fv(mesh.face(f), mesh.face(f) + mesh.face_size(f));
-    if (judge.degenerate(mesh.positions, fv)) d.degenerate.push_back(Index(f));
-    if (judge.inverted(mesh.positions, fv)) d.inverted.push_back(Index(f));
-  }
-  return d;
+  std::vector<Face> faces;
+  faces.reserve(mesh.num_faces());
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) faces.emplace_back(mesh.face(f), mesh.face(f) + mesh.face_size(f));
+  return scan_defects(judge, mesh.positions, faces);
 }
 
 RepairFacesStats repair_faces(const TriMesh& m, PolyMesh& mesh, std::vector<SurfacePoint>& points,
