@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <unordered_map>
@@ -156,6 +157,10 @@ class Repairer {
       st.after = st.before;
       return st;
     }
+    // The first pass finds the faces as they are now: its bad faces are these.
+    std::set_union(st.before.degenerate.begin(), st.before.degenerate.end(), st.before.inverted.begin(),
+                   st.before.inverted.end(), std::back_inserter(unchanged_bads_));
+    bads_known_ = true;
     for (int pass = 0; pass < opt_.max_passes && !spent(); ++pass)
       if (!one_pass(st)) break;
     // Faces left bad: passes with moves along the edges as well (see
@@ -215,9 +220,18 @@ class Repairer {
     boundary_.assign(nv, 0);
     for (const auto& [e, c] : uses_)
       if (c == 1) boundary_[Index(e >> 32)] = boundary_[Index(e & 0xffffffffu)] = 1;
+    // Every face judged, as bad() would one by one (and counted as its work),
+    // but on all cores; the first pass takes the scan run() made.
     std::vector<Index> bads;
-    for (Index f = 0; f < faces_.size(); ++f)
-      if (bad(faces_[f])) bads.push_back(f);
+    if (bads_known_) {
+      bads.swap(unchanged_bads_);
+      bads_known_ = false;
+    } else {
+      const FaceDefects d = defects();
+      std::set_union(d.degenerate.begin(), d.degenerate.end(), d.inverted.begin(), d.inverted.end(),
+                     std::back_inserter(bads));
+    }
+    work_ += faces_.size();
     // What an unchanged pass leaves (an upper bound after a pass that changed something).
     bads_left_ = bads.size();
     if (bads.empty()) return false;
@@ -582,6 +596,8 @@ class Repairer {
   std::size_t budget_ = 0;
   std::size_t bads_left_ = 0;  // bad faces the last pass found
   bool along_edges_ = false;   // the passes after the first ones (relocate_along_edges)
+  std::vector<Index> unchanged_bads_;  // the bad faces of run()'s scan, for the first pass
+  bool bads_known_ = false;            // unchanged_bads_ holds them (faces unchanged since)
   mutable std::size_t work_ = 0;  // counted in const queries too (bad, project)
 };
 
