@@ -361,39 +361,80 @@ TEST(RepairFaces, VertexWhoseNeighboursMeanDoesNotUnfoldItMovesAlongAnEdge) {
   EXPECT_NEAR((pts[6].position(in) + in.origin() - m.positions[6]).norm(), 0.0, 1e-12);
 }
 
-// The defect scan judges blocks of faces on all cores: the lists are the
-// faces wound against the input and those of no area, in increasing order,
-// whatever the thread count.
-TEST(RepairFaces, DefectListsAreTheSameOnOneThreadAsOnSeveral) {
-  const TriMesh in = flat_input();
-  // 60 x 60 quads over the square (3600 faces, many blocks of the scan);
-  // every 7th wound the other way, every 11th squashed to a segment.
+// 60 x 60 quads over the flat input's square (3600 faces, many blocks of the
+// parallel scans); every 7th wound the other way, every 11th squashed onto
+// one side of its cell (no area). The lists: those faces in increasing order.
+static PolyMesh grid_with_defects(std::vector<Index>* inverted, std::vector<Index>* degenerate) {
   const int n = 60;
   PolyMesh m;
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) m.positions.push_back(Vec3(4.0 * i / n, 4.0 * j / n, 0));
-  std::vector<Index> want_inverted, want_degenerate;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const Index v = Index((n + 1) * j + i), f = Index(m.num_faces());
       if (f % 11 == 5) {
-        // Corners on one side of the cell only: a face of no area.
         const Index w = Index(m.positions.size());
         m.positions.push_back(0.5 * (m.positions[v] + m.positions[v + 1]));
         m.add_face({v, w, v + 1});
-        want_degenerate.push_back(f);
+        degenerate->push_back(f);
       } else if (f % 7 == 3) {
         m.add_face({v, v + Index(n + 1), v + Index(n + 2), v + 1});
-        want_inverted.push_back(f);
+        inverted->push_back(f);
       } else {
         m.add_face({v, v + 1, v + Index(n + 2), v + Index(n + 1)});
       }
     }
+  return m;
+}
+
+// The defect scan judges blocks of faces on all cores: the lists are the
+// same whatever the thread count.
+TEST(RepairFaces, DefectListsAreTheSameOnOneThreadAsOnSeveral) {
+  const TriMesh in = flat_input();
+  std::vector<Index> want_inverted, want_degenerate;
+  const PolyMesh m = grid_with_defects(&want_inverted, &want_degenerate);
   for (int threads : {1, 2, 4}) {
     tbb::task_arena arena(threads);
     FaceDefects d;
     arena.execute([&] { d = find_face_defects(in, m); });
     EXPECT_EQ(d.inverted, want_inverted) << threads << " threads";
     EXPECT_EQ(d.degenerate, want_degenerate) << threads << " threads";
+  }
+}
+
+// Each repair pass judges its faces on all cores: the repaired mesh, its
+// points and the counts (the work too) are the same whatever the thread count.
+TEST(RepairFaces, RepairIsTheSameOnOneThreadAsOnSeveral) {
+  const TriMesh in = flat_input();
+  std::vector<Index> inverted, degenerate;
+  const PolyMesh start = grid_with_defects(&inverted, &degenerate);
+  struct Run {
+    PolyMesh mesh;
+    std::vector<SurfacePoint> points;
+    RepairFacesStats stats;
+  };
+  auto repair_on = [&](int threads) {
+    tbb::task_arena arena(threads);
+    Run r{start, tags(start), {}};
+    std::vector<char> flags(start.num_vertices(), 0);
+    arena.execute([&] { r.stats = repair_faces(in, r.mesh, r.points, flags); });
+    return r;
+  };
+  const Run one = repair_on(1);
+  ASSERT_EQ(one.stats.before.inverted, inverted);
+  ASSERT_GT(one.stats.splits + one.stats.collapses + one.stats.relocations, 0u);
+  for (int threads : {2, 4}) {
+    const Run many = repair_on(threads);
+    EXPECT_EQ(many.mesh.positions, one.mesh.positions) << threads << " threads";
+    EXPECT_EQ(many.mesh.face_start, one.mesh.face_start) << threads << " threads";
+    EXPECT_EQ(many.mesh.face_vertices, one.mesh.face_vertices) << threads << " threads";
+    ASSERT_EQ(many.points.size(), one.points.size());
+    for (std::size_t v = 0; v < one.points.size(); ++v) EXPECT_EQ(many.points[v].element, one.points[v].element);
+    EXPECT_EQ(many.stats.after.inverted, one.stats.after.inverted);
+    EXPECT_EQ(many.stats.after.degenerate, one.stats.after.degenerate);
+    EXPECT_EQ(many.stats.splits, one.stats.splits);
+    EXPECT_EQ(many.stats.collapses, one.stats.collapses);
+    EXPECT_EQ(many.stats.relocations, one.stats.relocations);
+    EXPECT_EQ(many.stats.work, one.stats.work);
   }
 }
