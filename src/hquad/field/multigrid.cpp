@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_group.h>
 
 #include "hquad/errors.h"
 
@@ -90,19 +92,41 @@ void Multigrid::setup(Eigen::SparseMatrix<double>& A, bool symmetric) {
   for (;;) {
     Level& L = levels_.back();
     const Index n = L.A.rows;
-    prepare_smoother(L, int(levels_.size()) - 1);
-    L.x.assign(n, 0.0);
-    L.b.assign(n, 0.0);
-    L.r.assign(n, 0.0);
-    L.d.assign(n, 0.0);
-    if (n <= kCoarsestRows || int(levels_.size()) >= kMaxLevels) break;
-    std::vector<std::uint8_t> strong;
-    Index nc = 0;
-    const std::vector<Index> agg = aggregate(L.A, strong, nc);
-    if (nc == 0 || double(nc) > kMinCoarsening * double(n)) break;
-    L.P = smoothed_prolongator(L.A, strong, agg, nc);
-    L.R = transpose(L.P);
-    Csr coarse = multiply(L.R, multiply(L.A, L.P));
+    // The smoother's set-up (a power estimate of its own) reads only L.A and
+    // writes only L.inv_diag and L.lambda_max, which the coarsening does not
+    // read: it runs on another core beside the coarsening of the same level,
+    // a piece long enough for a sleeping worker to take (row loops alone are
+    // not, at 35k rows). Both are the same computations as one after the
+    // other, so the hierarchy is bit for bit the serial one; a failure of the
+    // smoother is reported first, as it was when it ran first.
+    const int level = int(levels_.size()) - 1;
+    tbb::task_group smoother;
+    smoother.run([&L, level, this] { prepare_smoother(L, level); });
+    bool coarsest = true;
+    Csr coarse;
+    std::exception_ptr coarsening_error;
+    try {
+      L.x.assign(n, 0.0);
+      L.b.assign(n, 0.0);
+      L.r.assign(n, 0.0);
+      L.d.assign(n, 0.0);
+      if (n > kCoarsestRows && int(levels_.size()) < kMaxLevels) {
+        std::vector<std::uint8_t> strong;
+        Index nc = 0;
+        const std::vector<Index> agg = aggregate(L.A, strong, nc);
+        if (nc > 0 && double(nc) <= kMinCoarsening * double(n)) {
+          L.P = smoothed_prolongator(L.A, strong, agg, nc);
+          L.R = transpose(L.P);
+          coarse = multiply(L.R, multiply(L.A, L.P));
+          coarsest = false;
+        }
+      }
+    } catch (...) {
+      coarsening_error = std::current_exception();
+    }
+    smoother.wait();  // L is not touched after this (emplace_back invalidates it)
+    if (coarsening_error) std::rethrow_exception(coarsening_error);
+    if (coarsest) break;
     levels_.emplace_back();  // invalidates L
     levels_.back().A = std::move(coarse);
   }
