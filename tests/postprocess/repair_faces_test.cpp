@@ -1,6 +1,8 @@
 #include "hquad/postprocess/repair_faces.h"
 
 #include <gtest/gtest.h>
+
+#include <cstdint>
 #include <tbb/task_arena.h>
 
 #include "hquad/postprocess/check_mesh.h"
@@ -437,4 +439,33 @@ TEST(RepairFaces, RepairIsTheSameOnOneThreadAsOnSeveral) {
     EXPECT_EQ(many.stats.relocations, one.stats.relocations);
     EXPECT_EQ(many.stats.work, one.stats.work);
   }
+}
+
+// A repair pass judges again only the faces around the last pass's edits and
+// keeps the other faces' verdicts. On the grid with defects (several passes,
+// splits, collapses and moves) the repair must do what judging every face
+// again did: these are the figures of that code (commit b7b0fa7).
+TEST(RepairFaces, PassesThatKeepVerdictsRepairAsJudgingEveryFaceDid) {
+  const TriMesh in = flat_input();
+  std::vector<Index> inverted, degenerate;
+  PolyMesh m = grid_with_defects(&inverted, &degenerate);
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0);
+  const RepairFacesStats st = repair_faces(in, m, pts, flags);
+  std::uint64_t hash = 1469598103934665603ULL;  // FNV-1a of the face lists
+  for (Index v : m.face_vertices) hash = (hash ^ v) * 1099511628211ULL;
+  for (Index v : m.face_start) hash = (hash ^ v) * 1099511628211ULL;
+  EXPECT_EQ(st.splits, 0u);
+  EXPECT_EQ(st.collapses, 361u);
+  EXPECT_EQ(st.relocations, 0u);
+  EXPECT_EQ(st.work, 763638u);
+  EXPECT_EQ(st.after.inverted.size(), 433u);
+  EXPECT_TRUE(st.after.degenerate.empty());
+  EXPECT_EQ(m.num_faces(), 3273u);
+  EXPECT_EQ(m.num_vertices(), 3687u);
+  EXPECT_EQ(hash, 1346838001767015968ULL);
+  // What is left is what a fresh judgement finds.
+  const FaceDefects fresh = find_face_defects(in, m);
+  EXPECT_EQ(fresh.inverted, st.after.inverted);
+  EXPECT_EQ(fresh.degenerate, st.after.degenerate);
 }

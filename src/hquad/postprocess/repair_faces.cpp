@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <iterator>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <unordered_map>
@@ -157,10 +157,14 @@ class Repairer {
       st.after = st.before;
       return st;
     }
-    // The first pass finds the faces as they are now: its bad faces are these.
-    std::set_union(st.before.degenerate.begin(), st.before.degenerate.end(), st.before.inverted.begin(),
-                   st.before.inverted.end(), std::back_inserter(unchanged_bads_));
-    bads_known_ = true;
+    // The verdicts of this scan, kept for the passes (see bad_faces()).
+    judged_bad_.assign(faces_.size(), 0);
+    for (Index f : st.before.degenerate) judged_bad_[f] = 1;
+    for (Index f : st.before.inverted) judged_bad_[f] = 1;
+    judged_faces_ = faces_;
+    judged_pos_ = mesh_.positions;
+    origin_.resize(faces_.size());
+    for (Index f = 0; f < faces_.size(); ++f) origin_[f] = f;
     for (int pass = 0; pass < opt_.max_passes && !spent(); ++pass)
       if (!one_pass(st)) break;
     // Faces left bad: passes with moves along the edges as well (see
@@ -220,17 +224,8 @@ class Repairer {
     boundary_.assign(nv, 0);
     for (const auto& [e, c] : uses_)
       if (c == 1) boundary_[Index(e >> 32)] = boundary_[Index(e & 0xffffffffu)] = 1;
-    // Every face judged, as bad() would one by one (and counted as its work),
-    // but on all cores; the first pass takes the scan run() made.
-    std::vector<Index> bads;
-    if (bads_known_) {
-      bads.swap(unchanged_bads_);
-      bads_known_ = false;
-    } else {
-      const FaceDefects d = defects();
-      std::set_union(d.degenerate.begin(), d.degenerate.end(), d.inverted.begin(), d.inverted.end(),
-                     std::back_inserter(bads));
-    }
+    // Every face judged, as bad() would one by one (and counted as its work).
+    const std::vector<Index> bads = bad_faces();
     work_ += faces_.size();
     // What an unchanged pass leaves (an upper bound after a pass that changed something).
     bads_left_ = bads.size();
@@ -269,9 +264,51 @@ class Repairer {
       }
       changed = true;
     }
-    faces_.erase(std::remove_if(faces_.begin(), faces_.end(), [](const Face& g) { return g.size() < 3; }),
-                 faces_.end());
+    // Faces collapsed away go, and their origins with them.
+    std::size_t kept = 0;
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      if (faces_[f].size() >= 3) {
+        if (kept != f) faces_[kept] = std::move(faces_[f]);
+        origin_[kept++] = origin_[f];
+      }
+    faces_.resize(kept);
+    origin_.resize(kept);
     return changed;
+  }
+
+  // The bad faces, in increasing order. A face's verdict depends only on its
+  // corners and their positions (the judge's input grid and tolerances are
+  // fixed), so a face that a pass left as it was, corners unmoved, keeps the
+  // verdict it had when last judged; only the faces around the pass's edits
+  // are judged again (on all cores). A pass used to judge every face again:
+  // on nefertiti at 5,000 vertices most of the repair's time.
+  std::vector<Index> bad_faces() {
+    const std::size_t n = faces_.size();
+    std::vector<char> verdict(n, 2);  // 2: to judge
+    const auto same_position = [this](Index v) {
+      return v < judged_pos_.size() && std::memcmp(mesh_.positions[v].data(), judged_pos_[v].data(), sizeof(Vec3)) == 0;
+    };
+    std::vector<Index> todo;
+    for (Index f = 0; f < n; ++f) {
+      const Index o = origin_[f];
+      if (o != kInvalid && faces_[f] == judged_faces_[o] &&
+          std::all_of(faces_[f].begin(), faces_[f].end(), same_position))
+        verdict[f] = judged_bad_[o];
+      else
+        todo.push_back(f);
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k)
+        verdict[todo[k]] = judge_.bad(mesh_.positions, faces_[todo[k]]) ? 1 : 0;
+    });
+    judged_faces_ = faces_;
+    judged_pos_ = mesh_.positions;
+    judged_bad_ = verdict;
+    for (Index f = 0; f < n; ++f) origin_[f] = f;
+    std::vector<Index> bads;
+    for (Index f = 0; f < n; ++f)
+      if (verdict[f]) bads.push_back(f);
+    return bads;
   }
 
   static Face arc(const Face& f, std::size_t i, std::size_t j) {
@@ -566,6 +603,7 @@ class Repairer {
     const Face fv = faces_[f];
     faces_[f] = arc(fv, i, j);
     faces_.push_back(arc(fv, j, i));
+    origin_.push_back(kInvalid);  // a new face: judged at the next pass
   }
 
   void apply_collapse(Index s, Index o) {
@@ -596,8 +634,13 @@ class Repairer {
   std::size_t budget_ = 0;
   std::size_t bads_left_ = 0;  // bad faces the last pass found
   bool along_edges_ = false;   // the passes after the first ones (relocate_along_edges)
-  std::vector<Index> unchanged_bads_;  // the bad faces of run()'s scan, for the first pass
-  bool bads_known_ = false;            // unchanged_bads_ holds them (faces unchanged since)
+  // The last verdicts (bad_faces()): the faces and positions as judged, each
+  // face's verdict, and per face now the index it was judged under
+  // (kInvalid for a face made since).
+  std::vector<Face> judged_faces_;
+  std::vector<Vec3> judged_pos_;
+  std::vector<char> judged_bad_;
+  std::vector<Index> origin_;
   mutable std::size_t work_ = 0;  // counted in const queries too (bad, project)
 };
 
