@@ -15,8 +15,8 @@ namespace {
 // A sphere with three protrusions along +x, +y and +z.
 const std::vector<Vec3> kTips = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
 
-TriMesh bumpy_sphere() {
-  auto s = shapes::icosphere(4);
+TriMesh bumpy_sphere(int levels = 4) {
+  auto s = shapes::icosphere(levels);
   for (Vec3& p : s.positions) {
     double grow = 1.0;
     for (const Vec3& d : kTips) grow += 0.8 * std::exp(-(p - d).squaredNorm() / 0.04);
@@ -83,4 +83,30 @@ TEST(AutoConstraints, AutomaticSeedAndBadSeeds) {
   AutoConstraintOptions two;
   two.seeds = {0, 1};
   EXPECT_THROW(auto_constraints(m, two), ConstraintError);
+}
+
+// Above 20,000 free vertices the Poisson field is iterated, to the loose
+// default tolerance: it must find the constraints a tight solve finds (the
+// same vertices, values to six digits) in fewer iterations.
+TEST(AutoConstraints, LooseIteratedPoissonSolveKeepsTheConstraints) {
+  const TriMesh m = bumpy_sphere(6);  // 40,962 vertices
+  ASSERT_GE(m.num_vertices(), 20000u);
+  AutoConstraintOptions loose;
+  loose.cluster_radius = 0.5;
+  AutoConstraintOptions tight = loose;
+  tight.tolerance = 1e-7;
+  const AutoConstraints a = auto_constraints(m, loose);
+  const AutoConstraints b = auto_constraints(m, tight);
+  EXPECT_GT(a.poisson_iterations, 0);
+  EXPECT_LT(a.poisson_iterations, b.poisson_iterations);
+  EXPECT_EQ(a.seeds, b.seeds);
+  EXPECT_EQ(a.maxima, b.maxima);
+  EXPECT_EQ(a.raw_maxima, b.raw_maxima);
+  ASSERT_EQ(a.constraints.vertices, b.constraints.vertices);
+  EXPECT_GE(a.maxima.size(), 2u);  // the two tips besides the seed's
+  for (std::size_t k = 0; k < a.constraints.values.size(); ++k)
+    EXPECT_NEAR(a.constraints.values[k], b.constraints.values[k], 1e-6) << "constraint " << k;
+  AutoConstraintOptions bad = loose;
+  bad.tolerance = 0;
+  EXPECT_THROW(auto_constraints(m, bad), OptionError);
 }

@@ -55,15 +55,17 @@ AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& 
 
   HarmonicOptions ho;
   ho.weights = options.weights;
-  // Only the positions of f's maxima matter, not 12 digits: a looser
-  // tolerance also keeps the iteration clear of its rounding floor, which
-  // a right-hand side of this size can reach before 1e-12.
-  ho.tolerance = 1e-7;
+  // Only the positions of f's maxima and their values to a few digits
+  // matter, not 12 digits (AutoConstraintOptions::tolerance): a loose
+  // tolerance also keeps the iteration clear of its rounding floor, which a
+  // right-hand side of this size can reach before 1e-12.
+  ho.tolerance = options.tolerance;
   // The asymmetric mean-value system goes to UMFPACK: BiCGSTAB can break
   // down on this right-hand side.
   if (ho.weights == LaplacianWeights::MeanValue && nv < 300000) ho.solver = HarmonicSolverKind::Direct;
   HarmonicSolver solver(m, out.seeds, ho);
   VertexData<double> f = solver.solve(std::vector<double>(out.seeds.size(), 0.0), rhs);
+  out.poisson_iterations = solver.linear_solver().last_stats().iterations;
 
   // Normalise per component so values are comparable with "max" = 1.
   std::vector<double> top(m.num_components(), 0.0);

@@ -21,6 +21,13 @@ struct AutoConstraintOptions {
   /// (multigrid CG); mean-value weights are positive, so the seed is provably
   /// the only minimum, but their system is solved directly and is slower.
   LaplacianWeights weights = LaplacianWeights::Cotan;
+  /// Relative residual at which the iterated Poisson solve (multigrid CG, at
+  /// 20,000 free vertices and more; the direct solve below is exact) stops.
+  /// Dimensionless, in (0, 1). Default 1e-3: only the places of f's maxima
+  /// and their values to about six digits are used, and those are the same
+  /// as at 1e-7 on the shared meshes and the 134k-2M tori (at 1M: 11
+  /// iterations instead of 18, 1.1 s of CPU less).
+  double tolerance = 1e-3;
 };
 
 struct AutoConstraints {
@@ -28,6 +35,7 @@ struct AutoConstraints {
   std::vector<Index> seeds;       ///< one per component
   std::vector<Index> maxima;      ///< the kept maxima
   std::size_t raw_maxima = 0;     ///< local maxima of f before clustering
+  int poisson_iterations = 0;     ///< of the iterated Poisson solve (0 when solved directly)
   VertexData<double> poisson;     ///< f, normalised to [0, 1] per component
 };
 
