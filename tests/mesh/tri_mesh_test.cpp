@@ -1,6 +1,9 @@
 #include "hquad/mesh/tri_mesh.h"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <string>
 
 #include "hquad/errors.h"
 #include "shapes.h"
@@ -83,4 +86,42 @@ TEST(TriMesh, RejectsBadIndices) {
   std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   EXPECT_THROW(TriMesh::build(p, {{0, 1, 3}}), InputError);
   EXPECT_THROW(TriMesh::build(p, {{0, 1, 1}}), InputError);
+}
+
+// The twins and the vertex fans are found on several threads: the mesh and
+// the error (the first problem in index order) are those of one thread.
+TEST(TriMesh, SameConnectivityAndErrorOnAnyThreadCount) {
+  const shapes::Shape g = shapes::grid(120, 120);  // 28,800 triangles: many blocks
+  auto build_in = [](int threads, const shapes::Shape& s, std::vector<Triangle> extra) {
+    std::vector<Triangle> tris = s.triangles;
+    tris.insert(tris.end(), extra.begin(), extra.end());
+    tbb::task_arena arena(threads);
+    return arena.execute([&] { return TriMesh::build(s.positions, tris); });
+  };
+  const TriMesh one = build_in(1, g, {}), four = build_in(4, g, {});
+  expect_valid_connectivity(four);
+  for (Index h = 0; h < one.num_halfedges(); ++h) ASSERT_EQ(one.twin(h), four.twin(h));
+  for (Index v = 0; v < one.num_vertices(); ++v) ASSERT_EQ(one.vertex_halfedge(v), four.vertex_halfedge(v));
+  EXPECT_EQ(one.boundary_loops(), four.boundary_loops());
+  // A third face on two edges far apart: both runs name the first one.
+  const Triangle a = g.triangles[100], b = g.triangles[20000];
+  const std::vector<Triangle> extra = {{b[1], b[0], b[2]}, {a[1], a[0], a[2]}};
+  std::string first, again;
+  try {
+    build_in(1, g, extra);
+  } catch (const TopologyError& e) {
+    first = e.what();
+  }
+  try {
+    build_in(4, g, extra);
+  } catch (const TopologyError& e) {
+    again = e.what();
+  }
+  bool names_a = false;  // an edge of the lower face a, not of b
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      names_a = names_a || first.find("edge (" + std::to_string(a[i]) + ", " + std::to_string(a[j]) + ")") !=
+                               std::string::npos;
+  EXPECT_TRUE(names_a) << first;
+  EXPECT_EQ(first, again);
 }

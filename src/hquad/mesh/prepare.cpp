@@ -9,6 +9,8 @@
 #include <string>
 #include <unordered_map>
 
+#include <tbb/parallel_sort.h>
+
 #include "hquad/errors.h"
 #include "hquad/mesh/pair_halfedges.h"
 #include "hquad/mesh/triangulate_polygon.h"
@@ -46,7 +48,9 @@ void weld_vertices(const std::vector<Vec3>& pos, const std::vector<char>& refere
   auto key_less = [](const Entry& a, const Entry& b) {
     return std::tie(a.x, a.y, a.z, a.v) < std::tie(b.x, b.y, b.z, b.v);
   };
-  std::sort(entries.begin(), entries.end(), key_less);
+  // Keys are distinct (the vertex id is the last one), so the parallel sort
+  // gives the serial order.
+  tbb::parallel_sort(entries.begin(), entries.end(), key_less);
   const double tol2 = tol * tol;
   // A cell's points are one run of the sorted entries: a point's own cell is
   // the run it is in, and the rare neighbour cell (a point within tol of its
@@ -127,9 +131,15 @@ Index orient_components(const std::vector<Vec3>& pos, std::vector<Triangle>& tri
         }
       }
     }
+    // A component wound one way throughout (the usual case) keeps its
+    // winding: the areas only decide between two windings present.
+    bool mixed = false;
+    for (Index t : members) mixed = mixed || flip[t];
     double area[2] = {0, 0};
-    for (Index t : members) area[flip[t]] += twice_area(pos, tris[t]);
+    if (mixed)
+      for (Index t : members) area[flip[t]] += twice_area(pos, tris[t]);
     const bool invert = area[1] > area[0];
+    if (!invert && !mixed) continue;
     for (Index t : members) {
       if (invert) flip[t] ^= 1;
       if (flip[t]) {

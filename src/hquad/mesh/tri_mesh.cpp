@@ -5,6 +5,8 @@
 #include <string>
 
 #include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "hquad/errors.h"
 
@@ -76,46 +78,66 @@ TriMesh TriMesh::build(std::vector<Vec3> positions, std::vector<Triangle> triang
     }
   }
 
+  // The twins and the vertex fans are independent per halfedge and per
+  // vertex: both cores take a share. A problem is noted per element and the
+  // first in index order reported, so the message does not depend on the
+  // thread count.
+  enum : unsigned char { kOk, kThirdFace, kSameDirection, kManyFans };
+  std::vector<unsigned char> problem(std::max(nh, nv), kOk);
   m.twin_.assign(nh, kInvalid);
-  Index edges = 0;
-  for (Index h = 0; h < nh; ++h) {
-    const Index a = m.from(h), b = m.to(h);
-    Index twin = kInvalid, same = 0;
-    for (Index k = start[b]; k < start[b + 1]; ++k) {
-      if (out_to[k] == a) {
-        if (twin != kInvalid)
-          throw TopologyError("non-manifold " + edge_name(a, b) + ": more than two faces share it");
-        twin = out[k];
+  tbb::parallel_for(tbb::blocked_range<Index>(0, nh, 8192), [&](const tbb::blocked_range<Index>& r) {
+    for (Index h = r.begin(); h != r.end(); ++h) {
+      const Index a = m.from(h), b = m.to(h);
+      Index twin = kInvalid, same = 0;
+      bool third = false;
+      for (Index k = start[b]; k < start[b + 1]; ++k) {
+        if (out_to[k] == a) {
+          if (twin != kInvalid) third = true;
+          twin = out[k];
+        }
       }
+      for (Index k = start[a]; k < start[a + 1]; ++k)
+        if (out_to[k] == b) ++same;
+      m.twin_[h] = twin;
+      problem[h] = third ? kThirdFace : same > 1 ? kSameDirection : kOk;
     }
-    for (Index k = start[a]; k < start[a + 1]; ++k)
-      if (out_to[k] == b) ++same;
-    if (same > 1)
-      throw TopologyError((twin != kInvalid ? "non-manifold " : "inconsistently oriented ") +
-                          edge_name(a, b) + ": two faces use it in the same direction");
-    m.twin_[h] = twin;
-    if (twin == kInvalid || h < twin) ++edges;
+  });
+  for (Index h = 0; h < nh; ++h) {
+    if (problem[h] == kOk) continue;
+    const Index a = m.from(h), b = m.to(h);
+    if (problem[h] == kThirdFace)
+      throw TopologyError("non-manifold " + edge_name(a, b) + ": more than two faces share it");
+    throw TopologyError((m.twin_[h] != kInvalid ? "non-manifold " : "inconsistently oriented ") + edge_name(a, b) +
+                        ": two faces use it in the same direction");
   }
+  Index edges = 0;
+  for (Index h = 0; h < nh; ++h)
+    if (m.twin_[h] == kInvalid || h < m.twin_[h]) ++edges;
   m.num_edges_ = edges;
 
   // vertex -> outgoing halfedge: the boundary one if any, so CCW walks are complete.
   m.vertex_he_.assign(nv, kInvalid);
-  for (Index v = 0; v < nv; ++v) {
-    for (Index k = start[v]; k < start[v + 1]; ++k) {
-      const Index h = out[k];
-      if (m.vertex_he_[v] == kInvalid || m.twin_[h] == kInvalid) m.vertex_he_[v] = h;
-      if (m.twin_[h] == kInvalid) break;
+  tbb::parallel_for(tbb::blocked_range<Index>(0, nv, 8192), [&](const tbb::blocked_range<Index>& r) {
+    for (Index v = r.begin(); v != r.end(); ++v) {
+      Index he = kInvalid;
+      for (Index k = start[v]; k < start[v + 1]; ++k) {
+        const Index h = out[k];
+        if (he == kInvalid || m.twin_[h] == kInvalid) he = h;
+        if (m.twin_[h] == kInvalid) break;
+      }
+      m.vertex_he_[v] = he;
+      // A manifold vertex has exactly one fan: the walk must see every outgoing halfedge.
+      const Index count = start[v + 1] - start[v];
+      Index seen = 0, boundary_out = 0;
+      for (Index k = start[v]; k < start[v + 1]; ++k)
+        if (m.twin_[out[k]] == kInvalid) ++boundary_out;
+      m.for_each_outgoing(v, [&](Index) { ++seen; });
+      problem[v] = seen != count || boundary_out > 1 ? kManyFans : kOk;
     }
-    // A manifold vertex has exactly one fan: the walk must see every outgoing halfedge.
-    const Index count = start[v + 1] - start[v];
-    Index seen = 0, boundary_out = 0;
-    for (Index k = start[v]; k < start[v + 1]; ++k)
-      if (m.twin_[out[k]] == kInvalid) ++boundary_out;
-    m.for_each_outgoing(v, [&](Index) { ++seen; });
-    if (seen != count || boundary_out > 1)
-      throw TopologyError("non-manifold vertex " + std::to_string(v) +
-                          ": its faces form more than one fan");
-  }
+  });
+  for (Index v = 0; v < nv; ++v)
+    if (problem[v] != kOk)
+      throw TopologyError("non-manifold vertex " + std::to_string(v) + ": its faces form more than one fan");
 
   // Components by flood fill over twins.
   m.face_component_.assign(nf, kInvalid);
