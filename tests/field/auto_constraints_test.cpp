@@ -85,28 +85,48 @@ TEST(AutoConstraints, AutomaticSeedAndBadSeeds) {
   EXPECT_THROW(auto_constraints(m, two), ConstraintError);
 }
 
-// Above 20,000 free vertices the Poisson field is iterated, to the loose
-// default tolerance: it must find the constraints a tight solve finds (the
-// same vertices, values to six digits) in fewer iterations.
-TEST(AutoConstraints, LooseIteratedPoissonSolveKeepsTheConstraints) {
-  const TriMesh m = bumpy_sphere(6);  // 40,962 vertices
+// Above 20,000 free vertices the Poisson field is iterated. With several
+// maxima their values matter: the solve goes on to its tolerance, bit for bit
+// as without the early question.
+TEST(AutoConstraints, SeveralMaximaSolvedToTheEnd) {
+  const TriMesh m = bumpy_sphere(6);  // 40,962 vertices, three tips
   ASSERT_GE(m.num_vertices(), 20000u);
-  AutoConstraintOptions loose;
-  loose.cluster_radius = 0.5;
-  AutoConstraintOptions tight = loose;
-  tight.tolerance = 1e-7;
-  const AutoConstraints a = auto_constraints(m, loose);
-  const AutoConstraints b = auto_constraints(m, tight);
+  AutoConstraintOptions early;
+  early.cluster_radius = 0.5;
+  AutoConstraintOptions never = early;
+  never.single_maximum_tolerance = 0;
+  const AutoConstraints a = auto_constraints(m, early);
+  const AutoConstraints b = auto_constraints(m, never);
+  EXPECT_GE(a.maxima.size(), 2u);
+  EXPECT_FALSE(a.poisson_stopped_early);
   EXPECT_GT(a.poisson_iterations, 0);
-  EXPECT_LT(a.poisson_iterations, b.poisson_iterations);
-  EXPECT_EQ(a.seeds, b.seeds);
+  EXPECT_EQ(a.poisson_iterations, b.poisson_iterations);
   EXPECT_EQ(a.maxima, b.maxima);
-  EXPECT_EQ(a.raw_maxima, b.raw_maxima);
-  ASSERT_EQ(a.constraints.vertices, b.constraints.vertices);
-  EXPECT_GE(a.maxima.size(), 2u);  // the two tips besides the seed's
-  for (std::size_t k = 0; k < a.constraints.values.size(); ++k)
-    EXPECT_NEAR(a.constraints.values[k], b.constraints.values[k], 1e-6) << "constraint " << k;
-  AutoConstraintOptions bad = loose;
-  bad.tolerance = 0;
+  EXPECT_EQ(a.constraints.vertices, b.constraints.vertices);
+  EXPECT_EQ(a.constraints.values, b.constraints.values);  // exactly
+  AutoConstraintOptions bad = early;
+  bad.single_maximum_tolerance = 1;
   EXPECT_THROW(auto_constraints(m, bad), OptionError);
+}
+
+// One maximum (a sphere with one tip, seeded at the tip): its value is 1
+// whatever the accuracy, so the solve stops at the loose tolerance with the
+// constraints of the full solve.
+TEST(AutoConstraints, SingleMaximumStopsEarly) {
+  auto s = shapes::icosphere(6);
+  for (Vec3& p : s.positions) p *= 1.0 + 0.8 * std::exp(-(p - kTips[0]).squaredNorm() / 0.04);
+  const TriMesh m = s.mesh();
+  AutoConstraintOptions early;
+  early.seeds = {nearest_vertex(m, 1.8 * kTips[0])};
+  AutoConstraintOptions never = early;
+  never.single_maximum_tolerance = 0;
+  const AutoConstraints a = auto_constraints(m, early);
+  const AutoConstraints b = auto_constraints(m, never);
+  ASSERT_EQ(b.raw_maxima, 1u);
+  EXPECT_TRUE(a.poisson_stopped_early);
+  EXPECT_FALSE(b.poisson_stopped_early);
+  EXPECT_LT(a.poisson_iterations, b.poisson_iterations);
+  EXPECT_EQ(a.constraints.vertices, b.constraints.vertices);
+  EXPECT_EQ(a.constraints.values, b.constraints.values);
+  EXPECT_EQ(a.constraints.values.back(), 1.0);
 }

@@ -12,7 +12,35 @@
 
 namespace hquad {
 
+namespace {
+
+// Normalises f per component so its largest value is 1, and returns its
+// strict local maxima (vertices with faces, f > 0, above every neighbour).
+std::vector<Index> normalised_maxima(const TriMesh& m, VertexData<double>& f) {
+  const Index nv = m.num_vertices();
+  std::vector<double> top(m.num_components(), 0.0);
+  for (Index v = 0; v < nv; ++v)
+    if (m.vertex_component(v) != kInvalid) top[m.vertex_component(v)] = std::max(top[m.vertex_component(v)], f[v]);
+  for (Index v = 0; v < nv; ++v) {
+    const Index c = m.vertex_component(v);
+    if (c != kInvalid && top[c] > 0) f[v] /= top[c];
+  }
+  std::vector<Index> maxima;
+  for (Index v = 0; v < nv; ++v) {
+    if (m.vertex_halfedge(v) == kInvalid) continue;
+    bool is_max = f[v] > 0;
+    m.for_each_neighbour(v, [&](Index w) { is_max = is_max && f[w] < f[v]; });
+    if (is_max) maxima.push_back(v);
+  }
+  return maxima;
+}
+
+}  // namespace
+
 AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& options) {
+  if (!(options.single_maximum_tolerance >= 0 && options.single_maximum_tolerance < 1))
+    throw OptionError("auto constraints: single_maximum_tolerance must be in [0, 1), got " +
+                      std::to_string(options.single_maximum_tolerance));
   AutoConstraints out;
   const Index nv = m.num_vertices();
   // Seeds: the user's, then one per remaining component.
@@ -55,35 +83,38 @@ AutoConstraints auto_constraints(const TriMesh& m, const AutoConstraintOptions& 
 
   HarmonicOptions ho;
   ho.weights = options.weights;
-  // Only the positions of f's maxima and their values to a few digits
-  // matter, not 12 digits (AutoConstraintOptions::tolerance): a loose
-  // tolerance also keeps the iteration clear of its rounding floor, which a
-  // right-hand side of this size can reach before 1e-12.
-  ho.tolerance = options.tolerance;
+  // Only the positions of f's maxima and their values matter, not 12
+  // digits: a looser tolerance also keeps the iteration clear of its
+  // rounding floor, which a right-hand side of this size can reach before 1e-12.
+  ho.tolerance = 1e-7;
   // The asymmetric mean-value system goes to UMFPACK: BiCGSTAB can break
   // down on this right-hand side.
   if (ho.weights == LaplacianWeights::MeanValue && nv < 300000) ho.solver = HarmonicSolverKind::Direct;
   HarmonicSolver solver(m, out.seeds, ho);
-  VertexData<double> f = solver.solve(std::vector<double>(out.seeds.size(), 0.0), rhs);
+  // A component with a single maximum gets it at value 1 (the normalised
+  // top) however accurate f is, so only its place matters, which the
+  // iteration has long found: where every component shows one at the loose
+  // tolerance, the solve stops there. Elsewhere the values of several
+  // maxima shape the field, and the solve goes on to 1e-7 exactly as
+  // without the question (bit for bit).
+  auto one_maximum_each = [&](const VertexData<double>& trial) {
+    VertexData<double> g = trial;
+    std::vector<Index> count(m.num_components(), 0);
+    for (Index v : normalised_maxima(m, g)) ++count[m.vertex_component(v)];
+    for (Index c = 0; c < m.num_components(); ++c)
+      if (count[c] != 1) return false;
+    return true;
+  };
+  VertexData<double> f =
+      options.single_maximum_tolerance > 0
+          ? solver.solve_until(std::vector<double>(out.seeds.size(), 0.0), rhs, options.single_maximum_tolerance,
+                               one_maximum_each, &out.poisson_stopped_early)
+          : solver.solve(std::vector<double>(out.seeds.size(), 0.0), rhs);
   out.poisson_iterations = solver.linear_solver().last_stats().iterations;
 
-  // Normalise per component so values are comparable with "max" = 1.
-  std::vector<double> top(m.num_components(), 0.0);
-  for (Index v = 0; v < nv; ++v)
-    if (m.vertex_component(v) != kInvalid) top[m.vertex_component(v)] = std::max(top[m.vertex_component(v)], f[v]);
-  for (Index v = 0; v < nv; ++v) {
-    const Index c = m.vertex_component(v);
-    if (c != kInvalid && top[c] > 0) f[v] /= top[c];
-  }
-
-  // Strict local maxima of f.
-  std::vector<Index> maxima;
-  for (Index v = 0; v < nv; ++v) {
-    if (m.vertex_halfedge(v) == kInvalid) continue;
-    bool is_max = f[v] > 0;
-    m.for_each_neighbour(v, [&](Index w) { is_max = is_max && f[w] < f[v]; });
-    if (is_max) maxima.push_back(v);
-  }
+  // Normalised per component so values are comparable with "max" = 1; its
+  // strict local maxima.
+  std::vector<Index> maxima = normalised_maxima(m, f);
   out.raw_maxima = maxima.size();
   // Cluster: the highest maximum of each neighbourhood represents it.
   std::sort(maxima.begin(), maxima.end(), [&](Index a, Index b) { return f[a] > f[b] || (f[a] == f[b] && a < b); });

@@ -21,13 +21,15 @@ struct AutoConstraintOptions {
   /// (multigrid CG); mean-value weights are positive, so the seed is provably
   /// the only minimum, but their system is solved directly and is slower.
   LaplacianWeights weights = LaplacianWeights::Cotan;
-  /// Relative residual at which the iterated Poisson solve (multigrid CG, at
-  /// 20,000 free vertices and more; the direct solve below is exact) stops.
-  /// Dimensionless, in (0, 1). Default 1e-3: only the places of f's maxima
-  /// and their values to about six digits are used, and those are the same
-  /// as at 1e-7 on the shared meshes and the 134k-2M tori (at 1M: 11
-  /// iterations instead of 18, 1.1 s of CPU less).
-  double tolerance = 1e-3;
+  /// The iterated Poisson solve (multigrid CG, at 20,000 free vertices and
+  /// more; the direct solve below is exact) runs to a relative residual of
+  /// 1e-7, but stops at this one (dimensionless, in [0, 1); 0 = never) when
+  /// f has exactly one strict maximum on every component there: a single
+  /// maximum's value is 1 whatever the accuracy, and only its place is used.
+  /// Otherwise the result is bit for bit that of the full solve. Default
+  /// 1e-3 (the 1M torus: 11 iterations instead of 18, 0.8 s of CPU less,
+  /// the same maximum).
+  double single_maximum_tolerance = 1e-3;
 };
 
 struct AutoConstraints {
@@ -36,11 +38,13 @@ struct AutoConstraints {
   std::vector<Index> maxima;      ///< the kept maxima
   std::size_t raw_maxima = 0;     ///< local maxima of f before clustering
   int poisson_iterations = 0;     ///< of the iterated Poisson solve (0 when solved directly)
+  bool poisson_stopped_early = false;  ///< at single_maximum_tolerance (one maximum per component)
   VertexData<double> poisson;     ///< f, normalised to [0, 1] per component
 };
 
 /// Computes the constraints (see AutoConstraintOptions for the weights).
-/// Throws ConstraintError for a seed out of range or two seeds in one component.
+/// Throws ConstraintError for a seed out of range or two seeds in one component,
+/// OptionError for a single_maximum_tolerance outside [0, 1).
 AutoConstraints auto_constraints(const TriMesh& mesh, const AutoConstraintOptions& options = {});
 
 }  // namespace hquad

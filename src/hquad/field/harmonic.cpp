@@ -278,6 +278,14 @@ VertexData<double> HarmonicSolver::solve(const std::vector<double>& values) cons
 }
 
 VertexData<double> HarmonicSolver::solve(const std::vector<double>& values, const VertexData<double>& rhs) const {
+  return solve_until(values, rhs, 0.0, nullptr);
+}
+
+VertexData<double> HarmonicSolver::solve_until(const std::vector<double>& values, const VertexData<double>& rhs,
+                                               double tolerance,
+                                               const std::function<bool(const VertexData<double>&)>& accept,
+                                               bool* stopped) const {
+  if (stopped) *stopped = false;
   Impl& m = *impl_;  // the fallback solvers are made on first need
   const Index nv = mesh_->num_vertices();
   if (values.size() != m.num_entries)
@@ -311,7 +319,20 @@ VertexData<double> HarmonicSolver::solve(const std::vector<double>& values, cons
   Eigen::VectorXd x;
   if (m.parts.empty()) {
     try {
-      x = m.solver.solve(b);
+      if (!accept) {
+        x = m.solver.solve(b);
+      } else {
+        // The iterate as the field solve() would return: free slots to vertices.
+        EarlyStop early;
+        early.tolerance = tolerance;
+        early.accept = [&](const double* xf) {
+          VertexData<double> trial = u;
+          for (Index f = 0; f < nf; ++f) trial[m.free_vertices[f]] = xf[f];
+          return accept(trial);
+        };
+        x = m.solver.solve_until(b, early);
+        if (stopped) *stopped = m.solver.last_stats().stopped_early;
+      }
     } catch (const SolverError&) {
       const SparseSolverMethod method = m.solver.options().method;
       const bool iterative = method == SparseSolverMethod::AmgCg || method == SparseSolverMethod::AmgBicgstab;

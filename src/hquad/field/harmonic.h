@@ -2,6 +2,7 @@
 // Harmonic scalar fields with Dirichlet constraints (paper section 4.1,
 // eqs. 1-8), and the Poisson variant L u = f used by the semi-automatic
 // constraints of section 7.1.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -89,6 +90,15 @@ class HarmonicSolver {
   /// rhs has one entry per mesh vertex; entries at constrained vertices are
   /// ignored. Throws as solve(values), and ConstraintError for a wrong size.
   VertexData<double> solve(const std::vector<double>& values, const VertexData<double>& rhs) const;
+  /// The Poisson variant that may stop before the tolerance: when the
+  /// iterated solve (multigrid CG) first reaches `tolerance` (dimensionless,
+  /// above HarmonicOptions::tolerance), `accept` is asked with that field (all
+  /// vertices, as solve() returns it); true returns it, false goes on to the
+  /// field solve(values, rhs) gives, bit for bit. Direct, BiCGSTAB and
+  /// fallback solves never stop early. `*stopped` (optional) says whether it did.
+  VertexData<double> solve_until(const std::vector<double>& values, const VertexData<double>& rhs,
+                                 double tolerance, const std::function<bool(const VertexData<double>&)>& accept,
+                                 bool* stopped = nullptr) const;
 
   const TriMesh& mesh() const { return *mesh_; }
   const HarmonicOptions& options() const { return options_; }

@@ -8,7 +8,8 @@
 
 namespace hquad::sparse_solver_internal {
 
-SolveStats pcg(const Multigrid& M, const double* b, double* x, Index n, double tol, int max_it) {
+SolveStats pcg(const Multigrid& M, const double* b, double* x, Index n, double tol, int max_it,
+               const EarlyStop* early) {
   const Csr& A = M.matrix();
   SolveStats st;
   const double bnorm = std::sqrt(dot(b, b, n));
@@ -40,6 +41,15 @@ SolveStats pcg(const Multigrid& M, const double* b, double* x, Index n, double t
       ++st.iterations;
       st.relative_residual = std::sqrt(rr) / bnorm;
       if (st.relative_residual <= tol) break;
+      // Asked once; the answer only decides whether to stop here.
+      if (early && early->accept && st.relative_residual <= early->tolerance) {
+        const bool stop = early->accept(x);
+        early = nullptr;
+        if (stop) {
+          st.stopped_early = true;
+          return st;
+        }
+      }
       M.apply(r.data(), z.data());
       const double rz_new = dot(r.data(), z.data(), n);
       const double beta = rz_new / rz;

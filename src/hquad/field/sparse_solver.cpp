@@ -171,6 +171,19 @@ Eigen::VectorXd SparseSolver::solve(const Eigen::VectorXd& b, const Eigen::Vecto
   return x;
 }
 
+Eigen::VectorXd SparseSolver::solve_until(const Eigen::VectorXd& b, const EarlyStop& early) const {
+  if (!impl_->factorised || impl_->direct || options_.method != SparseSolverMethod::AmgCg) return solve(b);
+  const Index n = impl_->n;
+  if (Index(b.size()) != n)
+    throw SolverError("sparse solver: right-hand side has " + std::to_string(b.size()) + " rows, the matrix " +
+                      std::to_string(n));
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(Eigen::Index(n));
+  stats_ = pcg(impl_->multigrid, b.data(), x.data(), n, options_.tolerance, options_.max_iterations, &early);
+  check_finite(x.data(), x.size(), "sparse solver");
+  ++solves_;
+  return x;
+}
+
 Eigen::MatrixXd SparseSolver::solve(const Eigen::MatrixXd& B) const {
   if (!impl_->factorised) throw SolverError("sparse solver: solve() before a successful factorize()");
   const Index n = impl_->n;

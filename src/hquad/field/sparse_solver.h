@@ -4,6 +4,7 @@
 // solve-many calls. Every factorisation and solve is checked; a failure
 // throws SolverError naming the method and what failed.
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <new>
 #include <vector>
@@ -60,6 +61,18 @@ struct SparseSolverOptions {
 struct SolveStats {
   int iterations = 0;               ///< 0 for the direct methods
   double relative_residual = 0.0;   ///< ||b - A x|| / ||b|| (iterative methods only; 0 otherwise)
+  bool stopped_early = false;       ///< an EarlyStop accepted the iterate (solve_until)
+};
+
+/// A stop before the solver's tolerance that the caller may take (solve_until,
+/// conjugate gradients only): when the relative residual first falls to
+/// `tolerance` (dimensionless, above the solver's own), `accept` is asked
+/// with that iterate (rows() entries). True returns it; false goes on, and
+/// the result is then bit for bit that of solve(), since the question
+/// changes nothing in the iteration.
+struct EarlyStop {
+  double tolerance = 0;
+  std::function<bool(const double* x)> accept;
 };
 
 /// Factor once, solve many: analyse() the pattern (ordering, symbolic
@@ -130,6 +143,9 @@ class SparseSolver {
   /// (if non-null, rows() entries) is the starting point. Throws SolverError
   /// when the solve fails, the iteration does not converge, or x is not finite.
   Eigen::VectorXd solve(const Eigen::VectorXd& b, const Eigen::VectorXd* guess = nullptr) const;
+  /// solve(b) that may stop early (see EarlyStop; last_stats().stopped_early
+  /// says whether it did). Methods other than AmgCg ignore `early`.
+  Eigen::VectorXd solve_until(const Eigen::VectorXd& b, const EarlyStop& early) const;
   /// One solve per column of B (rows() x k); the direct methods do all columns
   /// in one call.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;

@@ -195,7 +195,9 @@ class Multigrid {
 // Preconditioned conjugate gradients (symmetric A and M). Converges on the
 // recursively updated residual, then confirms with the true residual and
 // restarts from there if rounding made the two drift apart.
-SolveStats pcg(const Multigrid& M, const double* b, double* x, Index n, double tol, int max_it);
+// `early` (optional): see EarlyStop.
+SolveStats pcg(const Multigrid& M, const double* b, double* x, Index n, double tol, int max_it,
+               const EarlyStop* early = nullptr);
 
 // BiCGSTAB (van der Vorst), right-preconditioned, so the residual it monitors
 // is the true one of A x = b.
