@@ -152,6 +152,39 @@ TEST(SparseSolver, FailuresThrowNamingTheProblem) {
   EXPECT_THROW(SparseSolver{bad}, OptionError);
 }
 
+// solve_until asks its question once: declined, the solve is solve()'s bit
+// for bit; accepted, it returns the iterate at the early tolerance.
+TEST(SparseSolver, EarlyStopIsAskedOnceAndChangesNothingWhenDeclined) {
+  const TriMesh m = shapes::grid(60, 60).mesh();
+  const Eigen::SparseMatrix<double> A = shifted_laplacian(m, LaplacianWeights::Cotan, 1e-3);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 1.0);
+  SparseSolverOptions o;
+  o.method = SparseSolverMethod::AmgCg;
+  SparseSolver s(o);
+  s.compute(A);
+  const Eigen::VectorXd full = s.solve(b);
+  const int full_iterations = s.last_stats().iterations;
+  int asked = 0;
+  EarlyStop no;
+  no.tolerance = 1e-3;
+  no.accept = [&](const double*) {
+    ++asked;
+    return false;
+  };
+  EXPECT_EQ(s.solve_until(b, no), full);
+  EXPECT_EQ(asked, 1);
+  EXPECT_FALSE(s.last_stats().stopped_early);
+  EXPECT_EQ(s.last_stats().iterations, full_iterations);
+  EarlyStop yes;
+  yes.tolerance = 1e-3;
+  yes.accept = [](const double*) { return true; };
+  const Eigen::VectorXd early = s.solve_until(b, yes);
+  EXPECT_TRUE(s.last_stats().stopped_early);
+  EXPECT_LT(s.last_stats().iterations, full_iterations);
+  EXPECT_LE((A * early - b).norm(), 1.01e-3 * b.norm());
+  EXPECT_GT((A * early - b).norm(), 1e-11 * b.norm());
+}
+
 TEST(SparseSolver, ResultsDoNotDependOnTheThreadCount) {
   // Fixed-chunk reductions: the multigrid solve is bit-identical for any
   // thread count. 35,200 rows: five reduction chunks of 8192 and eighteen row
