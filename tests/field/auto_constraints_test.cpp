@@ -15,8 +15,8 @@ namespace {
 // A sphere with three protrusions along +x, +y and +z.
 const std::vector<Vec3> kTips = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
 
-TriMesh bumpy_sphere() {
-  auto s = shapes::icosphere(4);
+TriMesh bumpy_sphere(int levels = 4) {
+  auto s = shapes::icosphere(levels);
   for (Vec3& p : s.positions) {
     double grow = 1.0;
     for (const Vec3& d : kTips) grow += 0.8 * std::exp(-(p - d).squaredNorm() / 0.04);
@@ -83,4 +83,50 @@ TEST(AutoConstraints, AutomaticSeedAndBadSeeds) {
   AutoConstraintOptions two;
   two.seeds = {0, 1};
   EXPECT_THROW(auto_constraints(m, two), ConstraintError);
+}
+
+// Above 20,000 free vertices the Poisson field is iterated. With several
+// maxima their values matter: the solve goes on to its tolerance, bit for bit
+// as without the early question.
+TEST(AutoConstraints, SeveralMaximaSolvedToTheEnd) {
+  const TriMesh m = bumpy_sphere(6);  // 40,962 vertices, three tips
+  ASSERT_GE(m.num_vertices(), 20000u);
+  AutoConstraintOptions early;
+  early.cluster_radius = 0.5;
+  AutoConstraintOptions never = early;
+  never.single_maximum_tolerance = 0;
+  const AutoConstraints a = auto_constraints(m, early);
+  const AutoConstraints b = auto_constraints(m, never);
+  EXPECT_GE(a.maxima.size(), 2u);
+  EXPECT_FALSE(a.poisson_stopped_early);
+  EXPECT_GT(a.poisson_iterations, 0);
+  EXPECT_EQ(a.poisson_iterations, b.poisson_iterations);
+  EXPECT_EQ(a.maxima, b.maxima);
+  EXPECT_EQ(a.constraints.vertices, b.constraints.vertices);
+  EXPECT_EQ(a.constraints.values, b.constraints.values);  // exactly
+  AutoConstraintOptions bad = early;
+  bad.single_maximum_tolerance = 1;
+  EXPECT_THROW(auto_constraints(m, bad), OptionError);
+}
+
+// One maximum (a sphere with one tip, seeded at the tip): its value is 1
+// whatever the accuracy, so the solve stops at the loose tolerance with the
+// constraints of the full solve.
+TEST(AutoConstraints, SingleMaximumStopsEarly) {
+  auto s = shapes::icosphere(6);
+  for (Vec3& p : s.positions) p *= 1.0 + 0.8 * std::exp(-(p - kTips[0]).squaredNorm() / 0.04);
+  const TriMesh m = s.mesh();
+  AutoConstraintOptions early;
+  early.seeds = {nearest_vertex(m, 1.8 * kTips[0])};
+  AutoConstraintOptions never = early;
+  never.single_maximum_tolerance = 0;
+  const AutoConstraints a = auto_constraints(m, early);
+  const AutoConstraints b = auto_constraints(m, never);
+  ASSERT_EQ(b.raw_maxima, 1u);
+  EXPECT_TRUE(a.poisson_stopped_early);
+  EXPECT_FALSE(b.poisson_stopped_early);
+  EXPECT_LT(a.poisson_iterations, b.poisson_iterations);
+  EXPECT_EQ(a.constraints.vertices, b.constraints.vertices);
+  EXPECT_EQ(a.constraints.values, b.constraints.values);
+  EXPECT_EQ(a.constraints.values.back(), 1.0);
 }
