@@ -135,6 +135,12 @@ struct RemeshOptions {
   /// round perturbs nothing else (report: boundary_refinements). Default
   /// true.
   bool refine_near_boundary_defects = true;
+  /// Dissolve the output's interior vertices of valence two (a bend in the
+  /// common side of two faces; postprocess/dissolve_valence_two.h) where
+  /// that keeps the topology and turns no face against the input; feature
+  /// vertices stay. Not with quads_only or triangulate. Report:
+  /// valence_two_dissolved. Default true.
+  bool dissolve_valence_two = true;
   /// Split the input's triangles 1-to-4 first where they are many spacings
   /// wide (refine_coarse_input.h), so the net can be seeded densely enough;
   /// the output still lies on (and refers to) the input. Default true.
@@ -246,6 +252,7 @@ struct RemeshResult {
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
   std::size_t fold_refinements = 0;         ///< rounds made finer around faces left folded
   std::size_t boundary_refinements = 0;     ///< failed rounds made finer around a failure near a boundary loop
+  std::size_t valence_two_dissolved = 0;    ///< interior vertices of valence two removed from the output
   /// Input components written as their own input triangles (no net fitted them).
   std::size_t input_components_kept = 0;
   /// Of those, components that are not small but whose net failed in every

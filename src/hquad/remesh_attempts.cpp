@@ -495,6 +495,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
                                        : ", " + std::to_string(r.joined_t_junctions) + " stopped lines joined"));
   }
   if (options.repair_faces) finish_repair(m, want_chi, options, skeleton, repair_grid(), r);
+  dissolve_valence_two_vertices(m, want_chi, options, skeleton, options.repair_faces ? repair_grid() : nullptr, r);
   if (options.quads_only) {
     split_quads_only(m, want_chi, options, skeleton, options.repair_faces ? repair_grid() : nullptr, r);
     timer.done("quads-only", std::to_string(r.mesh.num_vertices()) + " vertices, " +

@@ -1,10 +1,13 @@
 #include "hquad/remesh_post_process.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 
 #include "hquad/errors.h"
 #include "hquad/postprocess/check_mesh.h"
 #include "hquad/postprocess/conforming.h"
+#include "hquad/postprocess/dissolve_valence_two.h"
 #include "hquad/extract/output_features.h"
 #include "hquad/postprocess/repair_faces.h"
 #include "hquad/postprocess/pair_odd_faces.h"
@@ -159,6 +162,34 @@ void finish_repair(const TriMesh& m, const std::vector<long>& want_chi, const Re
   r.repair.collapses += st.collapses;
   r.repair.relocations += st.relocations;
   r.repair.after = st.after;
+}
+
+void dissolve_valence_two_vertices(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
+                                   const FeatureSkeleton* features,
+                                   const std::shared_ptr<const InputTriangleGrid>& grid, RemeshResult& r) {
+  r.valence_two_dissolved = 0;
+  if (!o.dissolve_valence_two || o.quads_only || o.triangulate) return;
+  std::vector<char> marks;
+  if (features) marks = feature_marks(m, *features, r.vertex_points);
+  PolyMesh mesh = r.mesh;
+  std::vector<SurfacePoint> points = r.vertex_points;
+  std::vector<char> flags = r.straight_vertices;
+  const std::shared_ptr<const InputTriangleGrid> g = grid ? grid : make_input_triangle_grid(m);
+  const DissolveValenceTwoStats st =
+      dissolve_valence_two(m, mesh, points, flags, features ? &marks : nullptr, o.repair, g);
+  if (const char* d = std::getenv("HQ_DEBUG_V2"))
+    (void)d, std::fprintf(stderr, "v2: found %zu dissolved %zu left %zu marked %zu topo %zu geom %zu\n", st.found, st.dissolved, st.left, st.kept_marked, st.kept_topology, st.kept_geometry);
+  if (st.dissolved == 0) return;
+  MeshCheck chk;
+  if (!keeps_topology(m, want_chi, mesh, points, &chk)) return;
+  r.mesh = std::move(mesh);
+  r.vertex_points = std::move(points);
+  r.straight_vertices = std::move(flags);
+  r.check = chk;
+  r.valence_two_dissolved = st.dissolved;
+  // The defects left are of this mesh (no face was made worse, a few were
+  // made better: a bent side straightened).
+  if (o.repair_faces) r.repair.after = find_face_defects(m, r.mesh, o.repair, g);
 }
 
 void split_quads_only(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,

@@ -47,6 +47,16 @@ void finish_repair(const TriMesh& m, const std::vector<long>& want_chi, const Re
                    const FeatureSkeleton* features, const std::shared_ptr<const InputTriangleGrid>& grid,
                    RemeshResult& r);
 
+/// Interior vertices of valence two dissolved from the output kept (after
+/// finish_repair; postprocess/dissolve_valence_two.h): feature vertices
+/// stay, no face turns against the input, and the result is taken only if
+/// it keeps the topology (it always should). Not with quads_only (a quad
+/// losing a corner is a triangle) nor with triangulate (two triangles on
+/// each other are all such a vertex has). Sets r.valence_two_dissolved.
+void dissolve_valence_two_vertices(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,
+                                   const FeatureSkeleton* features,
+                                   const std::shared_ptr<const InputTriangleGrid>& grid, RemeshResult& r);
+
 /// The --quads-only step on the output kept (after finish_repair): every
 /// face split into quads, checked like the extraction (InternalError when
 /// the topology is lost: never a broken file), then faces left inverted or

@@ -267,6 +267,7 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"joined_t_junctions", r.joined_t_junctions},
               {"fold_refinements", r.fold_refinements},
               {"boundary_refinements", r.boundary_refinements},
+              {"valence_two_dissolved", r.valence_two_dissolved},
               {"input_components_kept", r.input_components_kept},
               {"input_subdivisions", r.input_subdivisions},
               {"features", features_report(r)},

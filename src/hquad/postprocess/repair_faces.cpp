@@ -579,6 +579,20 @@ FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const Repa
   return d;
 }
 
+struct FaceDefectTest::Impl {
+  Judge judge;
+};
+
+FaceDefectTest::FaceDefectTest(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options,
+                               std::shared_ptr<const InputTriangleGrid> grid)
+    : impl_(new Impl{Judge(m, mesh, options, std::move(grid))}) {}
+
+FaceDefectTest::~FaceDefectTest() = default;
+
+bool FaceDefectTest::bad(const std::vector<Vec3>& positions, const std::vector<Index>& f) const {
+  return impl_->judge.bad(positions, f);
+}
+
 RepairFacesStats repair_faces(const TriMesh& m, PolyMesh& mesh, std::vector<SurfacePoint>& points,
                               std::vector<char>& flags, const RepairFacesOptions& options,
                               std::vector<char>* feature_vertices, std::shared_ptr<const InputTriangleGrid> grid) {

@@ -115,6 +115,25 @@ std::shared_ptr<const InputTriangleGrid> make_input_triangle_grid(const TriMesh&
 FaceDefects find_face_defects(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options = {},
                               std::shared_ptr<const InputTriangleGrid> grid = nullptr);
 
+/// find_face_defects' test, one face at a time, for passes that judge faces
+/// they are about to make: built once per output mesh (its bounding box
+/// sets the degenerate length), then asked about corner lists into any
+/// positions (model coordinates).
+class FaceDefectTest {
+ public:
+  FaceDefectTest(const TriMesh& m, const PolyMesh& mesh, const RepairFacesOptions& options = {},
+                 std::shared_ptr<const InputTriangleGrid> grid = nullptr);
+  ~FaceDefectTest();
+  FaceDefectTest(const FaceDefectTest&) = delete;
+  FaceDefectTest& operator=(const FaceDefectTest&) = delete;
+  /// True when the face with corners `f` is inverted or degenerate.
+  bool bad(const std::vector<Vec3>& positions, const std::vector<Index>& f) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Repairs inverted and degenerate faces in place (see above). `points` and
 /// `flags` (per vertex) follow the vertices; vertices no face uses any more
 /// are removed. With `feature_vertices` (per vertex: 0 off the features, 1 on
