@@ -1,8 +1,6 @@
 #include "hquad/remesh_post_process.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 
 #include "hquad/errors.h"
 #include "hquad/postprocess/check_mesh.h"
@@ -177,8 +175,6 @@ void dissolve_valence_two_vertices(const TriMesh& m, const std::vector<long>& wa
   const std::shared_ptr<const InputTriangleGrid> g = grid ? grid : make_input_triangle_grid(m);
   const DissolveValenceTwoStats st =
       dissolve_valence_two(m, mesh, points, flags, features ? &marks : nullptr, o.repair, g);
-  if (const char* d = std::getenv("HQ_DEBUG_V2"))
-    (void)d, std::fprintf(stderr, "v2: found %zu dissolved %zu left %zu marked %zu topo %zu geom %zu\n", st.found, st.dissolved, st.left, st.kept_marked, st.kept_topology, st.kept_geometry);
   if (st.dissolved == 0) return;
   MeshCheck chk;
   if (!keeps_topology(m, want_chi, mesh, points, &chk)) return;

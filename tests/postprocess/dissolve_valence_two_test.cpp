@@ -21,12 +21,13 @@ std::vector<SurfacePoint> tags(const PolyMesh& m) {
 
 // A 3 x 3 grid of quads over [0.5, 3.5]^2 (vertex (i, j) = 4 j + i), the
 // side 6-10 between the centre quad and its right neighbour bent through a
-// 17th vertex x: x has valence two (two stopped lines ending at one node).
-PolyMesh grid_with_bent_side() {
+// 17th vertex x, `bend` off the straight side: x has valence two (two
+// stopped lines ending at one node).
+PolyMesh grid_with_bent_side(double bend = 0.005) {
   PolyMesh m;
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) m.positions.push_back(Vec3(0.5 + i, 0.5 + j, 0));
-  m.positions.push_back(Vec3(2.7, 2.0, 0));
+  m.positions.push_back(Vec3(2.5 + bend, 2.0, 0));
   const Index x = 16;
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) {
@@ -78,7 +79,7 @@ TEST(DissolveValenceTwo, TriangleOnTheTipGivesItsEdgeToTheFaceBeside) {
   PolyMesh m;
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) m.positions.push_back(Vec3(0.5 + i, 0.5 + j, 0));
-  m.positions.push_back(Vec3(2.8, 2.0, 0));
+  m.positions.push_back(Vec3(2.505, 2.0, 0));
   const Index x = 16;
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) {
@@ -114,10 +115,34 @@ TEST(DissolveValenceTwo, FeatureVerticesStay) {
   auto pts = tags(m);
   std::vector<char> flags(m.num_vertices(), 0);
   std::vector<char> keep(m.num_vertices(), 0);
-  keep[16] = 1;
+  keep[16] = 2;  // a corner
   const DissolveValenceTwoStats st = dissolve_valence_two(in, m, pts, flags, &keep, {}, nullptr);
   EXPECT_EQ(st.dissolved, 0u);
   EXPECT_EQ(st.left, 1u);
+  EXPECT_EQ(m.num_vertices(), 17u);
+  // A chain vertex where the chain turns by 44 degrees stays; where it
+  // runs on within 10 degrees it goes.
+  for (const double bend : {0.2, 0.005}) {
+    PolyMesh g = grid_with_bent_side(bend);
+    auto p = tags(g);
+    std::vector<char> fl(g.num_vertices(), 0), chain(g.num_vertices(), 0);
+    chain[16] = 1;
+    DissolveValenceTwoOptions o;
+    o.max_deviation = 1.0;
+    EXPECT_EQ(dissolve_valence_two(in, g, p, fl, &chain, {}, nullptr, o).dissolved, bend < 0.1 ? 1u : 0u) << bend;
+  }
+}
+
+TEST(DissolveValenceTwo, TipFarFromItsChordStays) {
+  // A bend of 0.3 on a model 4.2 across: 7% of the diagonal, a tentacle's
+  // tip the chord would cut off.
+  const TriMesh in = flat_input();
+  PolyMesh m = grid_with_bent_side(0.3);
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0);
+  const DissolveValenceTwoStats st = dissolve_valence_two(in, m, pts, flags, nullptr, {}, nullptr);
+  EXPECT_EQ(st.dissolved, 0u);
+  EXPECT_EQ(st.kept_deviation, 1u);
   EXPECT_EQ(m.num_vertices(), 17u);
 }
 
@@ -135,8 +160,31 @@ TEST(DissolveValenceTwo, NoFaceIsTurnedAgainstTheSurface) {
   ASSERT_EQ(valence_two_count(m), 1u);
   auto pts = tags(m);
   std::vector<char> flags(m.num_vertices(), 0);
-  const DissolveValenceTwoStats st = dissolve_valence_two(in, m, pts, flags, nullptr, {}, nullptr);
+  DissolveValenceTwoOptions o;
+  o.max_deviation = 10.0;  // only the inverted-face test decides
+  const DissolveValenceTwoStats st = dissolve_valence_two(in, m, pts, flags, nullptr, {}, nullptr, o);
   EXPECT_EQ(st.dissolved, 0u);
+  EXPECT_EQ(st.kept_geometry, 1u);
   EXPECT_EQ(m.num_vertices(), 6u);
   EXPECT_TRUE(find_face_defects(in, m).inverted.empty());
+}
+
+TEST(DissolveValenceTwo, NoQuadIsLeftATriangleForNothing) {
+  // The quad a-v-b-c beside the hexagon b-v-a-d-e-f: without v a triangle
+  // and a pentagon, one quad fewer.
+  const TriMesh in = flat_input();
+  PolyMesh m;
+  m.positions = {Vec3(2, 1, 0), Vec3(2.002, 2, 0), Vec3(2, 3, 0), Vec3(1, 2, 0),
+                 Vec3(3, 1, 0), Vec3(3.5, 2, 0), Vec3(3, 3, 0)};
+  const Index a = 0, v = 1, b = 2, c = 3, d = 4, e = 5, f = 6;
+  m.add_face({a, v, b, c});
+  m.add_face({b, v, a, d, e, f});
+  ASSERT_TRUE(find_face_defects(in, m).inverted.empty());
+  ASSERT_EQ(valence_two_count(m), 1u);
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0);
+  const DissolveValenceTwoStats st = dissolve_valence_two(in, m, pts, flags, nullptr, {}, nullptr);
+  EXPECT_EQ(st.dissolved, 0u);
+  EXPECT_EQ(st.kept_quads, 1u);
+  EXPECT_EQ(m.num_vertices(), 7u);
 }

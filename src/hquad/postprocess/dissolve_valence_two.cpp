@@ -74,6 +74,25 @@ double turn_deg(const std::vector<Vec3>& pos, const Candidate& c) {
   return std::acos(std::clamp(d1.dot(d2) / l, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
 }
 
+// The distance from v to the segment a-b.
+double chord_distance(const std::vector<Vec3>& pos, const Candidate& c) {
+  const Vec3 d = pos[c.b] - pos[c.a];
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((pos[c.v] - pos[c.a]).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (pos[c.v] - (pos[c.a] + t * d)).norm();
+}
+
+// Of the vertices faces use.
+double bounding_diagonal(const PolyMesh& mesh) {
+  if (mesh.face_vertices.empty()) return 0;
+  Vec3 lo = mesh.positions[mesh.face_vertices[0]], hi = lo;
+  for (Index v : mesh.face_vertices) {
+    lo = lo.cwiseMin(mesh.positions[v]);
+    hi = hi.cwiseMax(mesh.positions[v]);
+  }
+  return (hi - lo).norm();
+}
+
 Face without(const Face& f, Index v) {
   Face g;
   g.reserve(f.size());
@@ -100,6 +119,7 @@ DissolveValenceTwoStats dissolve_valence_two(const TriMesh& m, PolyMesh& mesh, s
   // dropping vertices in the middle of an edge path, and the degenerate
   // length is a fraction of it.
   const FaceDefectTest judge(m, mesh, repair, std::move(grid));
+  const double diagonal = bounding_diagonal(mesh);
   std::vector<char> removed(n, 0);
   for (int pass = 0; pass < options.max_passes; ++pass) {
     const VertexFaces at(faces, n);
@@ -131,6 +151,17 @@ DissolveValenceTwoStats dissolve_valence_two(const TriMesh& m, PolyMesh& mesh, s
       const bool edge_in_triangle = triangle_goes && face_edits::has_edge(p_goes ? faces[c.f1] : faces[c.f2], c.a, c.b);
       if (others > (edge_in_triangle ? 1u : 0u) || (triangle_goes && !edge_in_triangle)) {
         ++st.kept_topology;
+        continue;
+      }
+      // The quads a user counts stay: a quad left a triangle is paid for by a
+      // pentagon made a quad, or the vertex stays.
+      auto quads = [](std::size_t n1, std::size_t n2) { return int(n1 == 4) + int(n2 == 4); };
+      if (quads(p.size(), q.size()) < quads(faces[c.f1].size(), faces[c.f2].size())) {
+        ++st.kept_quads;
+        continue;
+      }
+      if (chord_distance(mesh.positions, c) > options.max_deviation * diagonal) {
+        ++st.kept_deviation;
         continue;
       }
       // Only where no face turns against the input or collapses.

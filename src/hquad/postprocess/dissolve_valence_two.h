@@ -15,6 +15,11 @@
 //  - it is a feature corner, or a chain vertex where the chain turns by
 //    more than `max_chain_turn_deg` (the edge a-b would leave the chain;
 //    where it runs straight on, a-b follows the chain as well as a-v-b);
+//  - the two faces would hold fewer quads (a quad left a triangle beside a
+//    face that does not become a quad): the quad fraction only rises;
+//  - v lies farther than `max_deviation` of the bounding-box diagonal from
+//    the chord a-b (the tip of a spike over a thin part: a tentacle's end
+//    would be cut off);
 //  - the faces after the change have more inverted or degenerate faces
 //    against the input (repair_faces.h's test) than before.
 #include <cstddef>
@@ -38,6 +43,10 @@ struct DissolveValenceTwoOptions {
   /// qmeval's feature test asks for 0.2% of the diagonal, and at 10 degrees
   /// the chord of two edges of length l lies 0.04 l from v. Default 10.
   double max_chain_turn_deg = 10.0;
+  /// A vertex farther than this fraction of the output's bounding-box
+  /// diagonal from the chord a-b stays (as the repair's collapses, whose
+  /// bound it is: RepairFacesOptions::max_collapse_deviation). Default 0.002.
+  double max_deviation = 0.002;
 };
 
 struct DissolveValenceTwoStats {
@@ -46,8 +55,8 @@ struct DissolveValenceTwoStats {
   std::size_t left = 0;       ///< interior vertices of valence two after
   /// Why vertices stayed, counted per pass and vertex: marked in `keep`,
   /// the topology (two triangles, a-b an edge already, a repeated corner),
-  /// the inverted-face test.
-  std::size_t kept_marked = 0, kept_topology = 0, kept_geometry = 0;
+  /// the inverted-face test, the distance to the chord, a quad lost.
+  std::size_t kept_marked = 0, kept_topology = 0, kept_geometry = 0, kept_deviation = 0, kept_quads = 0;
 };
 
 /// Dissolves the interior vertices of valence two of `mesh` (see above).
