@@ -49,3 +49,35 @@ TEST(AwkwardMeshes, BunnyWithHolesAndUnreferencedVertices) { remesh_awkward("sta
 TEST(AwkwardMeshes, OgreOf44Components) { remesh_awkward("ogre"); }
 // Non-manifold edges, cut into manifold sheets by prepare_mesh.
 TEST(AwkwardMeshes, BeetleWithNonManifoldEdges) { remesh_awkward("beetle"); }
+
+// Ogre's first rounds failed on one horn at chi 0 for 2, a manifold output
+// with no defect to point at: the perturbed stop distance kept it twice and
+// only two 0.9 steps of the part cut it (4 failed rounds before the first
+// valid one). RemeshOptions::refine_unlocated_handles takes 0.8 at once.
+// Its output also has no interior vertex of valence two off the feature
+// chains that the dissolution could take (176 before it).
+TEST(AwkwardMeshes, OgreHornCutAfterOneFailedRound) {
+  const fs::path path = awkward("ogre");
+  if (!fs::exists(path)) GTEST_SKIP() << "SKIPPED: no shared mesh " << path;
+  const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
+  double area = 0;
+  for (Index f = 0; f < pm.mesh.num_faces(); ++f) area += pm.mesh.face_area(f);
+  AutoConstraintOptions ao;
+  ao.cluster_radius = 5.0 * std::sqrt(1.08 * area / 5000.0);
+  RemeshOptions o;
+  int failed_before_valid = 0;
+  bool valid_seen = false;
+  o.progress = [&](const std::string& stage, double, const std::string& detail) {
+    if (stage != "extraction" || valid_seen) return;
+    if (detail.find("retrying") != std::string::npos)
+      ++failed_before_valid;
+    else
+      valid_seen = true;
+  };
+  const RemeshResult r = remesh(pm, auto_constraints(pm.mesh, ao).constraints, o);
+  expect_valid(pm, r);
+  EXPECT_TRUE(valid_seen);
+  EXPECT_LE(failed_before_valid, 1);
+  EXPECT_LT(r.attempts, 16);
+  EXPECT_GT(r.valence_two_dissolved, 0u);
+}
