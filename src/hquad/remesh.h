@@ -146,10 +146,6 @@ struct RemeshOptions {
   /// off 0.8 times finer at once (a handle or tube no line went round),
   /// instead of a round with a perturbed stop distance first. Default true.
   bool refine_unlocated_handles = true;
-  /// A fold refinement whose round leaves as many folded faces as the round
-  /// before it is undone and ends the fold refinements; the rounds go on
-  /// from the round before it (its spacing and count). Default true.
-  bool undo_unpaid_fold_refinements = true;
   /// Split the input's triangles 1-to-4 first where they are many spacings
   /// wide (refine_coarse_input.h), so the net can be seeded densely enough;
   /// the output still lies on (and refers to) the input. Default true.

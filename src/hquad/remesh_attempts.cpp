@@ -143,13 +143,6 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   // Finer spacing where an earlier net left faces folded over thin parts.
   std::vector<double> local_scale;
   std::size_t refinements = 0;
-  // The round before the last fold refinement, to undo one that did not pay.
-  struct BeforeRefinement {
-    std::vector<double> local_scale;
-    std::size_t folded = 0;
-    double h = 0, err = 0, total = 0, fixed = 0;
-  } before_refinement;
-  bool refined_last = false, undone_refinement = false;
   bool have = false;
   double best_err = std::numeric_limits<double>::infinity();
   std::size_t best_bad = std::numeric_limits<std::size_t>::max();
@@ -301,7 +294,6 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     timer.done("extraction", std::to_string(ex.mesh.num_vertices()) + " vertices, " +
                                  std::to_string(ex.mesh.num_faces()) + " faces" + folds + why);
     if (!topo_ok) {
-      refined_last = false;  // a refinement judged by its folds only
       // The net missed part of the topology (a thin handle, a small part):
       // trace again with a finer spacing.
       // Failures are local (a thin handle or a tangle near a critical point), so
@@ -351,7 +343,10 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       // a perturbed net keeps it, a finer component cuts it. Those
       // components get 0.8 of their spacing at once (what two of the steps
       // below reach), with no perturbed round in between.
-      if (options.refine_unlocated_handles && chk.manifold() && topology_defect_vertices(ex.mesh).empty()) {
+      // (Only where some component's Euler characteristic is off: a wrong
+      // loop count alone would trace the same net again.)
+      if (options.refine_unlocated_handles && chk.manifold() && got_chi != want_chi &&
+          topology_defect_vertices(ex.mesh).empty()) {
         po.tau = options.tau;
         for (std::size_t c = 0; c < got_chi.size(); ++c)
           if (got_chi[c] != want_chi[c]) component_scale[c] *= 0.8;
@@ -432,26 +427,8 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     std::vector<Index> folded_corners;
     for (Index f : folded)
       for (Index k = 0; k < cand.mesh.face_size(f); ++k) folded_corners.push_back(cand.mesh.face(f)[k]);
-    // A fold refinement that left as many folded faces as the round before
-    // it did not pay (ogre: 5166 vertices and their folds at 1.0 of h, then
-    // 6490, 7744 and 8330 with the folds still there, the rounds after that
-    // spent getting back to the count): it is undone, no further one is
-    // made, and the rounds go on from the round before it, which was judged
-    // already.
-    if (refined_last) {
-      refined_last = false;
-      if (options.undo_unpaid_fold_refinements && folded.size() >= before_refinement.folded) {
-        local_scale = before_refinement.local_scale;
-        refinements = options.max_fold_refinements;
-        undone_refinement = true;
-      }
-    }
     const bool refine = !folded.empty() && refinements < options.max_fold_refinements;
-    if (refine) {
-      before_refinement = {local_scale, folded.size(), h, 0.0, 0.0};
-      refined_last = true;
-      refine_around(m, cand.vertex_points, folded_corners, 1.5 * h, 0.7, local_scale);
-    }
+    if (refine) refine_around(m, cand.vertex_points, folded_corners, 1.5 * h, 0.7, local_scale);
     // A round near the target (within target_band) beats one far off
     // whatever its folds: fewer folded faces bought with 15% more vertices
     // misses what the user asked for.
@@ -479,20 +456,9 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       if (options.keep_flow_lines) r.flow_lines = traced_lines(m, net);
     }
     if (refine) {
-      before_refinement.err = err;
-      before_refinement.total = total;
-      before_refinement.fixed = fixed;
       ++refinements;
       ++r.fold_refinements;
       if (err > 0.04) correct_spacing(total, fixed, false);
-      continue;
-    }
-    if (undone_refinement) {
-      // Back to the round before the refinement: its spacing, its count.
-      undone_refinement = false;
-      h = before_refinement.h;
-      if (before_refinement.err <= 0.04) break;
-      if (!correct_spacing(before_refinement.total, before_refinement.fixed, false)) break;
       continue;
     }
     if (err <= 0.04) break;
