@@ -167,14 +167,20 @@ void dissolve_valence_two_vertices(const TriMesh& m, const std::vector<long>& wa
                                    const std::shared_ptr<const InputTriangleGrid>& grid, RemeshResult& r) {
   r.valence_two_dissolved = 0;
   if (!o.dissolve_valence_two || o.quads_only || o.triangulate) return;
+  // Feature vertices stay, and so does every vertex at an input vertex:
+  // extrema, saddles and the vertices of constraint curves, which output
+  // edges must draw (crossings of the net lie on input edges and faces).
   std::vector<char> marks;
   if (features) marks = feature_marks(m, *features, r.vertex_points);
+  marks.resize(r.mesh.num_vertices(), 0);
+  for (Index v = 0; v < r.mesh.num_vertices(); ++v)
+    if (r.vertex_points[v].kind == SurfacePoint::Kind::Vertex) marks[v] = 1;
   PolyMesh mesh = r.mesh;
   std::vector<SurfacePoint> points = r.vertex_points;
   std::vector<char> flags = r.straight_vertices;
   const std::shared_ptr<const InputTriangleGrid> g = grid ? grid : make_input_triangle_grid(m);
   const DissolveValenceTwoStats st =
-      dissolve_valence_two(m, mesh, points, flags, features ? &marks : nullptr, o.repair, g);
+      dissolve_valence_two(m, mesh, points, flags, &marks, o.repair, g);
   if (st.dissolved == 0) return;
   MeshCheck chk;
   if (!keeps_topology(m, want_chi, mesh, points, &chk)) return;

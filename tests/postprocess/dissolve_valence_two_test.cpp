@@ -115,22 +115,11 @@ TEST(DissolveValenceTwo, FeatureVerticesStay) {
   auto pts = tags(m);
   std::vector<char> flags(m.num_vertices(), 0);
   std::vector<char> keep(m.num_vertices(), 0);
-  keep[16] = 2;  // a corner
+  keep[16] = 1;
   const DissolveValenceTwoStats st = dissolve_valence_two(in, m, pts, flags, &keep, {}, nullptr);
   EXPECT_EQ(st.dissolved, 0u);
   EXPECT_EQ(st.left, 1u);
   EXPECT_EQ(m.num_vertices(), 17u);
-  // A chain vertex where the chain turns by 44 degrees stays; where it
-  // runs on within 10 degrees it goes.
-  for (const double bend : {0.2, 0.005}) {
-    PolyMesh g = grid_with_bent_side(bend);
-    auto p = tags(g);
-    std::vector<char> fl(g.num_vertices(), 0), chain(g.num_vertices(), 0);
-    chain[16] = 1;
-    DissolveValenceTwoOptions o;
-    o.max_deviation = 1.0;
-    EXPECT_EQ(dissolve_valence_two(in, g, p, fl, &chain, {}, nullptr, o).dissolved, bend < 0.1 ? 1u : 0u) << bend;
-  }
 }
 
 TEST(DissolveValenceTwo, TipFarFromItsChordStays) {

@@ -66,14 +66,6 @@ std::size_t count_valence_two(const std::vector<Face>& faces, std::size_t n) {
   return k;
 }
 
-// The angle between a-v and v-b (0: straight on), degrees.
-double turn_deg(const std::vector<Vec3>& pos, const Candidate& c) {
-  const Vec3 d1 = pos[c.v] - pos[c.a], d2 = pos[c.b] - pos[c.v];
-  const double l = d1.norm() * d2.norm();
-  if (!(l > 0)) return 180.0;
-  return std::acos(std::clamp(d1.dot(d2) / l, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
-}
-
 // The distance from v to the segment a-b.
 double chord_distance(const std::vector<Vec3>& pos, const Candidate& c) {
   const Vec3 d = pos[c.b] - pos[c.a];
@@ -130,7 +122,7 @@ DissolveValenceTwoStats dissolve_valence_two(const TriMesh& m, PolyMesh& mesh, s
     Candidate c;
     for (Index v = 0; v < n; ++v) {
       if (removed[v] || !valence_two(faces, at, v, c)) continue;
-      if (keep && (*keep)[v] && ((*keep)[v] != 1 || turn_deg(mesh.positions, c) > options.max_chain_turn_deg)) {
+      if (keep && (*keep)[v]) {
         ++st.kept_marked;
         continue;
       }

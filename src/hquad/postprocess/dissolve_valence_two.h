@@ -12,9 +12,10 @@
 //  - a face would be left with fewer than three corners (two triangles on
 //    each other), or a-b is already an edge of another face (the mesh
 //    would no longer be a manifold);
-//  - it is a feature corner, or a chain vertex where the chain turns by
-//    more than `max_chain_turn_deg` (the edge a-b would leave the chain;
-//    where it runs straight on, a-b follows the chain as well as a-v-b);
+//  - it is marked in `keep` (feature corners and chain vertices: even where
+//    the chain runs nearly straight on, a-b leaves the input's chain
+//    vertices farther from the output's edges than the features allow;
+//    vertices on a constraint curve or at an extremum);
 //  - the two faces would hold fewer quads (a quad left a triangle beside a
 //    face that does not become a quad): the quad fraction only rises;
 //  - v lies farther than `max_deviation` of the bounding-box diagonal from
@@ -38,11 +39,6 @@ struct DissolveValenceTwoOptions {
   /// its base corners with valence two, which the next pass takes. Each
   /// pass removes at least one vertex or ends the loop. Default 4.
   int max_passes = 4;
-  /// A chain vertex (mark 1 in `keep`) is dissolved only where the chain
-  /// turns by at most this at it (degrees, the angle between a-v and v-b):
-  /// qmeval's feature test asks for 0.2% of the diagonal, and at 10 degrees
-  /// the chord of two edges of length l lies 0.04 l from v. Default 10.
-  double max_chain_turn_deg = 10.0;
   /// A vertex farther than this fraction of the output's bounding-box
   /// diagonal from the chord a-b stays (as the repair's collapses, whose
   /// bound it is: RepairFacesOptions::max_collapse_deviation). Default 0.002.
@@ -61,8 +57,7 @@ struct DissolveValenceTwoStats {
 
 /// Dissolves the interior vertices of valence two of `mesh` (see above).
 /// `points` and `flags` (per vertex) follow the vertices; `keep` (per vertex,
-/// may be null: 0 off the features, 1 on a chain, 2 a corner, as
-/// feature_marks gives) follows them too. `m` and
+/// may be null: nonzero = never removed) follows them too. `m` and
 /// `grid` (may be null) serve the inverted-face test with `repair` (its
 /// degenerate_* and nothing else). Never throws on a valid manifold
 /// PolyMesh; faces and vertices keep their order otherwise.
