@@ -289,8 +289,13 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
             }() + ", boundary loops " +
             std::to_string(chk.boundary_loops) + " vs " + std::to_string(m.boundary_loops().size()) + ")";
     }
+    // Faces the repair left folded steer the fold refinement: shown, so a
+    // run's rounds can be read from its progress lines.
+    const std::string folds = topo_ok && !repaired.after.inverted.empty()
+                                  ? ", " + std::to_string(repaired.after.inverted.size()) + " left folded"
+                                  : std::string();
     timer.done("extraction", std::to_string(ex.mesh.num_vertices()) + " vertices, " +
-                                 std::to_string(ex.mesh.num_faces()) + " faces" + why);
+                                 std::to_string(ex.mesh.num_faces()) + " faces" + folds + why);
     if (!topo_ok) {
       // The net missed part of the topology (a thin handle, a small part):
       // trace again with a finer spacing.
@@ -333,6 +338,22 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
           ++r.boundary_refinements;
           continue;
         }
+      }
+      // A manifold output with no defect to point at, whose Euler
+      // characteristic is off only in some components, misses a handle or a
+      // tube there that no line went round (ogre: a horn at chi 0 for 2, in
+      // each of the rounds at 1.0 and 0.9 of h, whatever the stop distance):
+      // a perturbed net keeps it, a finer component cuts it. Those
+      // components get 0.8 of their spacing at once (what two of the steps
+      // below reach), with no perturbed round in between.
+      // (Only where some component's Euler characteristic is off: a wrong
+      // loop count alone would trace the same net again.)
+      if (options.refine_unlocated_handles && chk.manifold() && got_chi != want_chi &&
+          topology_defect_vertices(ex.mesh).empty()) {
+        po.tau = options.tau;
+        for (std::size_t c = 0; c < got_chi.size(); ++c)
+          if (got_chi[c] != want_chi[c]) component_scale[c] *= 0.8;
+        continue;
       }
       // First a slightly different net at the same density (a perturbed stop
       // distance); if that fails too, a finer spacing where the output was wrong.
@@ -498,6 +519,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
                                        : ", " + std::to_string(r.joined_t_junctions) + " stopped lines joined"));
   }
   if (options.repair_faces) finish_repair(m, want_chi, options, skeleton, repair_grid(), r);
+  dissolve_valence_two_vertices(m, want_chi, options, skeleton, options.repair_faces ? repair_grid() : nullptr, r);
   if (options.quads_only) {
     split_quads_only(m, want_chi, options, skeleton, options.repair_faces ? repair_grid() : nullptr, r);
     timer.done("quads-only", std::to_string(r.mesh.num_vertices()) + " vertices, " +
