@@ -343,12 +343,15 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       // characteristic is off only in some components, misses a handle or a
       // tube there that no line went round (ogre: a horn at chi 0 for 2, in
       // each of the rounds at 1.0 and 0.9 of h, whatever the stop distance):
-      // a perturbed net keeps it, a finer component cuts it. Those
-      // components get 0.8 of their spacing at once (what two of the steps
-      // below reach), with no perturbed round in between.
+      // a perturbed net keeps it, a finer component cuts it. After one
+      // perturbed round that failed too, those components get 0.8 of their
+      // spacing at once (what two of the steps below reach). The first
+      // failure still gets the perturbed round: on a plain torus at a given
+      // spacing it clears a missed loop, where 0.8 would add 70% vertices
+      // the user did not ask for (QuadsOnly.GivenSpacingIsTheOutputs).
       // (Only where some component's Euler characteristic is off: a wrong
       // loop count alone would trace the same net again.)
-      if (options.refine_unlocated_handles && chk.manifold() && got_chi != want_chi &&
+      if (options.refine_unlocated_handles && retries >= 2 && chk.manifold() && got_chi != want_chi &&
           topology_defect_vertices(ex.mesh).empty()) {
         po.tau = options.tau;
         for (std::size_t c = 0; c < got_chi.size(); ++c)

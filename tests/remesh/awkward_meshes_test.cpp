@@ -53,10 +53,10 @@ TEST(AwkwardMeshes, BeetleWithNonManifoldEdges) { remesh_awkward("beetle"); }
 // Ogre's first rounds failed on one horn at chi 0 for 2, a manifold output
 // with no defect to point at: the perturbed stop distance kept it twice and
 // only two 0.9 steps of the part cut it (4 failed rounds before the first
-// valid one). RemeshOptions::refine_unlocated_handles takes 0.8 at once.
+// valid one). RemeshOptions::refine_unlocated_handles takes 0.8 at the second failure.
 // Its output also has no interior vertex of valence two off the feature
 // chains that the dissolution could take (176 before it).
-TEST(AwkwardMeshes, OgreHornCutAfterOneFailedRound) {
+TEST(AwkwardMeshes, OgreHornCutAfterTwoFailedRounds) {
   const fs::path path = awkward("ogre");
   if (!fs::exists(path)) GTEST_SKIP() << "SKIPPED: no shared mesh " << path;
   const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
@@ -77,7 +77,9 @@ TEST(AwkwardMeshes, OgreHornCutAfterOneFailedRound) {
   const RemeshResult r = remesh(pm, auto_constraints(pm.mesh, ao).constraints, o);
   expect_valid(pm, r);
   EXPECT_TRUE(valid_seen);
-  EXPECT_LE(failed_before_valid, 1);
+  // Four failed rounds before the rule; the first failure gets a perturbed
+  // round (remesh_attempts.cpp), the second the finer component.
+  EXPECT_LE(failed_before_valid, 2);
   EXPECT_LT(r.attempts, 16);
   EXPECT_GT(r.valence_two_dissolved, 0u);
 }
