@@ -55,6 +55,29 @@ std::vector<char> components_kept(const TriMesh& m, const PolyMesh& mesh, const 
   return ok;
 }
 
+std::vector<double> facing_fraction(const TriMesh& m, const PolyMesh& mesh, const std::vector<SurfacePoint>& points) {
+  std::vector<double> agree(m.num_components(), 0), total(m.num_components(), 0);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Index n = mesh.face_size(f);
+    const Index* fv = mesh.face(f);
+    Vec3 area = Vec3::Zero(), ref = Vec3::Zero();
+    const Vec3& o = mesh.positions[fv[0]];
+    for (Index i = 0; i < n; ++i) {
+      area += (mesh.positions[fv[i]] - o).cross(mesh.positions[fv[(i + 1) % n]] - o);
+      ref += surface_normal(m, points[fv[i]]);
+    }
+    const Index c = component_of(m, points[fv[0]]);
+    const double a = 0.5 * area.norm();
+    if (c == kInvalid || !(a > 0)) continue;
+    total[c] += a;
+    if (area.dot(ref) > 0) agree[c] += a;
+  }
+  std::vector<double> out(m.num_components(), 1.0);
+  for (Index c = 0; c < m.num_components(); ++c)
+    if (total[c] > 0) out[c] = agree[c] / total[c];
+  return out;
+}
+
 std::vector<Index> topology_defect_vertices(const PolyMesh& mesh) {
   const std::size_t nv = mesh.num_vertices();
   std::vector<char> bad(nv, 0);
@@ -117,10 +140,13 @@ std::vector<Index> topology_defect_vertices(const PolyMesh& mesh) {
 
 std::size_t substitute_input_components(const TriMesh& m, const std::vector<char>& replace, PolyMesh& mesh,
                                         std::vector<SurfacePoint>& points, std::vector<char>& straight,
-                                        std::vector<char>* marks) {
+                                        std::vector<char>* marks,
+                                        const std::vector<std::vector<Triangle>>* part_triangles) {
   HQUAD_ASSERT(replace.size() == m.num_components() && points.size() == mesh.num_vertices() &&
                    straight.size() == mesh.num_vertices() && (!marks || marks->size() == mesh.num_vertices()),
                "substitute_input_components: per-vertex data of the wrong size");
+  HQUAD_ASSERT(!part_triangles || part_triangles->size() == m.num_components(),
+               "substitute_input_components: part triangles of the wrong size");
   std::vector<char> keep_vertex(mesh.num_vertices(), 0);
   std::vector<char> keep_face(mesh.num_faces(), 1);
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
@@ -149,11 +175,11 @@ std::size_t substitute_input_components(const TriMesh& m, const std::vector<char
   }
   const std::size_t before = out.positions.size();
   std::vector<Index> input_vertex(m.num_vertices(), kInvalid);
-  for (Index f = 0; f < m.num_faces(); ++f) {
-    if (!replace[m.face_component(f)]) continue;
+  auto own = [&](Index c) { return part_triangles && !(*part_triangles)[c].empty(); };
+  auto add = [&](const Triangle& t) {
     Index tri[3];
     for (int i = 0; i < 3; ++i) {
-      const Index v = m.triangle(f)[i];
+      const Index v = t[i];
       if (input_vertex[v] == kInvalid) {
         input_vertex[v] = Index(out.positions.size());
         out.positions.push_back(m.position(v) + m.origin());
@@ -164,7 +190,14 @@ std::size_t substitute_input_components(const TriMesh& m, const std::vector<char
       tri[i] = input_vertex[v];
     }
     out.add_face(tri, 3);
-  }
+  };
+  // Components in order, each from its own triangles or the input's.
+  for (Index f = 0; f < m.num_faces(); ++f)
+    if (replace[m.face_component(f)] && !own(m.face_component(f))) add(m.triangle(f));
+  if (part_triangles)
+    for (Index c = 0; c < replace.size(); ++c)
+      if (replace[c] && own(c))
+        for (const Triangle& t : (*part_triangles)[c]) add(t);
   const std::size_t added = out.positions.size() - before;
   mesh = std::move(out);
   points = std::move(out_points);

@@ -17,6 +17,14 @@ namespace hquad {
 /// reaching another component. `points[v]` is output vertex v on the input.
 std::vector<char> components_kept(const TriMesh& m, const PolyMesh& mesh, const std::vector<SurfacePoint>& points);
 
+/// Per input component, the fraction of the output's face area on it that
+/// faces as the input does: a face's (Newell) normal within 90 degrees of
+/// the sum of the input's normals at its corners (surface_normal at
+/// `points`). A net wrapped round a part thinner than its spacing (two
+/// sheets closer than the lines' stop distance) agrees on less than all;
+/// 1 for a component without faces.
+std::vector<double> facing_fraction(const TriMesh& m, const PolyMesh& mesh, const std::vector<SurfacePoint>& points);
+
 /// Output vertices where the mesh is not a manifold: ends of edges used by
 /// more than two faces or twice in one direction, corners of faces visiting
 /// a vertex twice, and vertices whose faces form more than one fan. These
@@ -29,9 +37,13 @@ std::vector<Index> topology_defect_vertices(const PolyMesh& mesh);
 /// surface point at it, in model coordinates). Output vertices keep their
 /// order (those of replaced components are dropped); `straight` and
 /// `marks` (optional, per output vertex) follow, 0 at the new vertices.
+/// `part_triangles` (optional, per input component): where not empty, the
+/// triangles (input vertex ids of that component, e.g. minimal_part_mesh)
+/// written for it instead of all its input triangles.
 /// Returns the number of output vertices added.
 std::size_t substitute_input_components(const TriMesh& m, const std::vector<char>& replace, PolyMesh& mesh,
                                         std::vector<SurfacePoint>& points, std::vector<char>& straight,
-                                        std::vector<char>* marks = nullptr);
+                                        std::vector<char>* marks = nullptr,
+                                        const std::vector<std::vector<Triangle>>* part_triangles = nullptr);
 
 }  // namespace hquad

@@ -116,6 +116,33 @@ struct RemeshOptions {
   /// Larger parts are first traced again finer. Defaults 24 and 4.
   Index small_component_vertices = 24;
   double small_component_area = 4.0;
+  /// A minor part (an input component with at most `minor_part_area` of
+  /// the largest component's area) whose net at the round's spacing would
+  /// have fewer than `part_vertices` vertices (the integral of
+  /// 1.08 / (h1 h2) over it) is traced with a spacing of its own, the
+  /// round's field on it scaled to about that many, so it gets a real net
+  /// rather than a few large faces wrapped round it (the octopus's eyes).
+  /// Its vertices do not follow h: the first estimate and the count
+  /// correction leave them out, and the other parts are made coarser to
+  /// pay for them. 0 = off. Defaults 64 (a cube-like net of 3 by 3 quads
+  /// a side has 56) and 0.25.
+  double part_vertices = 64;
+  double minor_part_area = 0.25;
+  /// A part with a spacing of its own whose net faces as the input on less
+  /// than this fraction of its area (wrapped round a part whose sheets are
+  /// closer than the lines' stop distance) is written as a minimal mesh of
+  /// the net's vertex count instead (minimal_part_mesh.h). Default 0.95.
+  double own_net_facing = 0.95;
+  /// A minor part whose net at the round's spacing would have fewer than
+  /// `minimal_part_below` vertices (far below one spacing across) is
+  /// written as a minimal mesh of its own instead of a net: its input
+  /// triangles collapsed onto input vertices (minimal_part_mesh.h) down to
+  /// `minimal_part_vertices` vertices, closed, outward facing and with
+  /// volume where the part has (report: minimal_parts). Small parts whose
+  /// net fails are written the same way, with about the vertices a net
+  /// would give them. Defaults 2 and 8.
+  double minimal_part_below = 2.0;
+  Index minimal_part_vertices = 8;
   /// After a round whose output is not a manifold, from the
   /// `defect_refinement_after`-th failed round on, make the spacing 0.8
   /// times finer within 1.5 h of the offending vertices (cumulative, at
@@ -246,11 +273,17 @@ struct RemeshResult {
   int attempts = 0;                         ///< tracing rounds (spacing corrections and retries)
   std::size_t fold_refinements = 0;         ///< rounds made finer around faces left folded
   std::size_t boundary_refinements = 0;     ///< failed rounds made finer around a failure near a boundary loop
-  /// Input components written as their own input triangles (no net fitted them).
+  /// Input components written from their input triangles, all of them or
+  /// collapsed to a minimal mesh (minimal_parts): no net fitted them.
   std::size_t input_components_kept = 0;
   /// Of those, components that are not small but whose net failed in every
   /// round (a warning: the output is not remeshed there).
   std::size_t failed_components_kept = 0;
+  /// Of input_components_kept, parts written as a minimal mesh of their own
+  /// (collapsed input triangles) rather than all their input triangles.
+  std::size_t minimal_parts = 0;
+  /// Minor parts traced with a spacing of their own (RemeshOptions::part_vertices).
+  std::size_t own_spacing_parts = 0;
   /// With RemeshOptions::max_deviation: the two-sided distance measured on
   /// the output, as fractions of the bounding-box diagonal, and the rounds
   /// it took (0 and 0 without a bound).

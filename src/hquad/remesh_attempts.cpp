@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 
 #include "hquad/errors.h"
 #include "hquad/keep_input_components.h"
+#include "hquad/minimal_part_mesh.h"
 #include "hquad/postprocess/collapse_short_edges.h"
 #include "hquad/remesh_option_checks.h"
 #include "hquad/remesh_post_process.h"
@@ -157,6 +159,37 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     return m.components()[c].vertices < options.small_component_vertices ||
            component_area[c] < options.small_component_area * hc * hc;
   };
+  // Minimal meshes of parts (minimal_part_mesh), by component and vertex
+  // count: a part far below one spacing, or a small one no net fits, is
+  // written as one in every round that needs it.
+  std::map<std::pair<Index, Index>, std::vector<Triangle>> minimal_meshes;
+  auto minimal_mesh = [&](Index c, double vertices) -> const std::vector<Triangle>& {
+    MinimalPartOptions mo;
+    mo.target_vertices = Index(std::clamp(std::round(vertices), double(options.minimal_part_vertices), 1e9));
+    auto it = minimal_meshes.find({c, mo.target_vertices});
+    if (it == minimal_meshes.end())
+      it = minimal_meshes.emplace(std::make_pair(c, mo.target_vertices), minimal_part_mesh(m, c, mo)).first;
+    return it->second;
+  };
+  // Output vertices of the given components as the count steering the
+  // spacing counts them (with quads_only, the split's V + E + F).
+  auto count_on = [&](const PolyMesh& mesh, const std::vector<SurfacePoint>& points, const std::vector<char>& on) {
+    std::vector<char> comp_of(mesh.num_vertices(), 0);
+    double n = 0;
+    for (Index v = 0; v < mesh.num_vertices(); ++v) {
+      const Index c = component_of(m, points[v]);
+      comp_of[v] = c != kInvalid && on[c];
+      n += comp_of[v];
+    }
+    if (!options.quads_only) return n;
+    double edges = 0, faces = 0;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+      if (comp_of[mesh.face(f)[0]]) {
+        faces += 1;
+        edges += 0.5 * double(mesh.face_size(f));
+      }
+    return split_every_face(options) ? n + edges + faces : n;
+  };
   // The failed round with the fewest failing components, completed with
   // input triangles should every round fail.
   struct Failed {
@@ -167,6 +200,8 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     std::size_t failing = 0;
     double h = 0;
     std::size_t gradient_lines = 0, isolines = 0;
+    std::size_t minimal = 0, own = 0;
+    PartSpacings parts;
   };
   std::unique_ptr<Failed> failed;
   std::size_t kept_components = 0;  // of the round being judged
@@ -202,8 +237,9 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
     check_cancelled(options);
     ++r.attempts;
+    PartSpacings parts;
     const SpacingField sf =
-        spacing_for(m, curvature.get(), h, seeds, options, component_scale, &local_scale, &sizing);
+        spacing_for(m, curvature.get(), h, seeds, options, component_scale, &local_scale, &sizing, &parts);
     const VertexData<double>& hv = sf.h1;
     timer.done("spacing");
     const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeded, po);
@@ -212,6 +248,28 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeded, hv, options.extraction, feature_ptr);
     // Nodes a rounding error apart make edges nobody can see and faces of no area.
     collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h, &ex.features);
+    // Parts far below one spacing: their minimal meshes, whatever the net
+    // made of them.
+    std::size_t minimal_now = 0, minimal_upfront = 0, own_now = 0;
+    std::vector<char> not_shared(m.num_components(), 0);
+    if (parts.any()) {
+      std::vector<char> replace(m.num_components(), 0);
+      std::vector<std::vector<Triangle>> tris(m.num_components());
+      for (Index c = 0; c < m.num_components(); ++c) {
+        not_shared[c] = parts.kind[c] != PartSpacing::Shared;
+        own_now += parts.kind[c] == PartSpacing::Own;
+        if (parts.kind[c] != PartSpacing::Minimal) continue;
+        replace[c] = 1;
+        tris[c] = minimal_mesh(c, parts.net_vertices[c]);
+        ++minimal_now;
+      }
+      minimal_upfront = minimal_now;
+      if (minimal_now > 0) {
+        substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
+                                    ex.features.vertices.empty() ? nullptr : &ex.features.vertices, &tris);
+        ex.features.chain_edges.clear();
+      }
+    }
     // The vertex count steering the spacing is the extraction's: the passes
     // below are local, and letting them steer would change which nets are
     // tried for reasons that have nothing to do with the spacing.
@@ -243,13 +301,29 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
           all_small = all_small && is_small(c);
         }
       if (all_small && failing > 0) {
-        // Only parts with no room for a net failed: they keep their input
-        // triangles and the round counts.
+        // Only parts with no room for a net failed: they are written as
+        // minimal meshes of about the vertices their net would have had,
+        // and the round counts.
+        std::vector<std::vector<Triangle>> tris(m.num_components());
+        std::size_t collapsed = 0;
+        for (Index c = 0; c < m.num_components(); ++c)
+          if (replace[c]) {
+            const double n = !parts.net_vertices.empty() && parts.net_vertices[c] > 0
+                                 ? parts.net_vertices[c]
+                                 : 1.08 * component_area[c] / (h * h * component_scale[c] * component_scale[c]);
+            tris[c] = minimal_mesh(c, n);
+            ++collapsed;
+            not_shared[c] = 0;  // counted in `fixed`
+          }
         fixed = double(substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
-                                                   ex.features.vertices.empty() ? nullptr : &ex.features.vertices));
+                                                   ex.features.vertices.empty() ? nullptr : &ex.features.vertices,
+                                                   &tris));
         ex.features.chain_edges.clear();
         topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
-        if (topo_ok) kept_components = failing;
+        if (topo_ok) {
+          kept_components = failing;
+          minimal_now += collapsed;
+        }
       } else if (failing > 0 && (!failed || failing < failed->failing)) {
         failed = std::make_unique<Failed>();
         failed->ex = ex;
@@ -260,6 +334,37 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
         failed->h = h;
         failed->gradient_lines = net.gradient.size();
         failed->isolines = net.isolines.size();
+        failed->minimal = minimal_upfront;
+        failed->own = own_now;
+        failed->parts = parts;
+      }
+    }
+    // A part with a spacing of its own whose net still wraps it (its sheets
+    // closer than the lines' stop distance, so lines on one stop lines on
+    // the other: the octopus's eyes) gets the minimal mesh of the net's
+    // count instead: so does one whose net has less than half that count.
+    if (topo_ok && own_now > 0) {
+      const std::vector<double> facing = facing_fraction(m, ex.mesh, ex.vertex_points);
+      std::vector<double> on(m.num_components(), 0);
+      for (const SurfacePoint& p : ex.vertex_points) on[component_of(m, p)] += 1;
+      std::vector<char> replace(m.num_components(), 0);
+      std::vector<std::vector<Triangle>> tris(m.num_components());
+      std::size_t wrapped = 0;
+      for (Index c = 0; c < m.num_components(); ++c)
+        if (parts.kind[c] == PartSpacing::Own &&
+            (facing[c] < options.own_net_facing || on[c] < 0.5 * parts.net_vertices[c])) {
+          replace[c] = 1;
+          tris[c] = minimal_mesh(c, parts.net_vertices[c]);
+          ++wrapped;
+        }
+      if (wrapped > 0) {
+        substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
+                                    ex.features.vertices.empty() ? nullptr : &ex.features.vertices, &tris);
+        ex.features.chain_edges.clear();
+        topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
+        HQUAD_ASSERT(topo_ok, "remesh: a minimal part mesh lost the topology");
+        minimal_now += wrapped;
+        minimal_upfront += wrapped;
       }
     }
     // Faces folded over thin parts, wound against the surface or of no area:
@@ -358,6 +463,9 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       if (!local) h = std::max(h_floor, 0.95 * h);
       continue;
     }
+    // Parts with a spacing of their own and minimal meshes do not follow h:
+    // the correction leaves them out with the kept components.
+    const double steady = fixed + (parts.any() ? count_on(ex.mesh, ex.vertex_points, not_shared) : 0.0);
     // With components kept as input triangles, the count is the output's.
     double total = fixed == 0 ? count
                          : options.quads_only ? (pairs_triangles(options) ? pairing_growth : 1.0) *
@@ -431,20 +539,23 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       r.spacing = h;
       r.gradient_lines = net.gradient.size();
       r.isolines = net.isolines.size();
-      r.input_components_kept = kept_components;
+      r.input_components_kept = kept_components + minimal_upfront;
+      r.minimal_parts = minimal_now;
+      r.own_spacing_parts = own_now;
       if (options.keep_flow_lines) r.flow_lines = traced_lines(m, net);
     }
     if (refine) {
       ++refinements;
       ++r.fold_refinements;
-      if (err > 0.04) correct_spacing(total, fixed, false);
+      if (err > 0.04) correct_spacing(total, steady, false);
       continue;
     }
     if (err <= 0.04) break;
-    if (!correct_spacing(total, fixed, refinements == 0)) break;
+    if (!correct_spacing(total, steady, refinements == 0)) break;
   }
   // Every round failed somewhere: the round that failed on the fewest
-  // components, with those kept as their input triangles.
+  // components, with those kept as their input triangles (small ones as
+  // minimal meshes).
   std::vector<char> replace;
   if (!have && failed) {
     replace.assign(failed->kept.size(), 0);
@@ -460,8 +571,18 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   }
   if (!have && failed) {
     ExtractResult& ex = failed->ex;
+    std::vector<std::vector<Triangle>> tris(m.num_components());
+    std::size_t collapsed = 0;
+    for (Index c = 0; c < m.num_components(); ++c)
+      if (replace[c] && is_small(c)) {
+        const PartSpacings& p = failed->parts;
+        const double hc = failed->h * component_scale[c];
+        tris[c] = minimal_mesh(c, !p.net_vertices.empty() && p.net_vertices[c] > 0 ? p.net_vertices[c]
+                                                                                   : 1.08 * component_area[c] / (hc * hc));
+        ++collapsed;
+      }
     substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
-                                ex.features.vertices.empty() ? nullptr : &ex.features.vertices);
+                                ex.features.vertices.empty() ? nullptr : &ex.features.vertices, &tris);
     MeshCheck chk;
     if (keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk)) {
       have = true;
@@ -478,7 +599,9 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       r.spacing = failed->h;
       r.gradient_lines = failed->gradient_lines;
       r.isolines = failed->isolines;
-      r.input_components_kept = failed->failing;
+      r.input_components_kept = failed->failing + failed->minimal;
+      r.minimal_parts = failed->minimal + collapsed;
+      r.own_spacing_parts = failed->own;
       for (std::size_t c = 0; c < replace.size(); ++c)
         if (replace[c] && !is_small(Index(c))) ++r.failed_components_kept;
       best_processed = false;

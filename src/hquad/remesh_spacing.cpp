@@ -41,7 +41,74 @@ void spread_distances(const TriMesh& m, double radius, std::vector<double>& dist
   }
 }
 
+// The vertex count a net of spacings h1, h2 has on each component: about
+// 1.08 times the integral of 1 / (h1 h2) (area_spacing's 8% for the ends of
+// stopped lines and the fans).
+std::vector<double> net_vertices_per_component(const TriMesh& m, const SpacingField& sf) {
+  std::vector<double> n(m.num_components(), 0);
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    double inv = 0;
+    for (Index v : m.triangle(f)) inv += 1.0 / (sf.h1[v] * sf.h2[v]);
+    n[m.face_component(f)] += 1.08 * m.face_area(f) * inv / 3.0;
+  }
+  return n;
+}
+
+struct Classified {
+  std::vector<PartSpacing> kind;
+  std::vector<double> raw_vertices;  // the count at the round's spacing
+  std::vector<double> net_vertices;  // the count aimed at
+};
+
+// Which components are minor parts with a spacing of their own (or a
+// minimal mesh), from their count at the round's spacing (before the cap).
+Classified classify_parts(const TriMesh& m, const SpacingField& sf, const std::vector<double>& area,
+                          const RemeshOptions& o) {
+  const Index nc = m.num_components();
+  Classified p;
+  p.kind.assign(nc, PartSpacing::Shared);
+  p.raw_vertices.assign(nc, 0);
+  p.net_vertices.assign(nc, 0);
+  if (nc < 2 || !(o.part_vertices > 0)) return p;
+  p.raw_vertices = net_vertices_per_component(m, sf);
+  p.net_vertices = p.raw_vertices;
+  const double largest = *std::max_element(area.begin(), area.end());
+  std::vector<Index> candidates;
+  for (Index c = 0; c < nc; ++c)
+    if (area[c] <= o.minor_part_area * largest && p.raw_vertices[c] < o.part_vertices) candidates.push_back(c);
+  if (candidates.empty()) return p;
+  // All of them together get at most half of the target's count: parts
+  // beyond that are spaced as the rest (a model of many small parts).
+  double wanted = o.part_vertices;
+  if (o.target_vertices > 0 && !(o.spacing > 0)) {
+    const double budget = 0.5 * net_target_vertices(o);
+    if (double(candidates.size()) * wanted > budget) wanted = budget / double(candidates.size());
+  }
+  for (Index c : candidates) {
+    const double raw = p.raw_vertices[c];
+    if (raw < o.minimal_part_below) {
+      p.kind[c] = PartSpacing::Minimal;
+      p.net_vertices[c] = double(o.minimal_part_vertices);
+    } else if (raw < wanted && raw > 0) {
+      p.kind[c] = PartSpacing::Own;
+      p.net_vertices[c] = wanted;
+    }
+  }
+  return p;
+}
+
 }  // namespace
+
+double PartSpacings::fixed_vertices() const {
+  double n = 0;
+  for (std::size_t c = 0; c < kind.size(); ++c)
+    if (kind[c] != PartSpacing::Shared) n += net_vertices[c];
+  return n;
+}
+
+bool PartSpacings::any() const {
+  return std::any_of(kind.begin(), kind.end(), [](PartSpacing k) { return k != PartSpacing::Shared; });
+}
 
 CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const VertexData<double>& u) {
   CriticalSeeds s;
@@ -84,7 +151,7 @@ DirectionalCurvature spacing_curvature(const TriMesh& m, const GradientField& gr
 // rings of lines.
 SpacingField spacing_for(const TriMesh& m, const DirectionalCurvature* curvature, double h,
                          const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale,
-                         const std::vector<double>* local, const std::vector<double>* sizing) {
+                         const std::vector<double>* local, const std::vector<double>* sizing, PartSpacings* parts) {
   std::vector<Index> critical = seeds.minima;
   critical.insert(critical.end(), seeds.maxima.begin(), seeds.maxima.end());
   critical.insert(critical.end(), seeds.saddles.begin(), seeds.saddles.end());
@@ -93,19 +160,35 @@ SpacingField spacing_for(const TriMesh& m, const DirectionalCurvature* curvature
   so.alpha = o.alpha;
   so.critical_factor = o.critical_factor;
   SpacingField sf = compute_spacing(m, curvature ? *curvature : DirectionalCurvature{}, critical, so);
-  std::vector<double> area(m.num_components(), 0);
+  const Index nc = m.num_components();
+  std::vector<double> area(nc, 0);
   for (Index f = 0; f < m.num_faces(); ++f) area[m.face_component(f)] += m.face_area(f);
-  for (Index v = 0; v < m.num_vertices(); ++v) {
-    const Index c = m.vertex_component(v);
-    if (c == kInvalid) continue;
-    const double cap = std::sqrt(area[c] / 24.0);
-    const double l = local && !local->empty() ? (*local)[v] : 1.0;
-    if (sizing && !sizing->empty()) {
+  if (sizing && !sizing->empty())
+    for (Index v = 0; v < m.num_vertices(); ++v) {
+      if (m.vertex_component(v) == kInvalid) continue;
       sf.h1[v] *= (*sizing)[v];
       sf.h2[v] *= (*sizing)[v];
     }
+  const Classified p = classify_parts(m, sf, area, o);
+  for (Index v = 0; v < m.num_vertices(); ++v) {
+    const Index c = m.vertex_component(v);
+    if (c == kInvalid) continue;
+    const double l = local && !local->empty() ? (*local)[v] : 1.0;
+    if (p.kind[c] == PartSpacing::Own) {
+      // The part's own field: the round's (with its curvature), scaled to
+      // the part's count, so it does not follow h.
+      const double s = std::sqrt(p.raw_vertices[c] / p.net_vertices[c]);
+      sf.h1[v] = sf.h1[v] * s * scale[c] * l;
+      sf.h2[v] = sf.h2[v] * s * scale[c] * l;
+      continue;
+    }
+    const double cap = std::sqrt(area[c] / 24.0);
     sf.h1[v] = std::min(sf.h1[v], cap) * scale[c] * l;
     sf.h2[v] = std::min(sf.h2[v], cap) * scale[c] * l;
+  }
+  if (parts) {
+    parts->kind = p.kind;
+    parts->net_vertices = p.net_vertices;
   }
   return sf;
 }
@@ -221,6 +304,27 @@ double first_spacing(const TriMesh& m, const DirectionalCurvature* curvature, co
       density += m.face_area(f) * inv / 3.0;
     }
     if (density > 0) h *= std::sqrt(1.08 * density / net_target_vertices(options));
+  }
+  if (fixed || m.num_components() < 2 || !(options.part_vertices > 0)) return h;
+  // Minor parts with a spacing of their own (or a minimal mesh) do not
+  // follow h: the rest is made coarser to pay for them. Which parts those
+  // are depends on h, so a few rounds (a model without any is left as is).
+  const std::vector<double> ones(m.num_components(), 1.0);
+  RemeshOptions unit = options;
+  unit.critical_factor = 1.0;
+  for (int round = 0; round < 4; ++round) {
+    PartSpacings parts;
+    const SpacingField sf = spacing_for(m, curvature, h, seeds, unit, ones, nullptr, &sizing, &parts);
+    if (!parts.any()) break;
+    const std::vector<double> n = net_vertices_per_component(m, sf);
+    double shared = 0;
+    for (Index c = 0; c < m.num_components(); ++c)
+      if (parts.kind[c] == PartSpacing::Shared) shared += n[c];
+    const double rest = net_target_vertices(options) - parts.fixed_vertices();
+    if (!(shared > 0) || !(rest > 0)) break;
+    const double next = h * std::sqrt(shared / rest);
+    if (next == h) break;
+    h = next;
   }
   return h;
 }

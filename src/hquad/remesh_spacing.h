@@ -40,6 +40,26 @@ CriticalSeeds seeds_from(const TriMesh& m, const CriticalPoints& cp, const Verte
 DirectionalCurvature spacing_curvature(const TriMesh& m, const GradientField& grad,
                                        const CurvatureField* given = nullptr);
 
+/// How spacing_for spaces an input component.
+enum class PartSpacing : char {
+  Shared,   ///< the round's spacing (capped so each part gets a few rings of lines)
+  Own,      ///< a minor part with a spacing of its own (RemeshOptions::part_vertices)
+  Minimal,  ///< a minor part far below one spacing: a minimal mesh, no net (minimal_part_below)
+};
+
+/// Per input component: how it is spaced and the vertices its net should
+/// get (1.08 times the integral of 1 / (h1 h2) over it, with its own
+/// spacing where it has one).
+struct PartSpacings {
+  std::vector<PartSpacing> kind;
+  std::vector<double> net_vertices;
+  /// The vertices of the Own and Minimal parts together (the net's count for
+  /// the first, minimal_part_vertices for the second): the count that does
+  /// not follow h.
+  double fixed_vertices() const;
+  bool any() const;
+};
+
 /// Per-vertex spacings h1, h2 for spacing h (curvature optional: the
 /// directional curvature of the field's g1, g2, computed once for every
 /// round, see DirectionalCurvature), capped on
@@ -47,9 +67,16 @@ DirectionalCurvature spacing_curvature(const TriMesh& m, const GradientField& gr
 /// scale[component] and local[v] (optional; empty = 1). `sizing` (optional;
 /// empty = 1) is the user's field relative to h (sizing_factors): it
 /// multiplies h before the cap, as a finer or coarser h there would.
+/// Minor parts whose net would get fewer than o.part_vertices vertices
+/// are scaled to about that many (not capped; at most half the target's
+/// count for all of them together) or, below o.minimal_part_below, marked
+/// for a minimal mesh: `parts` (optional) receives how each component was
+/// spaced. A single component is always Shared, so is every part with
+/// o.part_vertices 0.
 SpacingField spacing_for(const TriMesh& m, const DirectionalCurvature* curvature, double h,
                          const CriticalSeeds& seeds, const RemeshOptions& o, const std::vector<double>& scale,
-                         const std::vector<double>* local = nullptr, const std::vector<double>* sizing = nullptr);
+                         const std::vector<double>* local = nullptr, const std::vector<double>* sizing = nullptr,
+                         PartSpacings* parts = nullptr);
 
 /// A sizing field (#V, model units) as factors of its reference spacing
 /// `*reference`: the constant h with the same vertex count (the area over

@@ -118,7 +118,10 @@ std::string remesh_summary(const RemeshResult& r) {
   std::snprintf(buf, sizeof buf, "%.1f%%", pct);
   return "output: " + std::to_string(r.mesh.num_vertices()) + " vertices, " + std::to_string(r.mesh.num_faces()) +
          " faces (" + buf + " quads), " + std::to_string(v.irregular_vertices) + " irregular of " +
-         std::to_string(v.interior_vertices) + " interior vertices";
+         std::to_string(v.interior_vertices) + " interior vertices" +
+         (r.minimal_parts ? ", " + std::to_string(r.minimal_parts) + " small parts as minimal meshes" : std::string()) +
+         (r.own_spacing_parts ? ", " + std::to_string(r.own_spacing_parts) + " parts with a spacing of their own"
+                              : std::string());
 }
 
 Json repairs_report(const RepairReport& r) {
@@ -268,6 +271,8 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"fold_refinements", r.fold_refinements},
               {"boundary_refinements", r.boundary_refinements},
               {"input_components_kept", r.input_components_kept},
+              {"minimal_parts", r.minimal_parts},
+              {"own_spacing_parts", r.own_spacing_parts},
               {"input_subdivisions", r.input_subdivisions},
               {"features", features_report(r)},
               {"gradient_lines", r.gradient_lines},

@@ -24,7 +24,9 @@ using Json = nlohmann::json;
 std::string repairs_summary(const RepairReport& repairs);
 
 /// The progress line after a remesh: "output: 5171 vertices, 5110 faces
-/// (96.8% quads), 410 irregular of 4990 interior vertices".
+/// (96.8% quads), 410 irregular of 4990 interior vertices", then how many
+/// small parts are minimal meshes and how many have a spacing of their own
+/// (when any).
 std::string remesh_summary(const RemeshResult& result);
 
 /// {"welded": ..., "degenerate_faces": ..., ...}: every count of RepairReport.

@@ -1,0 +1,235 @@
+#include "hquad/minimal_part_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <tuple>
+
+#include "hquad/errors.h"
+
+namespace hquad {
+
+namespace {
+
+using Quadric = Eigen::Matrix4d;
+
+struct Candidate {
+  double cost;
+  Index from, to;                  // local vertex ids: `from` collapses onto `to`
+  std::uint32_t stamp_from, stamp_to;  // their stamps when it was queued
+  // The smallest cost first, then the smallest ids: one order on every machine.
+  bool operator>(const Candidate& o) const {
+    return std::tie(cost, from, to) > std::tie(o.cost, o.from, o.to);
+  }
+};
+
+class Collapser {
+ public:
+  Collapser(std::vector<Vec3> positions, std::vector<Triangle> faces)
+      : p_(std::move(positions)), faces_(std::move(faces)), alive_(faces_.size(), 1), vf_(p_.size()),
+        q_(p_.size(), Quadric::Zero()), stamp_(p_.size(), 0) {
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      for (Index v : faces_[f]) vf_[v].push_back(Index(f));
+    live_faces_ = faces_.size();
+    vertices_ = 0;
+    for (const auto& l : vf_) vertices_ += l.empty() ? 0 : 1;
+    // Plane quadrics weighted by area; along the boundary a plane through the
+    // edge across the face holds the rim in place (weighted as a face of the
+    // edge's length squared, ten times over: a rim moves only where it is
+    // straight).
+    for (const Triangle& t : faces_) {
+      const Vec3 n2 = (p_[t[1]] - p_[t[0]]).cross(p_[t[2]] - p_[t[0]]);
+      const double len = n2.norm();
+      if (!(len > 0)) continue;
+      const Vec3 n = n2 / len;
+      const Quadric k = plane(n, p_[t[0]], 0.5 * len);
+      for (Index v : t) q_[v] += k;
+    }
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      for (int i = 0; i < 3; ++i) {
+        const Index a = faces_[f][i], b = faces_[f][(i + 1) % 3];
+        if (edge_faces(a, b) != 1) continue;
+        const Triangle& t = faces_[f];
+        const Vec3 n2 = (p_[t[1]] - p_[t[0]]).cross(p_[t[2]] - p_[t[0]]);
+        const Vec3 e = p_[b] - p_[a];
+        const Vec3 across = e.cross(n2);
+        if (!(across.norm() > 0)) continue;
+        const Quadric k = plane(across.normalized(), p_[a], 10.0 * e.squaredNorm());
+        q_[a] += k;
+        q_[b] += k;
+      }
+  }
+
+  void run(Index target, double min_cos) {
+    min_cos_ = min_cos;
+    for (Index v = 0; v < p_.size(); ++v) queue_edges_of(v);
+    while (vertices_ > target && !heap_.empty()) {
+      const Candidate c = heap_.top();
+      heap_.pop();
+      if (c.stamp_from != stamp_[c.from] || c.stamp_to != stamp_[c.to]) continue;
+      if (!allowed(c.from, c.to)) continue;
+      collapse(c.from, c.to);
+    }
+  }
+
+  std::vector<Triangle> faces() const {
+    std::vector<Triangle> out;
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      if (alive_[f]) out.push_back(faces_[f]);
+    return out;
+  }
+
+ private:
+  static Quadric plane(const Vec3& n, const Vec3& on, double weight) {
+    Eigen::Vector4d k(n.x(), n.y(), n.z(), -n.dot(on));
+    return weight * k * k.transpose();
+  }
+
+  Vec3 normal2(const Triangle& t) const { return (p_[t[1]] - p_[t[0]]).cross(p_[t[2]] - p_[t[0]]); }
+
+  // Live faces holding the edge a-b (either direction).
+  int edge_faces(Index a, Index b) const {
+    int n = 0;
+    for (Index f : vf_[a])
+      if (alive_[f] && std::find(faces_[f].begin(), faces_[f].end(), b) != faces_[f].end()) ++n;
+    return n;
+  }
+
+  std::vector<Index> neighbours(Index v) const {
+    std::vector<Index> out;
+    for (Index f : vf_[v])
+      if (alive_[f])
+        for (Index w : faces_[f])
+          if (w != v) out.push_back(w);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  bool on_boundary(Index v) const {
+    for (Index w : neighbours(v))
+      if (edge_faces(v, w) == 1) return true;
+    return false;
+  }
+
+  double cost(Index a, Index b) const {
+    const Eigen::Vector4d x(p_[b].x(), p_[b].y(), p_[b].z(), 1.0);
+    return std::max(0.0, double(x.transpose() * (q_[a] + q_[b]) * x));
+  }
+
+  void queue_edges_of(Index v) {
+    for (Index w : neighbours(v)) {
+      heap_.push({cost(v, w), v, w, stamp_[v], stamp_[w]});
+      heap_.push({cost(w, v), w, v, stamp_[w], stamp_[v]});
+    }
+  }
+
+  // Collapsing a onto b keeps a manifold of the same topology and boundary,
+  // every face turned by less than the bound, of some area, and no two faces
+  // on one vertex triple (the tetrahedron stays).
+  bool allowed(Index a, Index b) const {
+    const int shared = edge_faces(a, b);
+    if (shared == 0) return false;
+    const bool boundary_edge = shared == 1;
+    // A rim vertex moves only along its rim (an interior one may join it).
+    if (on_boundary(a) && !boundary_edge) return false;
+    // Link condition: the common neighbours are the shared faces' far corners.
+    std::vector<Index> na = neighbours(a), nb = neighbours(b), common;
+    std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
+    if (common.size() != std::size_t(shared)) return false;
+    if (live_faces_ <= std::size_t(shared)) return false;
+    for (Index f : vf_[a]) {
+      if (!alive_[f]) continue;
+      Triangle t = faces_[f];
+      if (std::find(t.begin(), t.end(), b) != t.end()) continue;
+      const Vec3 before = normal2(t);
+      for (Index& v : t)
+        if (v == a) v = b;
+      const Vec3 after = normal2(t);
+      const double la = after.norm(), lb = before.norm();
+      if (!(la > 1e-12 * lb) || !(la > 0)) return false;
+      if (after.dot(before) < min_cos_ * la * lb) return false;
+      Triangle key = t;
+      std::sort(key.begin(), key.end());
+      for (Index g : vf_[b]) {
+        if (!alive_[g] || g == f) continue;
+        Triangle other = faces_[g];
+        std::sort(other.begin(), other.end());
+        if (other == key) return false;
+      }
+    }
+    return true;
+  }
+
+  void collapse(Index a, Index b) {
+    for (Index f : vf_[a]) {
+      if (!alive_[f]) continue;
+      Triangle& t = faces_[f];
+      if (std::find(t.begin(), t.end(), b) != t.end()) {
+        alive_[f] = 0;
+        --live_faces_;
+        continue;
+      }
+      for (Index& v : t)
+        if (v == a) v = b;
+      vf_[b].push_back(f);
+    }
+    vf_[a].clear();  // dead faces stay listed at the others: every walk skips them
+    q_[b] += q_[a];
+    --vertices_;
+    ++stamp_[a];
+    const std::vector<Index> ring = neighbours(b);
+    ++stamp_[b];
+    for (Index w : ring) ++stamp_[w];
+    queue_edges_of(b);
+    for (Index w : ring) queue_edges_of(w);
+  }
+
+  std::vector<Vec3> p_;
+  std::vector<Triangle> faces_;
+  std::vector<char> alive_;
+  std::vector<std::vector<Index>> vf_;
+  std::vector<Quadric> q_;
+  std::vector<std::uint32_t> stamp_;
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap_;
+  Index vertices_ = 0;
+  std::size_t live_faces_ = 0;
+  double min_cos_ = 0.5;
+};
+
+}  // namespace
+
+std::vector<Triangle> minimal_part_mesh(const TriMesh& m, Index component, const MinimalPartOptions& options) {
+  if (component >= m.num_components()) throw InternalError("minimal_part_mesh: component out of range");
+  if (!(options.max_normal_turn_deg > 0 && options.max_normal_turn_deg < 180))
+    throw InternalError("minimal_part_mesh: the normal turn bound must lie in (0, 180) degrees");
+  // The component's faces with local vertex ids (in order of first use).
+  std::vector<Index> global;
+  std::vector<Triangle> faces;
+  std::vector<Index> local_of;  // sparse: only the component's vertices are set
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    if (m.face_component(f) != component) continue;
+    if (local_of.empty()) local_of.assign(m.num_vertices(), kInvalid);
+    Triangle t = m.triangle(f);
+    for (Index& v : t) {
+      if (local_of[v] == kInvalid) {
+        local_of[v] = Index(global.size());
+        global.push_back(v);
+      }
+      v = local_of[v];
+    }
+    faces.push_back(t);
+  }
+  std::vector<Vec3> positions;
+  positions.reserve(global.size());
+  for (Index v : global) positions.push_back(m.position(v));
+  Collapser c(std::move(positions), std::move(faces));
+  const double pi = std::acos(-1.0);
+  c.run(std::max<Index>(4, options.target_vertices), std::cos(options.max_normal_turn_deg * pi / 180.0));
+  std::vector<Triangle> out = c.faces();
+  for (Triangle& t : out)
+    for (Index& v : t) v = global[v];
+  return out;
+}
+
+}  // namespace hquad
