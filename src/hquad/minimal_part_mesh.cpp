@@ -30,6 +30,14 @@ class Collapser {
         q_(p_.size(), Quadric::Zero()), stamp_(p_.size(), 0) {
     for (std::size_t f = 0; f < faces_.size(); ++f)
       for (Index v : faces_[f]) vf_[v].push_back(Index(f));
+    // The input's normal at each vertex (area weighted), which every face
+    // on it must keep facing: what "outwards" means on a part thinner than
+    // the faces (a pebble's rim).
+    normal_.assign(p_.size(), Vec3::Zero());
+    for (const Triangle& t : faces_)
+      for (Index v : t) normal_[v] += normal2(t);
+    for (Vec3& n : normal_)
+      if (n.norm() > 0) n.normalize();
     live_faces_ = faces_.size();
     vertices_ = 0;
     for (const auto& l : vf_) vertices_ += l.empty() ? 0 : 1;
@@ -149,6 +157,8 @@ class Collapser {
       const double la = after.norm(), lb = before.norm();
       if (!(la > 1e-12 * lb) || !(la > 0)) return false;
       if (after.dot(before) < min_cos_ * la * lb) return false;
+      for (Index v : t)
+        if (!(after.dot(normal_[v]) > 0)) return false;
       Triangle key = t;
       std::sort(key.begin(), key.end());
       for (Index g : vf_[b]) {
@@ -190,6 +200,7 @@ class Collapser {
   std::vector<char> alive_;
   std::vector<std::vector<Index>> vf_;
   std::vector<Quadric> q_;
+  std::vector<Vec3> normal_;
   std::vector<std::uint32_t> stamp_;
   std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap_;
   Index vertices_ = 0;

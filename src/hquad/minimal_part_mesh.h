@@ -5,7 +5,8 @@
 // or one no net fits. Every vertex is an input vertex (on the surface), the
 // faces keep the input's orientation, the topology and the boundary loops
 // are the part's, and no collapse is taken that turns a face far from its
-// normal, leaves a face of no area or two faces on the same three vertices:
+// normal or against the input's normal at one of its corners, leaves a face
+// of no area or two faces on the same three vertices:
 // a closed part keeps a volume (never the flat pair of back-to-back
 // triangles a net wrapped round it can leave).
 #include <vector>

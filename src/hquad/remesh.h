@@ -128,20 +128,23 @@ struct RemeshOptions {
   /// a side has 56) and 0.25.
   double part_vertices = 64;
   double minor_part_area = 0.25;
-  /// A part with a spacing of its own whose net faces as the input on less
-  /// than this fraction of its area (wrapped round a part whose sheets are
-  /// closer than the lines' stop distance) is written as a minimal mesh of
-  /// the net's vertex count instead (minimal_part_mesh.h). Default 0.95.
-  double own_net_facing = 0.95;
-  /// A minor part whose net at the round's spacing would have fewer than
-  /// `minimal_part_below` vertices (far below one spacing across) is
+  /// A minor part whose net faces as the input on less than this fraction
+  /// of its area (wrapped round a part whose sheets are closer than the
+  /// lines' stop distance) is written as a minimal mesh of the net's vertex
+  /// count instead (minimal_part_mesh.h); so is a part with a spacing of
+  /// its own whose net has less than half its count. Default 0.95.
+  double minor_net_facing = 0.95;
+  /// A minor part whose net would have fewer than `minimal_part_below`
+  /// vertices at the largest part's mean spacing, isotropic (its area
+  /// below about 3 of those spacings squared: a sphere less than one
+  /// across) is
   /// written as a minimal mesh of its own instead of a net: its input
   /// triangles collapsed onto input vertices (minimal_part_mesh.h) down to
   /// `minimal_part_vertices` vertices, closed, outward facing and with
   /// volume where the part has (report: minimal_parts). Small parts whose
   /// net fails are written the same way, with about the vertices a net
-  /// would give them. Defaults 2 and 8.
-  double minimal_part_below = 2.0;
+  /// would give them. Defaults 3 and 8.
+  double minimal_part_below = 3.0;
   Index minimal_part_vertices = 8;
   /// After a round whose output is not a manifold, from the
   /// `defect_refinement_after`-th failed round on, make the spacing 0.8

@@ -339,11 +339,12 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
         failed->parts = parts;
       }
     }
-    // A part with a spacing of its own whose net still wraps it (its sheets
-    // closer than the lines' stop distance, so lines on one stop lines on
-    // the other: the octopus's eyes) gets the minimal mesh of the net's
-    // count instead: so does one whose net has less than half that count.
-    if (topo_ok && own_now > 0) {
+    // A minor part whose net still wraps it (its sheets closer than the
+    // lines' stop distance, so lines on one stop lines on the other: the
+    // octopus's eyes, a part of ogre's clothes) gets the minimal mesh of the
+    // net's count instead; so does a part with a spacing of its own whose
+    // net has less than half that count.
+    if (topo_ok && !parts.net_vertices.empty()) {
       const std::vector<double> facing = facing_fraction(m, ex.mesh, ex.vertex_points);
       std::vector<double> on(m.num_components(), 0);
       for (const SurfacePoint& p : ex.vertex_points) on[component_of(m, p)] += 1;
@@ -351,10 +352,13 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       std::vector<std::vector<Triangle>> tris(m.num_components());
       std::size_t wrapped = 0;
       for (Index c = 0; c < m.num_components(); ++c)
-        if (parts.kind[c] == PartSpacing::Own &&
-            (facing[c] < options.own_net_facing || on[c] < 0.5 * parts.net_vertices[c])) {
+        if (parts.minor[c] && parts.kind[c] != PartSpacing::Minimal &&
+            (facing[c] < options.minor_net_facing ||
+             (parts.kind[c] == PartSpacing::Own && on[c] < 0.5 * parts.net_vertices[c]))) {
           replace[c] = 1;
-          tris[c] = minimal_mesh(c, parts.net_vertices[c]);
+          not_shared[c] = 1;
+          tris[c] = minimal_mesh(c, parts.kind[c] == PartSpacing::Own ? parts.net_vertices[c]
+                                                                      : std::max(on[c], parts.shared_vertices[c]));
           ++wrapped;
         }
       if (wrapped > 0) {
@@ -465,7 +469,10 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     }
     // Parts with a spacing of their own and minimal meshes do not follow h:
     // the correction leaves them out with the kept components.
-    const double steady = fixed + (parts.any() ? count_on(ex.mesh, ex.vertex_points, not_shared) : 0.0);
+    const double steady =
+        fixed + (std::find(not_shared.begin(), not_shared.end(), 1) != not_shared.end()
+                     ? count_on(ex.mesh, ex.vertex_points, not_shared)
+                     : 0.0);
     // With components kept as input triangles, the count is the output's.
     double total = fixed == 0 ? count
                          : options.quads_only ? (pairs_triangles(options) ? pairing_growth : 1.0) *

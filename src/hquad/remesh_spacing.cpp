@@ -58,6 +58,8 @@ struct Classified {
   std::vector<PartSpacing> kind;
   std::vector<double> raw_vertices;  // the count at the round's spacing
   std::vector<double> net_vertices;  // the count aimed at
+  std::vector<char> minor;
+  std::vector<double> shared_vertices;
 };
 
 // Which components are minor parts with a spacing of their own (or a
@@ -69,14 +71,29 @@ Classified classify_parts(const TriMesh& m, const SpacingField& sf, const std::v
   p.kind.assign(nc, PartSpacing::Shared);
   p.raw_vertices.assign(nc, 0);
   p.net_vertices.assign(nc, 0);
+  p.minor.assign(nc, 0);
+  p.shared_vertices.assign(nc, 0);
   if (nc < 2 || !(o.part_vertices > 0)) return p;
   p.raw_vertices = net_vertices_per_component(m, sf);
   p.net_vertices = p.raw_vertices;
-  const double largest = *std::max_element(area.begin(), area.end());
+  const Index big = Index(std::max_element(area.begin(), area.end()) - area.begin());
+  const double largest = area[big];
+  // "Far below one spacing" is measured with the largest part's mean
+  // spacing, isotropic: eq. 13's curvature (relative to the whole model's
+  // size) makes every small part look finely curved.
+  const double density = p.raw_vertices[big] / largest;
+  for (Index c = 0; c < nc; ++c) p.shared_vertices[c] = area[c] * density;
   std::vector<Index> candidates;
-  for (Index c = 0; c < nc; ++c)
-    if (area[c] <= o.minor_part_area * largest && p.raw_vertices[c] < o.part_vertices) candidates.push_back(c);
-  if (candidates.empty()) return p;
+  for (Index c = 0; c < nc; ++c) {
+    if (!(area[c] <= o.minor_part_area * largest)) continue;
+    p.minor[c] = 1;
+    if (p.shared_vertices[c] < o.minimal_part_below) {
+      p.kind[c] = PartSpacing::Minimal;
+      p.net_vertices[c] = double(o.minimal_part_vertices);
+    } else if (p.raw_vertices[c] < o.part_vertices) {
+      candidates.push_back(c);
+    }
+  }
   // All of them together get at most half of the target's count: parts
   // beyond that are spaced as the rest (a model of many small parts).
   double wanted = o.part_vertices;
@@ -86,10 +103,7 @@ Classified classify_parts(const TriMesh& m, const SpacingField& sf, const std::v
   }
   for (Index c : candidates) {
     const double raw = p.raw_vertices[c];
-    if (raw < o.minimal_part_below) {
-      p.kind[c] = PartSpacing::Minimal;
-      p.net_vertices[c] = double(o.minimal_part_vertices);
-    } else if (raw < wanted && raw > 0) {
+    if (raw < wanted && raw > 0) {
       p.kind[c] = PartSpacing::Own;
       p.net_vertices[c] = wanted;
     }
@@ -189,6 +203,8 @@ SpacingField spacing_for(const TriMesh& m, const DirectionalCurvature* curvature
   if (parts) {
     parts->kind = p.kind;
     parts->net_vertices = p.net_vertices;
+    parts->minor = p.minor;
+    parts->shared_vertices = p.shared_vertices;
   }
   return sf;
 }

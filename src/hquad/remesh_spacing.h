@@ -53,6 +53,12 @@ enum class PartSpacing : char {
 struct PartSpacings {
   std::vector<PartSpacing> kind;
   std::vector<double> net_vertices;
+  /// 1 for a minor part (at most RemeshOptions::minor_part_area of the
+  /// largest component's area), whatever its kind.
+  std::vector<char> minor;
+  /// The vertices a part would get at the largest part's mean spacing,
+  /// isotropic (its share of the target by area; 0 when not classified).
+  std::vector<double> shared_vertices;
   /// The vertices of the Own and Minimal parts together (the net's count for
   /// the first, minimal_part_vertices for the second): the count that does
   /// not follow h.
