@@ -374,8 +374,9 @@ inline void expect_euler_per_component(const PreparedMesh& pm, const PolyMesh& m
 /// coarse face on a small part can be nearer to another part of the surface).
 /// The default, a majority, is what "oriented as the input" means: a flipped
 /// component agrees on almost none. A part the net wraps in a few large faces
-/// agrees on less than all (the octopus's eyes, ogre's small parts: see
-/// kWrappedPartsFraction and the disabled test that asks it of them).
+/// agrees on less than all (the octopus's eyes, ogre's small parts, before
+/// they had a spacing of their own: see kWrappedPartsFraction and the test
+/// that asks it of them).
 inline void expect_oriented_as_input(const PreparedMesh& pm, const PolyMesh& mesh, double min_fraction = 0.5) {
   const PolyTopology t = poly_topology(mesh);
   std::vector<double> agree(t.component_chi.size(), 0.0), total(t.component_chi.size(), 0.0);
@@ -409,8 +410,8 @@ inline void expect_oriented_as_input(const PreparedMesh& pm, const PolyMesh& mes
   EXPECT_TRUE(problems.str().empty()) << "output not oriented as the input:" << problems.str();
 }
 
-/// What a part should reach once the net no longer wraps parts smaller than
-/// its spacing in a few large faces (not met yet: docs/PERFORMANCE.md).
+/// What a part reaches now that the net no longer wraps parts smaller than
+/// its spacing in a few large faces (docs/PERFORMANCE.md).
 constexpr double kWrappedPartsFraction = 0.9;
 
 /// The output's topology from its faces alone: a consistently oriented

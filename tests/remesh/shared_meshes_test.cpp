@@ -52,12 +52,14 @@ TEST_P(SharedMesh, DefaultRemeshIsValidAndOnTheSurface) {
   }
 }
 
-// Not met yet (docs/PERFORMANCE.md, "Parts smaller than the net"): a closed
-// part a few spacings across (the octopus's eyes, 98 input vertices) is cut
-// into some twenty large faces that wrap it, and 0.79 of such a part's area
-// (0.65 at 2000 vertices) faces as the input does around the faces' corners.
-// Enable when small parts get a net of their own.
-TEST(SharedSmallParts, DISABLED_PartsSmallerThanTheNetAreNotWrappedInAFewFaces) {
+// A closed part a few spacings across (the octopus's eyes, 98 input
+// vertices) was cut into some twenty large faces that wrap it, and 0.79 of
+// such a part's area (0.65 at 2000 vertices) faced as the input does around
+// the faces' corners. Now minor parts get a spacing of their own, and a net
+// that still wraps one (the eyes are thinner than the lines' stop distance)
+// is replaced by the part's minimal mesh (docs/PERFORMANCE.md, "Parts
+// smaller than the net").
+TEST(SharedSmallParts, PartsSmallerThanTheNetAreNotWrappedInAFewFaces) {
   const fs::path path = shared_data("meshes/octopus.obj");
   HQUAD_REQUIRE_SHARED_DATA(path);
   const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
@@ -67,6 +69,8 @@ TEST(SharedSmallParts, DISABLED_PartsSmallerThanTheNetAreNotWrappedInAFewFaces) 
     SCOPED_TRACE("octopus at " + std::to_string(target));
     const RemeshResult r = remesh(pm, cli_default_constraints(pm, target), o);
     expect_oriented_as_input(pm, r.mesh, kWrappedPartsFraction);
+    EXPECT_GE(r.own_spacing_parts + r.minimal_parts, 3u) << "every small part spaced on its own";
+    EXPECT_NEAR(double(r.mesh.num_vertices()), double(target), 0.1 * double(target));
   }
 }
 

@@ -1,0 +1,134 @@
+// Parts smaller than the net (issue 12): a minor part a few spacings
+// across gets a spacing of its own and a real net, one far below a spacing
+// a minimal mesh of its own, and the target counts them all.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "component_topology.h"
+#include "hquad/field/auto_constraints.h"
+#include "remesh_checks.h"
+#include "shapes.h"
+
+using namespace hquad;
+using namespace hquad::testing_util;
+
+namespace {
+
+void append(shapes::Shape& a, const shapes::Shape& b, const Vec3& offset, const Vec3& scale) {
+  const Index base = Index(a.positions.size());
+  for (const Vec3& p : b.positions) a.positions.push_back(offset + scale.cwiseProduct(p));
+  for (const Triangle& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+shapes::Shape tetrahedron() {
+  shapes::Shape s;
+  s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  s.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  return s;
+}
+
+// Output vertices and signed volume per input component.
+struct PartStats {
+  std::vector<std::size_t> vertices;
+  std::vector<double> volume;
+};
+PartStats part_stats(const PreparedMesh& pm, const RemeshResult& r) {
+  PartStats s;
+  s.vertices.assign(pm.mesh.num_components(), 0);
+  s.volume.assign(pm.mesh.num_components(), 0);
+  for (const SurfacePoint& p : r.vertex_points) ++s.vertices[component_of(pm.mesh, p)];
+  for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) {
+    const Index* fv = r.mesh.face(f);
+    const Index c = component_of(pm.mesh, r.vertex_points[fv[0]]);
+    const Vec3 o = r.mesh.positions[fv[0]];
+    for (Index k = 1; k + 1 < r.mesh.face_size(f); ++k)
+      s.volume[c] += o.dot(r.mesh.positions[fv[k]].cross(r.mesh.positions[fv[k + 1]])) / 6.0;
+  }
+  return s;
+}
+
+}  // namespace
+
+// A unit sphere with three small spheres (radius 0.06 to 0.1, one to two
+// spacings across at 2000 vertices) and three lenses as thin as the
+// octopus's eyes. The spheres had nets of 23 to 55 vertices (the cap of
+// sqrt(area / 24)), the lenses no net at all (their input triangles, 162
+// vertices each). Each now gets about part_vertices.
+TEST(SmallParts, LargeSphereWithSmallOnesGivesEachARealNet) {
+  shapes::Shape s = shapes::icosphere(4);
+  const shapes::Shape small = shapes::icosphere(2);
+  for (int k = 0; k < 3; ++k) {
+    const double r = 0.06 + 0.02 * k;
+    append(s, small, Vec3(1.5 + 0.3 * k, 0, 0), Vec3(r, r, r));
+  }
+  for (int k = 0; k < 3; ++k) append(s, small, Vec3(1.5 + 0.3 * k, 0.5, 0), Vec3(0.1, 0.1, 0.008));
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  ASSERT_EQ(pm.mesh.num_components(), 7u);
+  RemeshOptions o;
+  o.target_vertices = 2000;
+  const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints, o);
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  expect_oriented_as_input(pm, r.mesh, kWrappedPartsFraction);
+  EXPECT_NEAR(double(r.mesh.num_vertices()), 2000.0, 200.0) << "the target counts every part";
+  EXPECT_EQ(r.own_spacing_parts, 6u);
+  const PartStats st = part_stats(pm, r);
+  for (Index c = 0; c < pm.mesh.num_components(); ++c) {
+    if (pm.mesh.components()[c].vertices != 162) continue;
+    EXPECT_GE(double(st.vertices[c]), 0.5 * o.part_vertices) << "part " << c;
+    EXPECT_LE(double(st.vertices[c]), 2.0 * o.part_vertices) << "part " << c;
+    EXPECT_GT(st.volume[c], 0) << "part " << c;
+  }
+}
+
+// Specks far below one spacing (spheres of radius 0.01 to 0.02 beside a
+// unit sphere at 5000 vertices, h about 0.05) and tetrahedra: each is a
+// minimal mesh of at most minimal_part_vertices vertices, closed, facing
+// outwards with a volume. They had nets of 22 to 26 vertices.
+TEST(SmallParts, SpecksAreWrittenAsMinimalMeshes) {
+  shapes::Shape s = shapes::icosphere(4);
+  for (int k = 0; k < 6; ++k) {
+    const double r = 0.01 + 0.002 * k;
+    append(s, shapes::icosphere(k % 2 ? 1 : 2), Vec3(1.5 + 0.2 * k, 0, 0.5), Vec3(r, r, r));
+  }
+  for (int k = 0; k < 2; ++k) append(s, tetrahedron(), Vec3(1.5 + 0.2 * k, 0.5, 0), Vec3(0.02, 0.02, 0.02));
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  ASSERT_EQ(pm.mesh.num_components(), 9u);
+  RemeshOptions o;
+  const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints, o);
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  expect_oriented_as_input(pm, r.mesh, kWrappedPartsFraction);
+  EXPECT_NEAR(double(r.mesh.num_vertices()), 5000.0, 500.0);
+  EXPECT_EQ(r.minimal_parts, 8u);
+  EXPECT_EQ(r.input_components_kept, 8u);
+  const PartStats st = part_stats(pm, r);
+  for (Index c = 0; c < pm.mesh.num_components(); ++c) {
+    if (pm.mesh.components()[c].vertices > 200) continue;
+    EXPECT_LE(st.vertices[c], std::size_t(o.minimal_part_vertices)) << "part " << c;
+    EXPECT_GE(st.vertices[c], 4u) << "part " << c;
+    EXPECT_GT(st.volume[c], 0) << "part " << c;
+  }
+}
+
+// The vertex-count correction pays for the parts' own spacing with the
+// rest: a finer spacing for such parts alone overshot the target (2482 for
+// 2000 on the octopus). Many small spheres at a low target.
+TEST(SmallParts, TheTargetCountsPartsWithASpacingOfTheirOwn) {
+  shapes::Shape s = shapes::icosphere(4);
+  for (int k = 0; k < 10; ++k) {
+    const double r = 0.08 + 0.005 * k;
+    append(s, shapes::icosphere(2), Vec3(1.5 + 0.3 * (k % 5), 0.3 * (k / 5), 0), Vec3(r, r, r));
+  }
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  for (std::size_t target : {std::size_t(1500), std::size_t(3000)}) {
+    RemeshOptions o;
+    o.target_vertices = target;
+    SCOPED_TRACE(target);
+    const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints, o);
+    expect_valid(pm, r);
+    EXPECT_GT(r.own_spacing_parts, 0u);
+    EXPECT_NEAR(double(r.mesh.num_vertices()), double(target), 0.1 * double(target));
+  }
+}
