@@ -285,6 +285,11 @@ RemeshOptions part_options(const SymmetricPart& part, RemeshOptions options) {
   // finer, which the local refinement by boundary loops would put off round
   // after round (octopus about y: exit 4 with it).
   options.refine_near_boundary_defects = false;
+  // A part cut by the seam (half an eye) is no part of the input: a
+  // minimal mesh or a spacing of its own there can leave an edge across it
+  // between two seam vertices, which no mirror welds (octopus about y at
+  // 300 vertices). Cut parts are spaced and kept as before.
+  options.part_vertices = 0;
   if (options.spacing > 0) return options;
   const double copies = double(1u << part.report.planes.size());
   // The spacing the pipeline starts from for the whole output (its area
