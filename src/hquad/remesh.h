@@ -125,7 +125,9 @@ struct RemeshOptions {
   /// Its vertices do not follow h: the first estimate and the count
   /// correction leave them out, and the other parts are made coarser to
   /// pay for them. 0 = off (also the minimal meshes below: small parts no
-  /// net fits keep all their input triangles). Defaults 64 (a cube-like net of 3 by 3 quads
+  /// net fits keep all their input triangles); off with quads_only, whose
+  /// split or pairing of the minimal meshes' triangles and coarser main net
+  /// undid the gain (parts are spaced as before there). Defaults 64 (a cube-like net of 3 by 3 quads
   /// a side has 56) and 0.25.
   double part_vertices = 64;
   double minor_part_area = 0.25;

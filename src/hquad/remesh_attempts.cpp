@@ -311,7 +311,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
             const double n = !parts.net_vertices.empty() && parts.net_vertices[c] > 0
                                  ? parts.net_vertices[c]
                                  : 1.08 * component_area[c] / (h * h * component_scale[c] * component_scale[c]);
-            if (!(options.part_vertices > 0)) continue;  // off: input triangles, as before
+            if (!spaces_parts(options)) continue;  // off: input triangles, as before
             tris[c] = minimal_mesh(c, n);
             ++collapsed;
             not_shared[c] = 0;  // counted in `fixed`
@@ -582,7 +582,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     std::vector<std::vector<Triangle>> tris(m.num_components());
     std::size_t collapsed = 0;
     for (Index c = 0; c < m.num_components(); ++c)
-      if (replace[c] && is_small(c) && options.part_vertices > 0) {
+      if (replace[c] && is_small(c) && spaces_parts(options)) {
         const PartSpacings& p = failed->parts;
         const double hc = failed->h * component_scale[c];
         tris[c] = minimal_mesh(c, !p.net_vertices.empty() && p.net_vertices[c] > 0 ? p.net_vertices[c]

@@ -73,7 +73,7 @@ Classified classify_parts(const TriMesh& m, const SpacingField& sf, const std::v
   p.net_vertices.assign(nc, 0);
   p.minor.assign(nc, 0);
   p.shared_vertices.assign(nc, 0);
-  if (nc < 2 || !(o.part_vertices > 0)) return p;
+  if (nc < 2 || !spaces_parts(o)) return p;
   p.raw_vertices = net_vertices_per_component(m, sf);
   p.net_vertices = p.raw_vertices;
   const Index big = Index(std::max_element(area.begin(), area.end()) - area.begin());
@@ -277,6 +277,8 @@ std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<Surfa
   return out;
 }
 
+bool spaces_parts(const RemeshOptions& o) { return o.part_vertices > 0 && !o.quads_only; }
+
 bool split_every_face(const RemeshOptions& o) {
   return o.quads_only && o.quads_method == RemeshOptions::QuadsMethod::SplitEveryFace;
 }
@@ -321,7 +323,7 @@ double first_spacing(const TriMesh& m, const DirectionalCurvature* curvature, co
     }
     if (density > 0) h *= std::sqrt(1.08 * density / net_target_vertices(options));
   }
-  if (fixed || m.num_components() < 2 || !(options.part_vertices > 0)) return h;
+  if (fixed || m.num_components() < 2 || !spaces_parts(options)) return h;
   // Minor parts with a spacing of their own (or a minimal mesh) do not
   // follow h: the rest is made coarser to pay for them. Which parts those
   // are depends on h, so a few rounds (a model without any is left as is).

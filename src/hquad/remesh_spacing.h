@@ -103,6 +103,13 @@ void refine_around(const TriMesh& m, const std::vector<SurfacePoint>& points, co
 std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<SurfacePoint>& points,
                                        const std::vector<Index>& vertices, double radius);
 
+/// Minor parts get spacings of their own and minimal meshes
+/// (RemeshOptions::part_vertices > 0), not with quads_only: its split or
+/// pairing of the minimal meshes' triangles and its coarser main net undid
+/// what they gain (the octopus: T-junctions, the pairing's count off by a
+/// half), so there parts are spaced as before.
+bool spaces_parts(const RemeshOptions& o);
+
 /// With quads_only and the split of every face (the default method).
 bool split_every_face(const RemeshOptions& o);
 /// With quads_only and the pairing of triangles (--quads-method pair).
