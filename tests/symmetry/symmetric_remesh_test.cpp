@@ -470,9 +470,10 @@ TEST(SymmetricRemesh, ANegativeAxisNormalKeepsTheOtherSide) {
   expect_exact_mirror(res.runs.at(0).result.mesh, res.symmetry.planes[0].plane);
 }
 
-// A net far coarser than the input (octopus about y at 300 vertices) left
-// an edge across the part between two seam vertices, refused (exit 4): the
-// part is made again finer until none is left. The octopus is far from
+// A net far coarser than the input (octopus about y at 300 vertices, 400
+// since its eyes get a spacing of their own) left an edge across the part
+// between two seam vertices, refused (exit 4): the part is made again finer
+// until none is left. The octopus is far from
 // symmetric about y (19% of the diagonal), so its topology is not kept
 // (warned about); the output is an exactly symmetric closed manifold.
 TEST(SharedSymmetricCoarse, AnEdgeAcrossThePartBetweenSeamVerticesIsMadeFinerAway) {
@@ -480,7 +481,7 @@ TEST(SharedSymmetricCoarse, AnEdgeAcrossThePartBetweenSeamVerticesIsMadeFinerAwa
   HQUAD_REQUIRE_SHARED_DATA(path);
   SymRun run{api::load_mesh(path.string()), {}, {}};
   api::RemeshRequest request;
-  request.options.target_vertices = 300;
+  request.options.target_vertices = 400;
   request.symmetry = axes("y");
   api::Progress progress;
   progress.note = [&](const std::string& note) { run.notes.push_back(note); };
