@@ -43,12 +43,11 @@ TEST_P(SharedMesh, DefaultRemeshIsValidAndOnTheSurface) {
     expect_valid(pm, r);
     EXPECT_NEAR(double(r.mesh.num_vertices()), double(target), 0.1 * double(target));
     // docs/PERFORMANCE.md: no inverted and no degenerate face on any of the
-    // 12 at 5000 vertices (at 2000 the octopus keeps 3 inverted faces, where
-    // its tentacles are thinner than the net: the same table says so).
+    // 12 at 2000 and 5000 vertices (the octopus at 2000 kept 3 inverted
+    // faces until its eyes got a spacing of their own).
     const FaceDefects d = find_face_defects(m, r.mesh);
     EXPECT_EQ(d.degenerate.size(), 0u) << "degenerate faces";
-    if (target == 5000 || GetParam() != "octopus") EXPECT_EQ(d.inverted.size(), 0u) << "inverted faces";
-    else EXPECT_LE(d.inverted.size(), 3u) << "inverted faces (3 measured)";
+    EXPECT_EQ(d.inverted.size(), 0u) << "inverted faces";
   }
 }
 
