@@ -333,4 +333,17 @@ Shape with_holes(Shape s, int holes, double radius) {
   return s;
 }
 
+Shape tetrahedron() {
+  Shape s;
+  s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  s.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  return s;
+}
+
+void append(Shape& a, const Shape& b, const Vec3& offset, const Vec3& scale) {
+  const Index base = Index(a.positions.size());
+  for (const Vec3& p : b.positions) a.positions.push_back(offset + scale.cwiseProduct(p));
+  for (const Triangle& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
 }  // namespace hquad::shapes

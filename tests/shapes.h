@@ -65,5 +65,10 @@ Shape perturbed(Shape s, double amplitude, unsigned seed);
 /// vertices stay, unreferenced where a hole took all their triangles). The
 /// same cut as scripts/cut_holes.py.
 Shape with_holes(Shape s, int holes, double radius);
+/// The tetrahedron on the origin and the three unit points, faces outwards.
+Shape tetrahedron();
+/// Appends `b`, scaled per coordinate by `scale` and moved by `offset`, to
+/// `a` as a component of its own.
+void append(Shape& a, const Shape& b, const Vec3& offset, const Vec3& scale);
 
 }  // namespace hquad::shapes

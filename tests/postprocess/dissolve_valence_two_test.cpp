@@ -5,19 +5,14 @@
 #include "hquad/postprocess/check_mesh.h"
 #include "hquad/postprocess/valence_stats.h"
 #include "../shapes.h"
+#include "flat_input.h"
 
 using namespace hquad;
 
 namespace {
 
-// The input: a flat 4 x 4 square at z = 0 (normal +z); output meshes below lie in it.
-TriMesh flat_input() { return shapes::grid(16, 16, 4.0, 4.0).mesh(); }
-
-std::vector<SurfacePoint> tags(const PolyMesh& m) {
-  std::vector<SurfacePoint> p;
-  for (Index v = 0; v < m.num_vertices(); ++v) p.push_back(SurfacePoint::at_vertex(v));
-  return p;
-}
+using test::flat_input;
+using test::tags;
 
 // A 3 x 3 grid of quads over [0.5, 3.5]^2 (vertex (i, j) = 4 j + i), the
 // side 6-10 between the centre quad and its right neighbour bent through a

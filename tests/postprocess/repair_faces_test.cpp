@@ -7,20 +7,14 @@
 
 #include "hquad/postprocess/check_mesh.h"
 #include "../shapes.h"
+#include "flat_input.h"
 
 using namespace hquad;
 
 namespace {
 
-// The input: a flat 4 x 4 square at z = 0 (normal +z); output meshes below lie in it.
-TriMesh flat_input() { return shapes::grid(16, 16, 4.0, 4.0).mesh(); }
-
-// Every vertex tagged with its own index, so a test can see which vertices survived.
-std::vector<SurfacePoint> tags(const PolyMesh& m) {
-  std::vector<SurfacePoint> p;
-  for (Index v = 0; v < m.num_vertices(); ++v) p.push_back(SurfacePoint::at_vertex(v));
-  return p;
-}
+using test::flat_input;
+using test::tags;
 
 // Survivors keep their positions, tags and flags together.
 void expect_vertices_follow(const PolyMesh& before, const PolyMesh& after, const std::vector<SurfacePoint>& pts,

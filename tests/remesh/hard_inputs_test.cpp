@@ -28,18 +28,9 @@ shapes::Shape one_triangle() {
   return s;
 }
 
-shapes::Shape tetrahedron() {
-  shapes::Shape s;
-  s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
-  s.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
-  return s;
-}
-
 // Appends b to a (a separate component).
 void append(shapes::Shape& a, const shapes::Shape& b, const Vec3& offset, double scale) {
-  const Index base = Index(a.positions.size());
-  for (const Vec3& p : b.positions) a.positions.push_back(offset + scale * p);
-  for (const Triangle& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  shapes::append(a, b, offset, Vec3::Constant(scale));
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -64,7 +55,7 @@ TEST(HardInputs, SingleTriangleIsUpsampledToTheTarget) {
 }
 
 TEST(HardInputs, TetrahedronIsUpsampledToTheTarget) {
-  const PreparedMesh pm = prepare_mesh(tetrahedron().poly());
+  const PreparedMesh pm = prepare_mesh(shapes::tetrahedron().poly());
   const RemeshResult r = remesh(pm, points({{0, 0.0}, {3, 1.0}}));
   expect_valid(pm, r);
   expect_components_kept(pm, r);
@@ -124,7 +115,7 @@ TEST(HardInputs, CoarseInputLevels) {
 }
 
 TEST(HardInputs, RefinedPointsMapBackExactly) {
-  const auto s = tetrahedron();
+  const auto s = shapes::tetrahedron();
   const PreparedMesh pm = prepare_mesh(s.poly());
   VertexData<double> u = {0.0, 0.3, 0.6, 1.0};
   const RefinedInput fine = refine_input(pm, u, 3);
@@ -261,7 +252,7 @@ TEST(HardInputs, TopologyDefectVerticesAreFound) {
 // the output with its own topology, and the target counts them all.
 TEST(HardInputs, ScanWithPiecesOfAFewTriangles) {
   shapes::Shape s = shapes::uv_sphere(40, 60, 1.0);
-  for (int k = 0; k < 20; ++k) append(s, tetrahedron(), Vec3(3.0 + 0.5 * (k % 8), 0.5 * (k / 8), 0), 0.1 + 0.003 * k);
+  for (int k = 0; k < 20; ++k) append(s, shapes::tetrahedron(), Vec3(3.0 + 0.5 * (k % 8), 0.5 * (k / 8), 0), 0.1 + 0.003 * k);
   for (int k = 0; k < 20; ++k) append(s, one_triangle(), Vec3(3.0 + 0.5 * (k % 8), 0.5 * (k / 8), 2), 0.1 + 0.003 * k);
   const PreparedMesh pm = prepare_mesh(s.poly());
   ASSERT_EQ(pm.mesh.num_components(), 41u);

@@ -36,13 +36,6 @@ double signed_volume(const TriMesh& m, const std::vector<Triangle>& tris) {
   return v;
 }
 
-shapes::Shape tetrahedron() {
-  shapes::Shape s;
-  s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
-  s.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
-  return s;
-}
-
 }  // namespace
 
 TEST(MinimalPartMesh, SphereBecomesAClosedOutwardMeshWithVolume) {
@@ -86,7 +79,7 @@ TEST(MinimalPartMesh, FlatPartKeepsFacingTheInputAtEveryCorner) {
 // The tetrahedron is as small as a closed mesh gets: collapsing an edge
 // would leave two coincident triangles. A single triangle stays.
 TEST(MinimalPartMesh, TetrahedronAndTriangleStayAsTheyAre) {
-  const TriMesh tet = tetrahedron().mesh();
+  const TriMesh tet = shapes::tetrahedron().mesh();
   EXPECT_EQ(minimal_part_mesh(tet, 0).size(), 4u);
   shapes::Shape one;
   one.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
@@ -113,7 +106,7 @@ TEST(MinimalPartMesh, TorusKeepsItsGenusAndADiskItsBoundary) {
 // Only the component asked for is collapsed.
 TEST(MinimalPartMesh, OnlyTheComponentAskedFor) {
   shapes::Shape s = shapes::icosphere(2);
-  const shapes::Shape b = tetrahedron();
+  const shapes::Shape b = shapes::tetrahedron();
   const Index base = Index(s.positions.size());
   for (const Vec3& p : b.positions) s.positions.push_back(p + Vec3(5, 0, 0));
   for (const Triangle& t : b.triangles) s.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});

@@ -15,19 +15,6 @@ using namespace hquad::testing_util;
 
 namespace {
 
-void append(shapes::Shape& a, const shapes::Shape& b, const Vec3& offset, const Vec3& scale) {
-  const Index base = Index(a.positions.size());
-  for (const Vec3& p : b.positions) a.positions.push_back(offset + scale.cwiseProduct(p));
-  for (const Triangle& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-}
-
-shapes::Shape tetrahedron() {
-  shapes::Shape s;
-  s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
-  s.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
-  return s;
-}
-
 // Output vertices and signed volume per input component.
 struct PartStats {
   std::vector<std::size_t> vertices;
@@ -60,9 +47,9 @@ TEST(SmallParts, LargeSphereWithSmallOnesGivesEachARealNet) {
   const shapes::Shape small = shapes::icosphere(2);
   for (int k = 0; k < 3; ++k) {
     const double r = 0.06 + 0.02 * k;
-    append(s, small, Vec3(1.5 + 0.3 * k, 0, 0), Vec3(r, r, r));
+    shapes::append(s, small, Vec3(1.5 + 0.3 * k, 0, 0), Vec3(r, r, r));
   }
-  for (int k = 0; k < 3; ++k) append(s, small, Vec3(1.5 + 0.3 * k, 0.5, 0), Vec3(0.1, 0.1, 0.008));
+  for (int k = 0; k < 3; ++k) shapes::append(s, small, Vec3(1.5 + 0.3 * k, 0.5, 0), Vec3(0.1, 0.1, 0.008));
   const PreparedMesh pm = prepare_mesh(s.poly());
   ASSERT_EQ(pm.mesh.num_components(), 7u);
   RemeshOptions o;
@@ -90,9 +77,9 @@ TEST(SmallParts, SpecksAreWrittenAsMinimalMeshes) {
   shapes::Shape s = shapes::icosphere(4);
   for (int k = 0; k < 6; ++k) {
     const double r = 0.01 + 0.002 * k;
-    append(s, shapes::icosphere(k % 2 ? 1 : 2), Vec3(1.5 + 0.2 * k, 0, 0.5), Vec3(r, r, r));
+    shapes::append(s, shapes::icosphere(k % 2 ? 1 : 2), Vec3(1.5 + 0.2 * k, 0, 0.5), Vec3(r, r, r));
   }
-  for (int k = 0; k < 2; ++k) append(s, tetrahedron(), Vec3(1.5 + 0.2 * k, 0.5, 0), Vec3(0.02, 0.02, 0.02));
+  for (int k = 0; k < 2; ++k) shapes::append(s, shapes::tetrahedron(), Vec3(1.5 + 0.2 * k, 0.5, 0), Vec3(0.02, 0.02, 0.02));
   const PreparedMesh pm = prepare_mesh(s.poly());
   ASSERT_EQ(pm.mesh.num_components(), 9u);
   RemeshOptions o;
@@ -119,7 +106,7 @@ TEST(SmallParts, TheTargetCountsPartsWithASpacingOfTheirOwn) {
   shapes::Shape s = shapes::icosphere(4);
   for (int k = 0; k < 10; ++k) {
     const double r = 0.08 + 0.005 * k;
-    append(s, shapes::icosphere(2), Vec3(1.5 + 0.3 * (k % 5), 0.3 * (k / 5), 0), Vec3(r, r, r));
+    shapes::append(s, shapes::icosphere(2), Vec3(1.5 + 0.3 * (k % 5), 0.3 * (k / 5), 0), Vec3(r, r, r));
   }
   const PreparedMesh pm = prepare_mesh(s.poly());
   for (std::size_t target : {std::size_t(1500), std::size_t(3000)}) {
