@@ -172,3 +172,22 @@ TEST(DissolveValenceTwo, NoQuadIsLeftATriangleForNothing) {
   EXPECT_EQ(st.kept_quads, 1u);
   EXPECT_EQ(m.num_vertices(), 7u);
 }
+
+// A sliver triangle a-v-b on the open side of a pentagon b-v-a-y-z: v has
+// valence two and goes with the triangle; a and b, later in the same pass,
+// still list the emptied triangle as one of their two faces. Taking its
+// size as a modulus divided by zero (SIGFPE on the octopus about y).
+TEST(DissolveValenceTwo, FaceEmptiedEarlierInThePassIsNoCandidate) {
+  const TriMesh in = flat_input();
+  PolyMesh m;
+  m.positions = {Vec3(2, 1.001, 0), Vec3(1, 1, 0), Vec3(3, 1, 0), Vec3(3, 3, 0), Vec3(1, 3, 0)};
+  m.add_face({2, 0, 1});
+  m.add_face({1, 0, 2, 3, 4});
+  auto pts = tags(m);
+  std::vector<char> flags(m.num_vertices(), 0);
+  const DissolveValenceTwoStats st = dissolve_valence_two(in, m, pts, flags, nullptr, {}, nullptr);
+  EXPECT_EQ(st.dissolved, 1u);
+  ASSERT_EQ(m.num_faces(), 1u);
+  EXPECT_EQ(m.face_size(0), 4u);
+  EXPECT_EQ(check_mesh(m).euler_characteristic(), 1);
+}

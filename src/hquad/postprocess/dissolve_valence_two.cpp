@@ -50,7 +50,12 @@ bool valence_two(const std::vector<Face>& faces, const VertexFaces& at, Index v,
   if (f1 == f2) return false;
   const Face& p = faces[f1];
   const Face& q = faces[f2];
+  // Within a pass the face lists are those of the pass's start: a face an
+  // earlier removal emptied (a triangle a-v-b gone) or took v from is no
+  // candidate (it divided by its size 0: octopus about y, SIGFPE).
+  if (p.size() < 3 || q.size() < 3) return false;
   const std::size_t i = position_in(p, v), j = position_in(q, v);
+  if (i == p.size() || j == q.size()) return false;
   const Index a = p[(i + p.size() - 1) % p.size()], b = p[(i + 1) % p.size()];
   if (a == b) return false;
   if (q[(j + 1) % q.size()] != a || q[(j + q.size() - 1) % q.size()] != b) return false;
