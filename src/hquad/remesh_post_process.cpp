@@ -178,9 +178,9 @@ void dissolve_valence_two_vertices(const TriMesh& m, const std::vector<long>& wa
   PolyMesh mesh = r.mesh;
   std::vector<SurfacePoint> points = r.vertex_points;
   std::vector<char> flags = r.straight_vertices;
-  const std::shared_ptr<const InputTriangleGrid> g = grid ? grid : make_input_triangle_grid(m);
-  const DissolveValenceTwoStats st =
-      dissolve_valence_two(m, mesh, points, flags, &marks, o.repair, g);
+  // Without a grid (no face repair) the pass builds one only when it finds
+  // a vertex to judge.
+  const DissolveValenceTwoStats st = dissolve_valence_two(m, mesh, points, flags, &marks, o.repair, grid);
   if (st.dissolved == 0) return;
   MeshCheck chk;
   if (!keeps_topology(m, want_chi, mesh, points, &chk)) return;
@@ -191,7 +191,7 @@ void dissolve_valence_two_vertices(const TriMesh& m, const std::vector<long>& wa
   r.valence_two_dissolved = st.dissolved;
   // The defects left are of this mesh (no face was made worse, a few were
   // made better: a bent side straightened).
-  if (o.repair_faces) r.repair.after = find_face_defects(m, r.mesh, o.repair, g);
+  if (o.repair_faces) r.repair.after = find_face_defects(m, r.mesh, o.repair, grid);
 }
 
 void split_quads_only(const TriMesh& m, const std::vector<long>& want_chi, const RemeshOptions& o,

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hquad/postprocess/face_edits.h"
+#include "hquad/trace/proximity_grid.h"
 
 namespace hquad {
 
@@ -69,14 +70,6 @@ std::size_t count_valence_two(const std::vector<Face>& faces, std::size_t n) {
   Candidate c;
   for (Index v = 0; v < n; ++v) k += valence_two(faces, at, v, c) ? 1 : 0;
   return k;
-}
-
-// The distance from v to the segment a-b.
-double chord_distance(const std::vector<Vec3>& pos, const Candidate& c) {
-  const Vec3 d = pos[c.b] - pos[c.a];
-  const double l2 = d.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((pos[c.v] - pos[c.a]).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (pos[c.v] - (pos[c.a] + t * d)).norm();
 }
 
 // Of the vertices faces use.
@@ -157,7 +150,8 @@ DissolveValenceTwoStats dissolve_valence_two(const TriMesh& m, PolyMesh& mesh, s
         ++st.kept_quads;
         continue;
       }
-      if (chord_distance(mesh.positions, c) > options.max_deviation * diagonal) {
+      if (point_segment_distance(mesh.positions[c.v], mesh.positions[c.a], mesh.positions[c.b]) >
+          options.max_deviation * diagonal) {
         ++st.kept_deviation;
         continue;
       }
