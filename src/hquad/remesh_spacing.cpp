@@ -54,12 +54,10 @@ std::vector<double> net_vertices_per_component(const TriMesh& m, const SpacingFi
   return n;
 }
 
-struct Classified {
-  std::vector<PartSpacing> kind;
-  std::vector<double> raw_vertices;  // the count at the round's spacing
-  std::vector<double> net_vertices;  // the count aimed at
-  std::vector<char> minor;
-  std::vector<double> shared_vertices;
+// What the round reports (PartSpacings), and the count each component gets
+// at the round's spacing, which only spacing_for needs.
+struct Classified : PartSpacings {
+  std::vector<double> raw_vertices;
 };
 
 // Which components are minor parts with a spacing of their own (or a
@@ -200,12 +198,7 @@ SpacingField spacing_for(const TriMesh& m, const DirectionalCurvature* curvature
     sf.h1[v] = std::min(sf.h1[v], cap) * scale[c] * l;
     sf.h2[v] = std::min(sf.h2[v], cap) * scale[c] * l;
   }
-  if (parts) {
-    parts->kind = p.kind;
-    parts->net_vertices = p.net_vertices;
-    parts->minor = p.minor;
-    parts->shared_vertices = p.shared_vertices;
-  }
+  if (parts) *parts = static_cast<const PartSpacings&>(p);
   return sf;
 }
 
