@@ -28,8 +28,13 @@ echo "test.sh: slurm test took $((SECONDS - stage_start)) s"
 # written to build-asan/sanitizer-logs/, so a report in a child process (the CLI
 # run by the cli and robustness tests) fails this script even if a test missed it.
 stage_start=$SECONDS
+# -O1 -g1 (line tables only) instead of RelWithDebInfo's -O2 -g: the sanitizers'
+# reports keep function names and lines, and this stage's build, which was over
+# half of the CI time, takes about 60% of the CPU (measured per file: the HTTP
+# routes 55 -> 26 s, a test file 7.4 -> 6.0 s, the extraction 6.9 -> 3.8 s).
 cmake -S . -B build-asan -DHQUAD_SANITIZE=ON -DHQUAD_BUILD_TESTS=ON -DHQUAD_BUILD_BENCH=OFF -DHQUAD_BUILD_PYTHON=OFF \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" >/dev/null
 cmake --build build-asan -j"$(nproc)"
 san_logs="$PWD/build-asan/sanitizer-logs"
 rm -rf "$san_logs" && mkdir -p "$san_logs"
@@ -58,11 +63,15 @@ echo "test.sh: sanitized build and tests took $((SECONDS - stage_start)) s"
 stage_start=$SECONDS
 fuzzers="fuzz_read_obj fuzz_read_off fuzz_read_ply fuzz_read_stl fuzz_read_gltf fuzz_constraints fuzz_pipeline"
 cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DHQUAD_BUILD_FUZZ=ON \
-  -DHQUAD_BUILD_TESTS=OFF -DHQUAD_BUILD_BENCH=OFF -DHQUAD_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  -DHQUAD_BUILD_TESTS=OFF -DHQUAD_BUILD_BENCH=OFF -DHQUAD_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" >/dev/null
 # shellcheck disable=SC2086
 cmake --build build-fuzz -j"$(nproc)" --target $fuzzers
 mkdir -p build-fuzz/artifacts
-for f in $fuzzers; do
+# One harness a core: each is single-threaded, and with a fixed seed and run count
+# its runs do not depend on what runs beside it.
+run_fuzzer() {
+  local f=$1 runs seconds
   mkdir -p "build-fuzz/corpus/$f"
   # A fixed seed and run count make CI repeatable (a finding fails every run, not
   # one run in ten); HQUAD_FUZZ_SECONDS caps the time per harness.
@@ -72,14 +81,23 @@ for f in $fuzzers; do
     fuzz_pipeline) runs=400 seconds=300 ;;
     *) runs=200000 seconds=30 ;;
   esac
-  "build-fuzz/fuzz/$f" -seed=1 -runs="${HQUAD_FUZZ_RUNS:-$runs}" -max_total_time="${HQUAD_FUZZ_SECONDS:-$seconds}" \
+  if "build-fuzz/fuzz/$f" -seed=1 -runs="${HQUAD_FUZZ_RUNS:-$runs}" -max_total_time="${HQUAD_FUZZ_SECONDS:-$seconds}" \
     -timeout=25 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$f-" \
-    "build-fuzz/corpus/$f" "fuzz/corpus/$f" 2>"build-fuzz/$f.log" || {
-      tail -n 60 "build-fuzz/$f.log"
-      echo "test.sh: $f found a problem; the input is in build-fuzz/artifacts/" >&2
-      exit 1
-    }
-  echo "test.sh: $f: $(grep -o 'number_of_executed_units: *[0-9]*' "build-fuzz/$f.log" | grep -o '[0-9]*$') runs, no finding"
-done
+    "build-fuzz/corpus/$f" "fuzz/corpus/$f" 2>"build-fuzz/$f.log"; then
+    echo "test.sh: $f: $(grep -o 'number_of_executed_units: *[0-9]*' "build-fuzz/$f.log" | grep -o '[0-9]*$') runs, no finding"
+  else
+    tail -n 60 "build-fuzz/$f.log"
+    echo "test.sh: $f found a problem; the input is in build-fuzz/artifacts/" >&2
+    return 1
+  fi
+}
+export -f run_fuzzer
+# The longest harness first, so the others share the remaining cores beside it.
+# shellcheck disable=SC2086
+printf '%s\n' fuzz_pipeline $fuzzers | awk '!seen[$0]++' |
+  xargs -P "$(nproc)" -I{} bash -c 'run_fuzzer "$1"' _ {} || {
+    echo "test.sh: fuzzing found a problem (above)" >&2
+    exit 1
+  }
 echo "test.sh: fuzzing took $((SECONDS - stage_start)) s"
