@@ -144,7 +144,8 @@ ChosenConstraints choose_constraints(const ConstraintRequest& request, const Loa
                          std::to_string(ac.maxima.size()) + " maxima kept of " + std::to_string(ac.raw_maxima) +
                          " Poisson-field maxima");
   }
-  progress.report_stage("constraints", clock.lap(),
+  c.seconds = clock.lap();
+  progress.report_stage("constraints", c.seconds,
                         std::to_string(c.vertex.vertices.size()) + " constrained vertices (" +
                             method_name(c.method) + ")");
   return c;

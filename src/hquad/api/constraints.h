@@ -68,6 +68,9 @@ struct ChosenConstraints {
   VertexConstraints vertex;  ///< prepared-mesh vertices and their values
   ConstraintMethod method = ConstraintMethod::File;
   AutoConstraintSummary automatic;  ///< filled for ConstraintMethod::Auto
+  /// Wall-clock seconds choose_constraints took (stage "constraints"); 0
+  /// when the field was given or read instead.
+  double seconds = 0;
 };
 
 /// Default cluster radius of `hquad field` and `hquad constraints`: 5% of the

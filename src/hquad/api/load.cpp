@@ -14,14 +14,16 @@ LoadedMesh prepare(std::string source, PolyMesh input, const LoadOptions& option
   LoadedMesh l;
   l.source = std::move(source);
   l.input = std::move(input);
-  progress.report_stage("read", clock.lap(),
+  l.read_seconds = clock.lap();
+  progress.report_stage("read", l.read_seconds,
                         std::to_string(l.input.num_vertices()) + " vertices, " +
                             std::to_string(l.input.num_faces()) + " faces");
   PrepareOptions po;
   po.weld_tolerance = options.weld;
   po.strict = options.strict;
   l.prepared = prepare_mesh(l.input, po);
-  progress.report_stage("prepare", clock.lap(), repairs_summary(l.prepared.repairs));
+  l.prepare_seconds = clock.lap();
+  progress.report_stage("prepare", l.prepare_seconds, repairs_summary(l.prepared.repairs));
   return l;
 }
 

@@ -23,6 +23,10 @@ struct LoadedMesh {
   std::string source;   ///< the path read, or the name given to the arrays
   PolyMesh input;       ///< as read (model units, input vertex numbering)
   PreparedMesh prepared;  ///< welded, repaired, oriented triangle mesh with its repair report
+  /// Wall-clock seconds of the stages "read" (parsing the file, or checking
+  /// the arrays) and "prepare", which the remesh report lists with the others.
+  double read_seconds = 0;
+  double prepare_seconds = 0;
 };
 
 /// Reads `path` (.obj, .off, .ply, .stl, .gltf, .glb) and prepares it. Progress stages

@@ -232,7 +232,13 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
   const RemeshResult& r = rec.result;
   const RemeshOptions& o = rec.run.options;
   const bool by_spacing = request.vary == RunParameter::Spacing;
+  // Every stage of the process, reading to writing, so they add up to the
+  // run (the constraints are chosen once for every run of a list).
   Json stages = Json::object();
+  stages["read"] = mesh.read_seconds;
+  stages["prepare"] = mesh.prepare_seconds;
+  if (result.symmetric) stages["symmetry"] = result.symmetry.seconds;
+  stages["constraints"] = result.constraints.seconds;
   stages["field"] = result.field.seconds;
   for (const auto& [name, sec] : r.stage_seconds) stages[name] = sec;
   stages["write"] = rec.write_seconds;

@@ -191,7 +191,8 @@ SymmetricPart cut_for_symmetry(const LoadedMesh& mesh, const SymmetryOptions& op
   out.report.input_symmetric = worst <= options.tolerance * out.report.diagonal;
   char buf[96];
   std::snprintf(buf, sizeof buf, "%zu plane(s), part of %u vertices", planes.size(), unsigned(pm.num_vertices()));
-  progress.report_stage("symmetry", clock.lap(), buf);
+  out.report.seconds = clock.lap();
+  progress.report_stage("symmetry", out.report.seconds, buf);
   if (!out.report.input_symmetric) {
     for (const SymmetryPlaneReport& pr : out.report.planes) {
       if (pr.input_distance.max_distance <= options.tolerance * out.report.diagonal) continue;

@@ -35,6 +35,8 @@ struct SymmetryReport {
   double tolerance = 0;  ///< SymmetryOptions::tolerance
   /// The largest mirror distance over the planes is within the tolerance.
   bool input_symmetric = true;
+  /// Wall-clock seconds of cutting the part (stage "symmetry").
+  double seconds = 0;
 };
 
 /// The part of the input a symmetric run remeshes.
