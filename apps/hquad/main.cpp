@@ -11,11 +11,17 @@ int main(int argc, char** argv) {
   using namespace hquad_cli;
   // glibc raises its mmap threshold to the size of every mmapped block freed
   // (up to 32 MiB), after which the pipeline's many mid-sized buffers come
-  // from the heap and stay resident once freed: a fixed threshold (glibc's
-  // own start value) keeps them mapped only while used. On the 500k-vertex
-  // torus the peak RSS falls from 451-533 MiB to 379-391 MiB at the same CPU
-  // time (docs/PERFORMANCE.md). The output does not depend on it.
-  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  // from the heap and stay resident once freed: a fixed threshold keeps the
+  // large ones (per-vertex arrays of a big mesh) mapped only while used. On
+  // the 500k-vertex torus glibc's own start value (128 KiB) took the peak RSS
+  // from 451-533 MiB to 379-391 MiB. 4 MiB with a 64 MiB trim threshold keeps
+  // the buffers of a mesh up to about 500k vertices on the heap, where they
+  // are reused instead of mapped, faulted in page by page and unmapped again
+  // on every call: page faults fall 34k -> 10k on nefertiti (35k vertices),
+  // CPU time 10-15% at 134k-500k, for about 10 MiB more peak RSS
+  // (docs/PERFORMANCE.md). The output does not depend on it.
+  mallopt(M_MMAP_THRESHOLD, 4 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 64 * 1024 * 1024);
   CLI::App app{std::string("hquad ") + hquad::version() +
                " - quad-dominant remeshing of triangle meshes with harmonic fields"};
   app.footer(kExitCodesHelp);

@@ -2,8 +2,8 @@
 // writes) and from the mesh itself (faces by size, irregular vertices).
 const $ = (id) => document.getElementById(id);
 
-const PIPELINE_ORDER = ['read', 'prepare', 'field', 'gradient', 'spacing', 'features', 'tracing', 'extraction',
-  't-junctions', 'conforming', 'triangulate', 'write'];
+const PIPELINE_ORDER = ['read', 'prepare', 'symmetry', 'constraints', 'field', 'gradient', 'curvature', 'spacing',
+  'features', 'tracing', 'extraction', 't-junctions', 'conforming', 'triangulate', 'write'];
 
 function fmt(x, digits = 3) {
   if (typeof x !== 'number') return String(x ?? '–');
