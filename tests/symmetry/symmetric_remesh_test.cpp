@@ -494,6 +494,29 @@ TEST(SharedSymmetricCoarse, AnEdgeAcrossThePartBetweenSeamVerticesIsMadeFinerAwa
   EXPECT_TRUE(noted) << "the finer remesh is noted";
 }
 
+// Below that, the plane grazes the octopus where every finer net kept an
+// edge across the part between two seam vertices (200: exit 4 after four
+// runs); the last one merges the two faces on it. At 250 the first run
+// worked but made 3,700 vertices on the half (its nets refined past the
+// target), and the run for a nearer count, at 5 vertices, was refused as a
+// spacing larger than the model (exit 3): that run is dropped instead.
+TEST(SharedSymmetricCoarse, OctopusAboutYAtTinyTargetsIsASymmetricManifold) {
+  const fs::path path = shared_data("meshes/octopus.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  for (std::size_t target : {200u, 250u}) {
+    SCOPED_TRACE(target);
+    SymRun run{api::load_mesh(path.string()), {}, {}};
+    api::RemeshRequest request;
+    request.options.target_vertices = target;
+    request.symmetry = axes("y");
+    ASSERT_NO_THROW(run.result = api::compute_runs(run.mesh, request, api::plan_memory_runs(request)));
+    const RemeshResult& r = run.result.runs.at(0).result;
+    expect_exact_mirror(r.mesh, run.result.symmetry.planes.at(0).plane);
+    EXPECT_TRUE(r.check.manifold() && r.check.closed());
+    EXPECT_EQ(r.check.repeated_vertex_faces, 0u);
+  }
+}
+
 // The seam is a boundary of the part, not of the input: the part's rounds
 // keep the whole-part refinement there. With the local refinement by
 // boundary loops (RemeshOptions::refine_near_boundary_defects) on in the

@@ -1,9 +1,11 @@
 #include "hquad/api/remesh_runs.h"
 
+#include <optional>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include <tbb/task_group.h>
 
@@ -123,25 +125,60 @@ void warn_about(const RemeshResult& r, const Progress& progress) {
 // can leave an edge across the part between two seam vertices, which no
 // mirror can weld (four faces would share it); the part is then made again
 // finer, at most 3 times, each at 1.25 times the target (0.9 times a given
-// spacing). `o` keeps the options that worked.
+// spacing). Where the plane grazes the surface a finer net can have such an
+// edge too (octopus about y at 200 vertices: all four did), so the last one
+// merges the two faces on it instead (not with --quads-only, whose faces
+// must stay quads: there the error stays). `o` keeps the options that worked.
 template <class Field>
 RemeshResult mirrored_part_run(const SymmetricPart& part, const Field& u, RemeshOptions& o, const Progress& progress) {
+  constexpr int kLastAttempt = 3;
   for (int attempt = 0;; ++attempt) {
     try {
-      RemeshResult r = mirror_part_result(part, remesh_with_field(part.part.prepared, u, o), o.quads_only);
-      if (attempt > 0)
+      RemeshResult r = mirror_part_result(part, remesh_with_field(part.part.prepared, u, o), o.quads_only,
+                                          attempt == kLastAttempt);
+      if (attempt > 0 && attempt < kLastAttempt)
         progress.report_note("note: the part was remeshed " + std::to_string(attempt) +
                              " time(s) finer, so that the seam is clean (no edge across the part between two seam vertices, no "
                              "inner vertex on the plane)");
+      if (attempt == kLastAttempt)
+        progress.report_note("note: the part was remeshed " + std::to_string(attempt) +
+                             " time(s) finer and still had an edge across it between two seam vertices; the two faces on "
+                             "each such edge were merged into one");
       return r;
     } catch (const InnerSeamEdgeError&) {
-      if (attempt == 3) throw;
+      if (attempt == kLastAttempt) throw;
       if (o.spacing > 0)
         o.spacing *= 0.9;
       else
         o.target_vertices = std::size_t(std::ceil(1.25 * double(o.target_vertices)));
     }
   }
+}
+
+// A run for a better count than a first one that worked: a target scaled
+// by the first's miss. When the part's net had to be refined far past its
+// target (the octopus about y at 250 vertices made 3,700 on the half), the
+// scaled target is a handful of vertices, whose spacing is refused as larger
+// than the model; such a run, or one whose net fails, is no reason to give
+// up the first: it is dropped (nullopt) with a note.
+template <class Field>
+std::optional<RemeshResult> count_run(const SymmetricPart& part, const Field& u, RemeshOptions& o,
+                                      const Progress& progress) {
+  auto dropped = [&](const std::exception& e) {
+    progress.report_note("note: a run at " + std::to_string(o.target_vertices) +
+                         " vertices on the part, for a count nearer the target, failed (" + e.what() +
+                         "); the first run is kept");
+  };
+  try {
+    return mirrored_part_run(part, u, o, progress);
+  } catch (const OptionError& e) {
+    dropped(e);
+  } catch (const TopologyError& e) {
+    dropped(e);
+  } catch (const InnerSeamEdgeError& e) {
+    dropped(e);
+  }
+  return std::nullopt;
 }
 
 // run_all with symmetry: the part on the kept side of the planes gets the
@@ -184,16 +221,18 @@ RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& requ
       RemeshOptions o2 = o;
       const double n1 = double(r.mesh.num_vertices());
       o2.target_vertices = std::size_t(std::max(4.0, std::round(double(o.target_vertices) * want / n1)));
-      RemeshResult again = mirrored_part_run(part, out.field.u, o2, progress);
-      const double n2 = double(again.mesh.num_vertices());
-      const bool bracket = (n1 - want) * (n2 - want) < 0 && n1 != n2;
-      if (miss(again) < miss(r)) r = std::move(again);
-      if (bracket && miss(r) > 0.08) {
-        const double t1 = double(o.target_vertices), t2 = double(o2.target_vertices);
-        RemeshOptions o3 = o;
-        o3.target_vertices = std::size_t(std::max(4.0, std::round(t1 + (want - n1) * (t2 - t1) / (n2 - n1))));
-        RemeshResult third = mirrored_part_run(part, out.field.u, o3, progress);
-        if (miss(third) < miss(r)) r = std::move(third);
+      std::optional<RemeshResult> again = count_run(part, out.field.u, o2, progress);
+      if (again) {
+        const double n2 = double(again->mesh.num_vertices());
+        const bool bracket = (n1 - want) * (n2 - want) < 0 && n1 != n2;
+        if (miss(*again) < miss(r)) r = std::move(*again);
+        if (bracket && miss(r) > 0.08) {
+          const double t1 = double(o.target_vertices), t2 = double(o2.target_vertices);
+          RemeshOptions o3 = o;
+          o3.target_vertices = std::size_t(std::max(4.0, std::round(t1 + (want - n1) * (t2 - t1) / (n2 - n1))));
+          std::optional<RemeshResult> third = count_run(part, out.field.u, o3, progress);
+          if (third && miss(*third) < miss(r)) r = std::move(*third);
+        }
       }
     }
     if (r.check.boundary_loops != part.input_boundary_loops || r.check.euler_characteristic() != part.input_euler)

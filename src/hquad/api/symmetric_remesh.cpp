@@ -11,6 +11,7 @@
 #include "hquad/remesh_spacing.h"
 #include "hquad/symmetry/cut_by_plane.h"
 #include "hquad/symmetry/mend_seam_corners.h"
+#include "hquad/symmetry/merge_across_seam_edges.h"
 #include "hquad/symmetry/mirror_and_weld.h"
 
 namespace hquad::api {
@@ -303,7 +304,8 @@ RemeshOptions part_options(const SymmetricPart& part, RemeshOptions options) {
   return options;
 }
 
-RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part, bool quads_only) {
+RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part, bool quads_only,
+                                bool merge_seam_edges) {
   std::vector<std::uint8_t> inner;
   std::vector<std::uint8_t> flags = output_on_planes(part, on_part, inner);
   PolyMesh mesh = std::move(on_part.mesh);
@@ -317,6 +319,7 @@ RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part,
   }
   std::vector<char> straight = std::move(on_part.straight_vertices);
   for (std::size_t k = part.report.planes.size(); k-- > 0;) {
+    if (merge_seam_edges && !quads_only) merge_across_inner_seam_edges(mesh, flags, int(k));
     MirroredMesh m = mirror_and_weld(mesh, flags, straight, part.report.planes[k].plane, int(k));
     mesh = std::move(m.mesh);
     flags = std::move(m.on_planes);

@@ -90,7 +90,12 @@ AutoConstraintSummary summary_on_input(const SymmetricPart& part, const LoadedMe
 /// Inner output vertices on a cut are mended first (mend_seam_corners),
 /// except with `quads_only`: mending turns a quad into a triangle, and an
 /// all-quad output is what --quads-only promises.
-RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part, bool quads_only = false);
+/// With `merge_seam_edges` (and without `quads_only`), the two faces on an
+/// edge inside the part between two seam vertices are merged into one
+/// before each mirror (merge_across_inner_seam_edges) instead of the
+/// InnerSeamEdgeError: the last resort where a finer net did not help.
+RemeshResult mirror_part_result(const SymmetricPart& part, RemeshResult on_part, bool quads_only = false,
+                                bool merge_seam_edges = false);
 
 /// The options of a run on the part: a target count for the whole output
 /// becomes that of one part (the seam vertices are shared by two).
