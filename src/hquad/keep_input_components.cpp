@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "hquad/errors.h"
+#include "hquad/minimal_part_mesh.h"
 #include "hquad/postprocess/check_mesh.h"
 
 namespace hquad {
@@ -176,10 +177,10 @@ std::size_t substitute_input_components(const TriMesh& m, const std::vector<char
   const std::size_t before = out.positions.size();
   std::vector<Index> input_vertex(m.num_vertices(), kInvalid);
   auto own = [&](Index c) { return part_triangles && !(*part_triangles)[c].empty(); };
-  auto add = [&](const Triangle& t) {
-    Index tri[3];
-    for (int i = 0; i < 3; ++i) {
-      const Index v = t[i];
+  auto add_polygon = [&](const Index* corners, std::size_t n) {
+    Index poly[4];
+    for (std::size_t i = 0; i < n; ++i) {
+      const Index v = corners[i];
       if (input_vertex[v] == kInvalid) {
         input_vertex[v] = Index(out.positions.size());
         out.positions.push_back(m.position(v) + m.origin());
@@ -187,17 +188,22 @@ std::size_t substitute_input_components(const TriMesh& m, const std::vector<char
         out_straight.push_back(0);
         if (marks) out_marks.push_back(0);
       }
-      tri[i] = input_vertex[v];
+      poly[i] = input_vertex[v];
     }
-    out.add_face(tri, 3);
+    out.add_face(poly, n);
   };
+  auto add = [&](const Triangle& t) { add_polygon(t.data(), 3); };
   // Components in order, each from its own triangles or the input's.
   for (Index f = 0; f < m.num_faces(); ++f)
     if (replace[m.face_component(f)] && !own(m.face_component(f))) add(m.triangle(f));
   if (part_triangles)
     for (Index c = 0; c < replace.size(); ++c)
       if (replace[c] && own(c))
-        for (const Triangle& t : (*part_triangles)[c]) add(t);
+        // A part's own mesh (a minimal one) has its well shaped pairs of
+        // triangles joined into quads (octopus at 5000: its eyes cost quad
+        // fraction 0.892 -> 0.864 as triangles).
+        for (const std::vector<Index>& f : pair_triangles_into_quads(m, (*part_triangles)[c]))
+          add_polygon(f.data(), f.size());
   const std::size_t added = out.positions.size() - before;
   mesh = std::move(out);
   points = std::move(out_points);

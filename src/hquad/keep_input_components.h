@@ -39,7 +39,8 @@ std::vector<Index> topology_defect_vertices(const PolyMesh& mesh);
 /// `marks` (optional, per output vertex) follow, 0 at the new vertices.
 /// `part_triangles` (optional, per input component): where not empty, the
 /// triangles (input vertex ids of that component, e.g. minimal_part_mesh)
-/// written for it instead of all its input triangles.
+/// written for it instead of all its input triangles, with its well shaped
+/// pairs joined into quads (pair_triangles_into_quads).
 /// Returns the number of output vertices added.
 std::size_t substitute_input_components(const TriMesh& m, const std::vector<char>& replace, PolyMesh& mesh,
                                         std::vector<SurfacePoint>& points, std::vector<char>& straight,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <queue>
 #include <tuple>
 
@@ -240,6 +241,92 @@ std::vector<Triangle> minimal_part_mesh(const TriMesh& m, Index component, const
   std::vector<Triangle> out = c.faces();
   for (Triangle& t : out)
     for (Index& v : t) v = global[v];
+  return out;
+}
+
+namespace {
+
+// Angle at corner b of the polygon path a-b-c, in degrees.
+double corner_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 u = a - b, w = c - b;
+  const double nu = u.norm(), nw = w.norm();
+  if (!(nu > 0) || !(nw > 0)) return 0;
+  return std::acos(std::clamp(u.dot(w) / (nu * nw), -1.0, 1.0)) * 180.0 / std::acos(-1.0);
+}
+
+struct QuadCandidate {
+  double deviation, fold;  // degrees: the largest corner's from 90, the normals' angle
+  Index a, b;              // the edge, a < b
+  std::size_t t1, t2;      // t1 runs a -> b
+  bool operator<(const QuadCandidate& o) const {
+    return std::tie(deviation, fold, a, b) < std::tie(o.deviation, o.fold, o.a, o.b);
+  }
+};
+
+}  // namespace
+
+std::vector<std::vector<Index>> pair_triangles_into_quads(const TriMesh& m, const std::vector<Triangle>& triangles,
+                                                          const QuadPairingOptions& options) {
+  if (!(options.max_fold_deg >= 0 && options.max_fold_deg < 180) ||
+      !(options.max_corner_deviation_deg >= 0 && options.max_corner_deviation_deg < 90))
+    throw InternalError("pair_triangles_into_quads: a bound out of range");
+  // Each directed edge's triangle; an edge with two triangles, one each way,
+  // is a candidate (a boundary or a non-manifold edge is none).
+  std::map<std::pair<Index, Index>, std::size_t> directed;
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (int i = 0; i < 3; ++i) directed.emplace(std::make_pair(triangles[t][i], triangles[t][(i + 1) % 3]), t);
+  auto pos = [&](Index v) { return m.position(v); };
+  auto far_corner = [&](std::size_t t, Index a, Index b) {
+    for (Index v : triangles[t])
+      if (v != a && v != b) return v;
+    return kInvalid;
+  };
+  std::vector<QuadCandidate> candidates;
+  for (const auto& [e, t1] : directed) {
+    const auto [a, b] = e;
+    if (a > b) continue;  // each undirected edge once, from its a -> b triangle
+    const auto twin = directed.find({b, a});
+    if (twin == directed.end() || twin->second == t1) continue;
+    const std::size_t t2 = twin->second;
+    const Index c = far_corner(t1, a, b), d = far_corner(t2, a, b);
+    if (c == kInvalid || d == kInvalid || c == d) continue;
+    const Vec3 n1 = (pos(b) - pos(a)).cross(pos(c) - pos(a)), n2 = (pos(a) - pos(b)).cross(pos(d) - pos(b));
+    if (!(n1.norm() > 0) || !(n2.norm() > 0)) continue;
+    const double fold =
+        std::acos(std::clamp(n1.dot(n2) / (n1.norm() * n2.norm()), -1.0, 1.0)) * 180.0 / std::acos(-1.0);
+    if (fold > options.max_fold_deg) continue;
+    // The quad a, d, b, c: its corners.
+    const Index q[4] = {a, d, b, c};
+    double deviation = 0;
+    for (int i = 0; i < 4; ++i)
+      deviation = std::max(deviation, std::abs(corner_deg(pos(q[(i + 3) % 4]), pos(q[i]), pos(q[(i + 1) % 4])) - 90.0));
+    if (deviation > options.max_corner_deviation_deg) continue;
+    candidates.push_back({deviation, fold, a, b, t1, t2});
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<std::size_t> partner(triangles.size(), triangles.size());
+  std::vector<std::pair<Index, Index>> edge_of(triangles.size());
+  for (const QuadCandidate& k : candidates) {
+    if (partner[k.t1] != triangles.size() || partner[k.t2] != triangles.size()) continue;
+    partner[k.t1] = k.t2;
+    partner[k.t2] = k.t1;
+    edge_of[k.t1] = edge_of[k.t2] = {k.a, k.b};
+  }
+  std::vector<std::vector<Index>> out;
+  out.reserve(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (partner[t] == triangles.size()) {
+      out.push_back({triangles[t][0], triangles[t][1], triangles[t][2]});
+      continue;
+    }
+    if (partner[t] < t) continue;  // written with its first triangle
+    // Rotate so the shared edge runs x -> y in t; the quad is x, w, y, z
+    // with z t's far corner and w the partner's.
+    const auto [a, b] = edge_of[t];
+    const bool forward = directed.at({a, b}) == t;
+    const Index x = forward ? a : b, y = forward ? b : a;
+    out.push_back({x, far_corner(partner[t], a, b), y, far_corner(t, a, b)});
+  }
   return out;
 }
 

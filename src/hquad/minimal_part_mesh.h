@@ -31,4 +31,30 @@ struct MinimalPartOptions {
 /// deterministic order. Throws InternalError for a component out of range.
 std::vector<Triangle> minimal_part_mesh(const TriMesh& m, Index component, const MinimalPartOptions& options = {});
 
+struct QuadPairingOptions {
+  /// Two triangles are joined only if their normals differ by at most this
+  /// many degrees (in [0, 180)): a quad folded further has no one side
+  /// facing out, and its corners leave the plane that judges it. Default 30:
+  /// at 45 the octopus at 5000 gets quad fraction 0.882 (0.873 at 30), but
+  /// the rounds' judge of folded faces sees the more folded quads, so other
+  /// rounds win: at 2000, 2650 vertices instead of 2111 and an inverted face.
+  double max_fold_deg = 30.0;
+  /// ... and every corner of the quad lies within this many degrees of a
+  /// right angle (in [0, 90)): the quad is convex and no corner is a
+  /// sliver's. Default 60 (corners between 30 and 150 degrees).
+  double max_corner_deviation_deg = 60.0;
+};
+
+/// The faces of `triangles` (consistently oriented, vertex ids of `m`, e.g.
+/// a minimal_part_mesh) with pairs of triangles across an edge joined into
+/// quads: a greedy matching, the best shaped pair first (smallest largest
+/// corner deviation from 90 degrees, then smallest fold, then the edge's
+/// vertex ids: one order on every machine), each triangle in one quad at
+/// most. A quad keeps the triangles' orientation and corners (a, d, b, c
+/// for a-b-c and b-a-d), so the topology and the vertices are those of the
+/// triangles; unpaired triangles are kept. Faces come in the order of their
+/// first triangle. Throws InternalError for a bound out of range.
+std::vector<std::vector<Index>> pair_triangles_into_quads(const TriMesh& m, const std::vector<Triangle>& triangles,
+                                                          const QuadPairingOptions& options = {});
+
 }  // namespace hquad

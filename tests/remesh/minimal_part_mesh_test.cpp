@@ -8,6 +8,7 @@
 #include <set>
 
 #include "hquad/errors.h"
+#include "hquad/mesh/prepare.h"
 #include "hquad/minimal_part_mesh.h"
 #include "hquad/postprocess/check_mesh.h"
 #include "shapes.h"
@@ -117,4 +118,82 @@ TEST(MinimalPartMesh, OnlyTheComponentAskedFor) {
   for (const Triangle& t : tris)
     for (Index v : t) EXPECT_GE(v, base);
   EXPECT_THROW(minimal_part_mesh(m, 7), InternalError);
+}
+
+// pair_triangles_into_quads (issue 13): the minimal meshes' triangles cost
+// the octopus quad fraction and irregular vertices.
+namespace {
+
+PolyMesh as_poly(const TriMesh& m, const std::vector<std::vector<Index>>& faces) {
+  PolyMesh p;
+  for (Index v = 0; v < m.num_vertices(); ++v) p.positions.push_back(m.position(v) + m.origin());
+  for (const std::vector<Index>& f : faces) p.add_face(f);
+  return p;
+}
+
+std::size_t quads_in(const std::vector<std::vector<Index>>& faces) {
+  return std::size_t(std::count_if(faces.begin(), faces.end(), [](const auto& f) { return f.size() == 4; }));
+}
+
+}  // namespace
+
+TEST(PairTrianglesIntoQuads, AFlatTriangulatedGridBecomesQuadsWithItsOrientation) {
+  const TriMesh m = shapes::grid(5, 4).mesh();
+  std::vector<Triangle> tris;
+  for (Index f = 0; f < m.num_faces(); ++f) tris.push_back(m.triangle(f));
+  const std::vector<std::vector<Index>> faces = pair_triangles_into_quads(m, tris);
+  EXPECT_EQ(quads_in(faces), tris.size() / 2) << "every triangle of a grid of right triangles pairs";
+  EXPECT_EQ(faces.size(), tris.size() / 2);
+  const MeshCheck before = check_mesh(as_mesh(m, tris)), after = check_mesh(as_poly(m, faces));
+  EXPECT_TRUE(after.manifold());
+  EXPECT_EQ(after.euler_characteristic(), before.euler_characteristic());
+  EXPECT_EQ(after.boundary_loops, before.boundary_loops);
+  EXPECT_EQ(after.vertices, before.vertices);
+  // Oriented as the triangles: each quad's corners turn the same way round
+  // the grid's normal as the triangles did.
+  const Vec3 up = (m.position(tris[0][1]) - m.position(tris[0][0])).cross(m.position(tris[0][2]) - m.position(tris[0][0]));
+  for (const std::vector<Index>& f : faces) {
+    Vec3 n = Vec3::Zero();
+    for (std::size_t i = 0; i < f.size(); ++i) n += m.position(f[i]).cross(m.position(f[(i + 1) % f.size()]));
+    EXPECT_GT(n.dot(up), 0) << "a face turned over";
+  }
+  EXPECT_EQ(pair_triangles_into_quads(m, tris), faces) << "not deterministic";
+}
+
+TEST(PairTrianglesIntoQuads, FoldedOrBadlyShapedPairsStayTriangles) {
+  // A tetrahedron's faces meet at 109 degrees between normals: no quad.
+  const TriMesh tet = shapes::tetrahedron().mesh();
+  std::vector<Triangle> t4;
+  for (Index f = 0; f < tet.num_faces(); ++f) t4.push_back(tet.triangle(f));
+  EXPECT_EQ(quads_in(pair_triangles_into_quads(tet, t4)), 0u);
+  // Two flat triangles whose quad would have a corner of 170 degrees.
+  PolyMesh thin;
+  thin.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0.05, 0), Vec3(1, 1, 0)};
+  thin.add_face({0, 1, 3});
+  thin.add_face({1, 2, 3});
+  const TriMesh tm = prepare_mesh(thin).mesh;
+  std::vector<Triangle> t2;
+  for (Index f = 0; f < tm.num_faces(); ++f) t2.push_back(tm.triangle(f));
+  EXPECT_EQ(quads_in(pair_triangles_into_quads(tm, t2)), 0u) << "the corner at vertex 1 is nearly flat";
+  QuadPairingOptions bad;
+  bad.max_corner_deviation_deg = 90;
+  EXPECT_THROW(pair_triangles_into_quads(tm, t2, bad), InternalError);
+}
+
+TEST(PairTrianglesIntoQuads, AMinimalSphereKeepsItsTopologyAndFacesOutwards) {
+  const TriMesh m = shapes::icosphere(3).mesh();
+  const std::vector<Triangle> tris = minimal_part_mesh(m, 0);
+  const std::vector<std::vector<Index>> faces = pair_triangles_into_quads(m, tris);
+  EXPECT_GT(quads_in(faces), 0u);
+  const MeshCheck c = check_mesh(as_poly(m, faces));
+  EXPECT_TRUE(c.manifold() && c.closed());
+  EXPECT_EQ(c.euler_characteristic(), 2);
+  for (const std::vector<Index>& f : faces) {
+    Vec3 n = Vec3::Zero(), centre = Vec3::Zero();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      n += m.position(f[i]).cross(m.position(f[(i + 1) % f.size()]));
+      centre += m.position(f[i]);
+    }
+    EXPECT_GT(n.dot(centre), 0) << "a face turned inwards";
+  }
 }

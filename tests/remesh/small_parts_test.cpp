@@ -99,6 +99,38 @@ TEST(SmallParts, SpecksAreWrittenAsMinimalMeshes) {
   }
 }
 
+// The minimal meshes of the specks above were all triangles (octopus at
+// 5000: its eyes cost quad fraction 0.892 -> 0.864, irregular vertices
+// 554 -> 653); their well shaped pairs are quads now, each still closed and
+// facing outwards (the test above checks the volumes and the orientation).
+TEST(SmallParts, MinimalMeshesOfSpheresHaveQuads) {
+  shapes::Shape s = shapes::icosphere(4);
+  for (int k = 0; k < 4; ++k) {
+    const double r = 0.01 + 0.002 * k;
+    shapes::append(s, shapes::icosphere(2), Vec3(1.5 + 0.2 * k, 0, 0.5), Vec3(r, r, r));
+  }
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  ASSERT_EQ(pm.mesh.num_components(), 5u);
+  const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints, RemeshOptions{});
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  EXPECT_EQ(r.minimal_parts, 4u);
+  std::vector<std::size_t> quads(pm.mesh.num_components(), 0), faces(pm.mesh.num_components(), 0);
+  for (std::size_t f = 0; f < r.mesh.num_faces(); ++f) {
+    const Index c = component_of(pm.mesh, r.vertex_points[r.mesh.face(f)[0]]);
+    ++faces[c];
+    quads[c] += r.mesh.face_size(f) == 4;
+  }
+  std::size_t part_quads = 0, part_faces = 0;
+  for (Index c = 0; c < pm.mesh.num_components(); ++c) {
+    if (pm.mesh.components()[c].vertices > 200) continue;
+    EXPECT_GT(quads[c], 0u) << "part " << c << " (" << faces[c] << " faces)";
+    part_quads += quads[c];
+    part_faces += faces[c];
+  }
+  EXPECT_GE(4 * part_quads, part_faces) << "a quarter of the parts' faces quads (10 of 38)";
+}
+
 // The vertex-count correction pays for the parts' own spacing with the
 // rest: a finer spacing for such parts alone overshot the target (2482 for
 // 2000 on the octopus). Many small spheres at a low target.
