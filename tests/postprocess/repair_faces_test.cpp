@@ -463,3 +463,17 @@ TEST(RepairFaces, PassesThatKeepVerdictsRepairAsJudgingEveryFaceDid) {
   EXPECT_EQ(fresh.inverted, st.after.inverted);
   EXPECT_EQ(fresh.degenerate, st.after.degenerate);
 }
+
+// The degenerate length is a fraction of the bounding box of the vertices
+// faces use; dissolve_valence_two computed that box again on its own and
+// now asks the test for it.
+TEST(FaceDefectTest, DiagonalIsOfTheVerticesFacesUse) {
+  const TriMesh m = shapes::grid(2, 2).mesh();
+  PolyMesh mesh;
+  mesh.positions = {Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(3, 4, 0), Vec3(100, 100, 100)};
+  mesh.add_face({0, 1, 2});
+  EXPECT_DOUBLE_EQ(FaceDefectTest(m, mesh).diagonal(), 5.0) << "vertex 3 is used by no face";
+  PolyMesh empty;
+  empty.positions = {Vec3(1, 2, 3)};
+  EXPECT_EQ(FaceDefectTest(m, empty).diagonal(), 0.0);
+}

@@ -72,17 +72,6 @@ std::size_t count_valence_two(const std::vector<Face>& faces, std::size_t n) {
   return k;
 }
 
-// Of the vertices faces use.
-double bounding_diagonal(const PolyMesh& mesh) {
-  if (mesh.face_vertices.empty()) return 0;
-  Vec3 lo = mesh.positions[mesh.face_vertices[0]], hi = lo;
-  for (Index v : mesh.face_vertices) {
-    lo = lo.cwiseMin(mesh.positions[v]);
-    hi = hi.cwiseMax(mesh.positions[v]);
-  }
-  return (hi - lo).norm();
-}
-
 Face without(const Face& f, Index v) {
   Face g;
   g.reserve(f.size());
@@ -109,7 +98,7 @@ DissolveValenceTwoStats dissolve_valence_two(const TriMesh& m, PolyMesh& mesh, s
   // dropping vertices in the middle of an edge path, and the degenerate
   // length is a fraction of it.
   const FaceDefectTest judge(m, mesh, repair, std::move(grid));
-  const double diagonal = bounding_diagonal(mesh);
+  const double diagonal = judge.diagonal();
   std::vector<char> removed(n, 0);
   for (int pass = 0; pass < options.max_passes; ++pass) {
     const VertexFaces at(faces, n);

@@ -128,6 +128,9 @@ class FaceDefectTest {
   FaceDefectTest& operator=(const FaceDefectTest&) = delete;
   /// True when the face with corners `f` is inverted or degenerate.
   bool bad(const std::vector<Vec3>& positions, const std::vector<Index>& f) const;
+  /// The bounding-box diagonal of the vertices the mesh's faces use (0 for
+  /// a mesh without faces), the length the degenerate test is a fraction of.
+  double diagonal() const;
 
  private:
   struct Impl;
