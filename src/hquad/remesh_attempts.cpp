@@ -4,15 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <memory>
 
 #include "hquad/errors.h"
 #include "hquad/keep_input_components.h"
-#include "hquad/minimal_part_mesh.h"
 #include "hquad/postprocess/collapse_short_edges.h"
 #include "hquad/postprocess/input_triangle_grid.h"
 #include "hquad/remesh_option_checks.h"
+#include "hquad/remesh_parts.h"
 #include "hquad/remesh_post_process.h"
 #include "hquad/remesh_spacing.h"
 
@@ -162,37 +161,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     return m.components()[c].vertices < options.small_component_vertices ||
            component_area[c] < options.small_component_area * hc * hc;
   };
-  // Minimal meshes of parts (minimal_part_mesh), by component and vertex
-  // count: a part far below one spacing, or a small one no net fits, is
-  // written as one in every round that needs it.
-  std::map<std::pair<Index, Index>, std::vector<Triangle>> minimal_meshes;
-  auto minimal_mesh = [&](Index c, double vertices) -> const std::vector<Triangle>& {
-    MinimalPartOptions mo;
-    mo.target_vertices = Index(std::clamp(std::round(vertices), double(options.minimal_part_vertices), 1e9));
-    auto it = minimal_meshes.find({c, mo.target_vertices});
-    if (it == minimal_meshes.end())
-      it = minimal_meshes.emplace(std::make_pair(c, mo.target_vertices), minimal_part_mesh(m, c, mo)).first;
-    return it->second;
-  };
-  // Output vertices of the given components as the count steering the
-  // spacing counts them (with quads_only, the split's V + E + F).
-  auto count_on = [&](const PolyMesh& mesh, const std::vector<SurfacePoint>& points, const std::vector<char>& on) {
-    std::vector<char> comp_of(mesh.num_vertices(), 0);
-    double n = 0;
-    for (Index v = 0; v < mesh.num_vertices(); ++v) {
-      const Index c = component_of(m, points[v]);
-      comp_of[v] = c != kInvalid && on[c];
-      n += comp_of[v];
-    }
-    if (!options.quads_only) return n;
-    double edges = 0, faces = 0;
-    for (std::size_t f = 0; f < mesh.num_faces(); ++f)
-      if (comp_of[mesh.face(f)[0]]) {
-        faces += 1;
-        edges += 0.5 * double(mesh.face_size(f));
-      }
-    return split_every_face(options) ? n + edges + faces : n;
-  };
+  MinimalPartMeshes minimal_meshes(m, Index(options.minimal_part_vertices));
   // The failed round with the fewest failing components, completed with
   // input triangles should every round fail.
   struct Failed {
@@ -253,26 +222,10 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h, &ex.features);
     // Parts far below one spacing: their minimal meshes, whatever the net
     // made of them.
-    std::size_t minimal_now = 0, minimal_upfront = 0, own_now = 0;
-    std::vector<char> not_shared(m.num_components(), 0);
-    if (parts.any()) {
-      std::vector<char> replace(m.num_components(), 0);
-      std::vector<std::vector<Triangle>> tris(m.num_components());
-      for (Index c = 0; c < m.num_components(); ++c) {
-        not_shared[c] = parts.kind[c] != PartSpacing::Shared;
-        own_now += parts.kind[c] == PartSpacing::Own;
-        if (parts.kind[c] != PartSpacing::Minimal) continue;
-        replace[c] = 1;
-        tris[c] = minimal_mesh(c, parts.net_vertices[c]);
-        ++minimal_now;
-      }
-      minimal_upfront = minimal_now;
-      if (minimal_now > 0) {
-        substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
-                                    ex.features.vertices.empty() ? nullptr : &ex.features.vertices, &tris);
-        ex.features.chain_edges.clear();
-      }
-    }
+    RoundParts round_parts = substitute_minimal_parts(m, parts, minimal_meshes, ex);
+    std::size_t minimal_now = round_parts.minimal, minimal_upfront = round_parts.minimal;
+    const std::size_t own_now = round_parts.own;
+    std::vector<char>& not_shared = round_parts.not_shared;
     // The vertex count steering the spacing is the extraction's: the passes
     // below are local, and letting them steer would change which nets are
     // tried for reasons that have nothing to do with the spacing.
@@ -315,14 +268,11 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
                                  ? parts.net_vertices[c]
                                  : 1.08 * component_area[c] / (h * h * component_scale[c] * component_scale[c]);
             if (!spaces_parts(options)) continue;  // off: input triangles, as before
-            tris[c] = minimal_mesh(c, n);
+            tris[c] = minimal_meshes.get(c, n);
             ++collapsed;
             not_shared[c] = 0;  // counted in `fixed`
           }
-        fixed = double(substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
-                                                   ex.features.vertices.empty() ? nullptr : &ex.features.vertices,
-                                                   &tris));
-        ex.features.chain_edges.clear();
+        fixed = double(substitute_parts(m, replace, tris, ex));
         topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
         if (topo_ok) {
           kept_components = failing;
@@ -343,32 +293,11 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
         failed->parts = parts;
       }
     }
-    // A minor part whose net still wraps it (its sheets closer than the
-    // lines' stop distance, so lines on one stop lines on the other: the
-    // octopus's eyes, a part of ogre's clothes) gets the minimal mesh of the
-    // net's count instead; so does a part with a spacing of its own whose
-    // net has less than half that count.
+    // A minor part whose net still wraps it (the octopus's eyes, a part of
+    // ogre's clothes) gets a minimal mesh instead (replace_wrapped_parts).
     if (topo_ok && !parts.net_vertices.empty()) {
-      const std::vector<double> facing = facing_fraction(m, ex.mesh, ex.vertex_points);
-      std::vector<double> on(m.num_components(), 0);
-      for (const SurfacePoint& p : ex.vertex_points) on[component_of(m, p)] += 1;
-      std::vector<char> replace(m.num_components(), 0);
-      std::vector<std::vector<Triangle>> tris(m.num_components());
-      std::size_t wrapped = 0;
-      for (Index c = 0; c < m.num_components(); ++c)
-        if (parts.minor[c] && parts.kind[c] != PartSpacing::Minimal &&
-            (facing[c] < options.minor_net_facing ||
-             (parts.kind[c] == PartSpacing::Own && on[c] < 0.5 * parts.net_vertices[c]))) {
-          replace[c] = 1;
-          not_shared[c] = 1;
-          tris[c] = minimal_mesh(c, parts.kind[c] == PartSpacing::Own ? parts.net_vertices[c]
-                                                                      : std::max(on[c], parts.shared_vertices[c]));
-          ++wrapped;
-        }
+      const std::size_t wrapped = replace_wrapped_parts(m, parts, options, minimal_meshes, ex, not_shared);
       if (wrapped > 0) {
-        substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
-                                    ex.features.vertices.empty() ? nullptr : &ex.features.vertices, &tris);
-        ex.features.chain_edges.clear();
         topo_ok = keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk, &got_chi);
         HQUAD_ASSERT(topo_ok, "remesh: a minimal part mesh lost the topology");
         minimal_now += wrapped;
@@ -499,7 +428,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     // the correction leaves them out with the kept components.
     const double steady =
         fixed + (std::find(not_shared.begin(), not_shared.end(), 1) != not_shared.end()
-                     ? count_on(ex.mesh, ex.vertex_points, not_shared)
+                     ? vertices_on_parts(m, ex.mesh, ex.vertex_points, not_shared, options)
                      : 0.0);
     // With components kept as input triangles, the count is the output's.
     double total = fixed == 0 ? count
@@ -612,12 +541,11 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       if (replace[c] && is_small(c) && spaces_parts(options)) {
         const PartSpacings& p = failed->parts;
         const double hc = failed->h * component_scale[c];
-        tris[c] = minimal_mesh(c, !p.net_vertices.empty() && p.net_vertices[c] > 0 ? p.net_vertices[c]
+        tris[c] = minimal_meshes.get(c, !p.net_vertices.empty() && p.net_vertices[c] > 0 ? p.net_vertices[c]
                                                                                    : 1.08 * component_area[c] / (hc * hc));
         ++collapsed;
       }
-    substitute_input_components(m, replace, ex.mesh, ex.vertex_points, ex.straight_vertices,
-                                ex.features.vertices.empty() ? nullptr : &ex.features.vertices, &tris);
+    substitute_parts(m, replace, tris, ex);
     MeshCheck chk;
     if (keeps_topology(m, want_chi, ex.mesh, ex.vertex_points, &chk)) {
       have = true;
