@@ -94,6 +94,33 @@ TEST(GradientFlow, VertexRuleAndEdgeSlide) {
   for (std::size_t i = 1; i < l.u.size(); ++i) EXPECT_GT(l.u[i], l.u[i - 1]);
 }
 
+// A sector of a boundary vertex whose only way up is an interior edge the
+// flow crosses (u = y climbs straight across v-B from face vAB into vBC):
+// near a hole's stagnation point such a separatrix slid along the edge
+// into the net while its neighbours crossed that edge on their way to the
+// rim, and the net's lines crossed without a node (nefertiti with 38 holes
+// cut: a non-manifold rim in every round). It is no line now; the whole fan
+// still leaves through the corner that holds the gradient.
+TEST(GradientFlow, NoLineAlongAnEdgeTheFlowCrossesAtABoundaryVertex) {
+  const std::vector<Vec3> p = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(2, 1, 0), Vec3(1, 2, 0), Vec3(-1, 1, 0)};
+  const TriMesh m = TriMesh::build(p, {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}});
+  const VertexData<double> u = coordinate(m, 1);
+  const auto g = face_gradient(m, u);
+  ASSERT_TRUE(m.is_boundary_vertex(0) && m.is_boundary_vertex(2));
+  Index vb = kInvalid;
+  m.for_each_outgoing(0, [&](Index h) {
+    if (m.to(h) == 2) vb = h;
+  });
+  ASSERT_NE(vb, kInvalid);
+  ASSERT_NE(m.twin(vb), kInvalid) << "v-B is an interior edge";
+  const FlowLine sector = trace_gradient(m, u, g, SurfacePoint::at_vertex(0), +1, {}, nullptr, nullptr, {vb, vb});
+  EXPECT_EQ(sector.points.size(), 1u) << "no line runs along v-B";
+  const FlowLine fan = trace_gradient(m, u, g, SurfacePoint::at_vertex(0), +1);
+  expect_consistent(m, fan, u);
+  ASSERT_GE(fan.points.size(), 2u);
+  EXPECT_EQ(fan.faces[0], 2u) << "through the corner of face v-C-D, which holds the gradient";
+}
+
 TEST(GradientFlow, StopsAtBoundaryFilterAndLength) {
   const TriMesh m = shapes::grid(12, 12).mesh();
   const auto u = coordinate(m, 0);

@@ -209,6 +209,26 @@ struct Tracer {
     return (d / dn).dot(fr.grad_bary[opposite]) > kSnap;
   }
 
+  // Does dir(f) leave face f through its halfedge h?
+  bool leaves_through_edge(Index h) const {
+    const Index f = TriMesh::face_of(h);
+    const FaceFrame fr = face_frame(m, f);
+    const Vec3 d = dir(f);
+    const double dn = d.norm();
+    if (!fr.ok || !(dn > 0)) return false;
+    const int opposite = int((h % 3 + 2) % 3);
+    return (d / dn).dot(fr.grad_bary[opposite]) < -kSnap;
+  }
+
+  // Does the flow cross the interior edge of halfedge h from one face into
+  // the other (rather than meet on it or part from it)? A line running along
+  // such an edge would be crossed by the lines through it.
+  bool flow_crosses_edge(Index h) const {
+    const Index th = m.twin(h);
+    if (th == kInvalid) return false;
+    return (leaves_through_edge(h) && enters_from_edge(th)) || (leaves_through_edge(th) && enters_from_edge(h));
+  }
+
   enum class StepKind { None, Face, Edge };
   struct VertexStep {
     StepKind kind = StepKind::None;
@@ -231,6 +251,13 @@ struct Tracer {
     HQUAD_ASSERT(m.from(start) == v && (!sector || (allowed.second != kInvalid && m.from(allowed.second) == v)),
                  "trace_gradient: allowed_first must be outgoing halfedges of the start vertex");
     const Vec3 pv = m.position(v);
+    // An edge to or from a boundary vertex that the flow crosses is taken
+    // only when no other way out is left (`crossed`): near a hole's
+    // stagnation point a line slid along it into the rim while its
+    // neighbour crossed that edge on its way to the rim, and the net's
+    // lines crossed there without a node (nefertiti with 38 holes: a
+    // non-manifold rim in every round).
+    VertexStep crossed;
     auto consider_edge = [&](Index he, Index w) {
       // A line never runs along the boundary: where the flow leaves the
       // surface the line ends (it would otherwise double the boundary polyline).
@@ -238,7 +265,12 @@ struct Tracer {
       const double len = (m.position(w) - pv).norm();
       if (!(len > 0)) return;
       const double rate = su(u[w] - u[v]) / len;
-      if (rate > best.rate) best = {StepKind::Edge, he, rate};
+      if (!(rate > best.rate)) return;
+      if ((m.is_boundary_vertex(v) || m.is_boundary_vertex(w)) && flow_crosses_edge(he)) {
+        if (rate > crossed.rate) crossed = {StepKind::Edge, he, rate};
+        return;
+      }
+      best = {StepKind::Edge, he, rate};
     };
     // The corner of v in the face of h (h leaves v).
     auto consider_corner = [&](Index h) {
@@ -259,7 +291,11 @@ struct Tracer {
       if (sector && h == allowed.second) break;
       h = m.ccw_rotate(h);
     } while (h != kInvalid && h != start);
-    return best;
+    // In a sector of a critical vertex on the boundary (a saddle where a
+    // hole's rim turns the flow) with no way out but such an edge, the
+    // separatrix is the rim itself, already an edge of the net: no line.
+    if (best.kind == StepKind::None && sector && m.is_boundary_vertex(v)) return best;
+    return best.kind == StepKind::None ? crossed : best;
   }
 
   // Crosses face f from p (a point of f) along the gradient; p becomes the
