@@ -12,6 +12,7 @@
 #include "hquad/field/resolve_constraints.h"
 #include "hquad/keep_input_components.h"
 #include "hquad/refine_coarse_input.h"
+#include "hquad/postprocess/repair_faces.h"
 #include "hquad/remesh_post_process.h"
 #include "remesh_checks.h"
 #include "shapes.h"
@@ -360,4 +361,24 @@ TEST(HardInputs, ConstantFieldIsRefused) {
   const PreparedMesh pm = prepare_mesh(shapes::torus(24, 8).poly());
   const VertexData<double> u(pm.mesh.num_vertices(), 0.5);
   EXPECT_THROW(remesh_with_field(pm, u, RemeshOptions{}), OptionError);
+}
+
+// A hundred holes of about one output spacing in a slightly uneven sphere
+// (issue 12: the cost per vertex must not depend on the boundary loops).
+// At a hole's stagnation point a separatrix of a saddle on the rim slid
+// along an edge the flow crosses, and the lines on their way to the rim
+// crossed it without a node: the first three rounds failed (non-manifold
+// rims, chi off by 1 to 4) and the fourth was kept. Now the first round is
+// valid and every hole stays a hole.
+TEST(HardInputs, HundredHolesOfAboutOneSpacingInOneOrTwoRounds) {
+  const PreparedMesh pm =
+      prepare_mesh(shapes::with_holes(shapes::perturbed(shapes::icosphere(6), 0.1, 7), 100, 0.006).poly());
+  ASSERT_EQ(pm.mesh.boundary_loops().size(), 100u);
+  const RemeshResult r = remesh(pm, cli_default_constraints(pm, 5000), RemeshOptions{});
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  EXPECT_LE(r.attempts, 2);
+  EXPECT_EQ(r.boundary_refinements, 0u) << "no round failed at a rim";
+  expect_near_target(r, 5000);
+  EXPECT_EQ(find_face_defects(pm.mesh, r.mesh).inverted.size(), 0u);
 }

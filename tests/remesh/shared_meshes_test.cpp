@@ -128,8 +128,10 @@ TEST(SharedGenusOne, TwoLoopsOnTheKnotGiveNoSingularVertex) {
 // one output spacing). Lines ending on such a hole crossed each other there:
 // the net was a manifold with chi -42 for -40 at the same hole in every
 // round, the retries perturbed the whole net (10 rounds, then the feature
-// chains were dropped). Refined around the tangle it passes on the next
-// round and keeps its chains.
+// chains were dropped); refined around the tangle (boundary_refinements) it
+// took 6. The tangle was a saddle's separatrix on the rim sliding along an
+// edge the flow crosses (GradientFlow.NoLineAlongAnEdgeTheFlowCrossesAtA-
+// BoundaryVertex): no round fails at a rim now, and the chains are kept.
 TEST(SharedBoundaryLoops, JointWith38HolesKeepsItsFeaturesInFewRounds) {
   const fs::path path = shared_data("meshes/joint.obj");
   HQUAD_REQUIRE_SHARED_DATA(path);
@@ -145,9 +147,9 @@ TEST(SharedBoundaryLoops, JointWith38HolesKeepsItsFeaturesInFewRounds) {
   const RemeshResult r = remesh(pm, cli_default_constraints(pm, 5000), RemeshOptions{});
   expect_valid(pm, r);
   EXPECT_NEAR(double(r.mesh.num_vertices()), 5000.0, 500.0);
-  EXPECT_GT(r.boundary_refinements, 0u);
+  EXPECT_EQ(r.boundary_refinements, 0u) << "no round failed at a rim";
   EXPECT_FALSE(r.features_dropped);
-  EXPECT_LE(r.attempts, 6);
+  EXPECT_LE(r.attempts, 4);
   EXPECT_EQ(find_face_defects(pm.mesh, r.mesh).inverted.size(), 0u);
 }
 
