@@ -11,18 +11,6 @@
 using namespace hquad;
 using namespace hquad::testing_util;
 
-namespace {
-
-SymmetryPlane plane_x0() {
-  SymmetryPlane p;
-  p.axis = 0;
-  p.normal = Vec3::UnitX();
-  p.offset = 0;
-  return p;
-}
-
-}  // namespace
-
 // The part's output boundary s1-s0 cuts across the corner v (on the plane,
 // inside the output: faces Q, T and R round it). Q loses s1, so the
 // boundary runs s0-v-s1 and v becomes a seam vertex.
@@ -40,7 +28,7 @@ TEST(MendSeamCorners, TheBoundaryEdgeAcrossACornerIsShortenedThroughIt) {
   std::vector<std::uint8_t> seam = {1, 1, 0, 0, 0, 0}, inner = {0, 0, 1, 0, 0, 0};
   {
     // Unmended, v's copy lands on v.
-    const MirroredMesh bad = mirror_and_weld(m, seam, {}, plane_x0(), 0);
+    const MirroredMesh bad = mirror_and_weld(m, seam, {}, axis_plane(0, 0), 0);
     int at_v = 0;
     for (const Vec3& p : bad.mesh.positions) at_v += p == m.positions[2];
     EXPECT_EQ(at_v, 2);
@@ -52,12 +40,12 @@ TEST(MendSeamCorners, TheBoundaryEdgeAcrossACornerIsShortenedThroughIt) {
   EXPECT_EQ(seam[2], 1u);
   ASSERT_EQ(m.num_faces(), 3u);
   EXPECT_EQ(m.face_size(0), 3u) << "Q without s1";
-  const MirroredMesh w = mirror_and_weld(m, seam, {}, plane_x0(), 0);
+  const MirroredMesh w = mirror_and_weld(m, seam, {}, axis_plane(0, 0), 0);
   EXPECT_EQ(w.seam_vertices, 3u);
   const MeshCheck c = check_mesh(w.mesh);
   EXPECT_TRUE(c.manifold());
   EXPECT_EQ(c.boundary_loops, 1u);
-  expect_exact_mirror(w.mesh, plane_x0());
+  expect_exact_mirror(w.mesh, axis_plane(0, 0));
 }
 
 // A second node v at the place of the seam vertex s, inside with two
@@ -81,9 +69,9 @@ TEST(MendSeamCorners, ASecondNodeAtACornersPlaceIsTakenOut) {
   EXPECT_EQ(m.face_size(1), 3u);
   for (std::size_t f = 0; f < m.num_faces(); ++f)
     for (Index i = 0; i < m.face_size(f); ++i) EXPECT_NE(m.face(f)[i], 1u);
-  const MirroredMesh w = mirror_and_weld(m, seam, {}, plane_x0(), 0);
+  const MirroredMesh w = mirror_and_weld(m, seam, {}, axis_plane(0, 0), 0);
   EXPECT_EQ(w.mesh.num_vertices(), 2u * 5u - 2u) << "v dropped, s and the other seam vertex shared";
-  expect_exact_mirror(w.mesh, plane_x0());
+  expect_exact_mirror(w.mesh, axis_plane(0, 0));
 }
 
 TEST(MendSeamCorners, WithoutInnerVerticesOnTheCutTheMeshIsUntouched) {

@@ -7,18 +7,12 @@
 #include "hquad/postprocess/check_mesh.h"
 #include "hquad/symmetry/merge_across_seam_edges.h"
 #include "hquad/symmetry/mirror_and_weld.h"
+#include "symmetry_checks.h"
 
 using namespace hquad;
+using namespace hquad::testing_util;
 
 namespace {
-
-SymmetryPlane plane_x0() {
-  SymmetryPlane p;
-  p.axis = 0;
-  p.normal = Vec3::UnitX();
-  p.offset = 0;
-  return p;
-}
 
 // The octopus's pattern: face A runs along the seam x = 0 out to a tip t
 // and back to s2; face B, beside it, shares the edge t-s2 between two seam
@@ -43,7 +37,7 @@ Finger finger() {
 
 TEST(MergeAcrossSeamEdges, TheTwoFacesOnAnInnerSeamEdgeBecomeOneThatMirrors) {
   Finger f = finger();
-  EXPECT_THROW(mirror_and_weld(f.mesh, f.flags, {}, plane_x0(), 0), InnerSeamEdgeError) << "as it was";
+  EXPECT_THROW(mirror_and_weld(f.mesh, f.flags, {}, axis_plane(0, 0), 0), InnerSeamEdgeError) << "as it was";
   const MeshCheck before = check_mesh(f.mesh);
   const MergedSeamEdges m = merge_across_inner_seam_edges(f.mesh, f.flags, 0);
   EXPECT_EQ(m.merged, 1u);
@@ -55,7 +49,7 @@ TEST(MergeAcrossSeamEdges, TheTwoFacesOnAnInnerSeamEdgeBecomeOneThatMirrors) {
   EXPECT_EQ(after.euler_characteristic(), before.euler_characteristic()) << "one edge and one face less";
   EXPECT_EQ(after.boundary_loops, 1u);
   MirroredMesh w;
-  ASSERT_NO_THROW(w = mirror_and_weld(f.mesh, f.flags, {}, plane_x0(), 0));
+  ASSERT_NO_THROW(w = mirror_and_weld(f.mesh, f.flags, {}, axis_plane(0, 0), 0));
   const MeshCheck c = check_mesh(w.mesh);
   EXPECT_TRUE(c.manifold()) << "consistently oriented, no edge with four faces, no pinch";
   EXPECT_EQ(w.mesh.num_faces(), 2u);

@@ -27,14 +27,6 @@ using namespace hquad::testing_util;
 
 namespace {
 
-SymmetryPlane axis_plane(int axis, double offset) {
-  SymmetryPlane p;
-  p.axis = axis;
-  p.normal = Vec3::Unit(axis);
-  p.offset = offset;
-  return p;
-}
-
 struct SymRun {
   api::LoadedMesh mesh;
   api::RemeshRunsResult result;

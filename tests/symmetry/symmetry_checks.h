@@ -17,6 +17,15 @@
 
 namespace hquad::testing_util {
 
+// The plane x_axis = offset, as the CLI's --symmetry makes it.
+inline SymmetryPlane axis_plane(int axis, double offset) {
+  SymmetryPlane p;
+  p.axis = axis;
+  p.normal = Vec3::Unit(axis);
+  p.offset = offset;
+  return p;
+}
+
 // The cyclic corner sequence rotated to start at its smallest index.
 inline std::vector<Index> canonical_cycle(std::vector<Index> c) {
   std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
