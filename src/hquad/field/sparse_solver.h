@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "hquad/mesh/huge_pages.h"
 #include "hquad/types.h"
 
 namespace hquad {
@@ -80,40 +81,6 @@ struct EarlyStop {
 /// multigrid hierarchy), then solve() any number of right-hand sides. A new
 /// matrix with the same pattern needs only factorize(). Not safe to use from
 /// several threads at once (CHOLMOD keeps its workspace in the object).
-namespace detail {
-/// Storage for the field stage's large internal arrays (multigrid matrices and
-/// vectors, assembly scratch). Blocks of 2 MiB or more are 2 MiB-aligned and
-/// advised for transparent huge pages (madvise(MADV_HUGEPAGE); ignored where
-/// THP is off), which makes first-touch page faults 512 times rarer and
-/// shortens TLB walks in the sparse kernels. Smaller blocks use operator new.
-void* allocate_large(std::size_t bytes);
-void deallocate_large(void* p, std::size_t bytes) noexcept;
-/// The same advice for a buffer someone else allocated (an Eigen matrix, a
-/// std::vector) before it is first written; only whole pages inside it are
-/// advised. Harmless where THP is off; never changes the contents.
-void advise_huge_pages(void* p, std::size_t bytes) noexcept;
-
-template <class T>
-struct LargeAllocator {
-  using value_type = T;
-  LargeAllocator() = default;
-  template <class U>
-  LargeAllocator(const LargeAllocator<U>&) noexcept {}
-  T* allocate(std::size_t n) {
-    if (n > std::size_t(-1) / sizeof(T)) throw std::bad_alloc();
-    return static_cast<T*>(allocate_large(n * sizeof(T)));
-  }
-  void deallocate(T* p, std::size_t n) noexcept { deallocate_large(p, n * sizeof(T)); }
-  template <class U>
-  bool operator==(const LargeAllocator<U>&) const noexcept { return true; }
-  template <class U>
-  bool operator!=(const LargeAllocator<U>&) const noexcept { return false; }
-};
-
-template <class T>
-using LargeVector = std::vector<T, LargeAllocator<T>>;
-}  // namespace detail
-
 class SparseSolver {
  public:
   explicit SparseSolver(const SparseSolverOptions& options = {});

@@ -12,6 +12,7 @@
 #include <tbb/task_group.h>
 
 #include "hquad/errors.h"
+#include "hquad/mesh/huge_pages.h"
 #include "hquad/trace/gradient_flow.h"
 #include "hquad/trace/isoline_flow.h"
 #include "hquad/trace/proximity_grid.h"
@@ -93,13 +94,17 @@ class FamilyPlacer {
   FamilyPlacer(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g1, const VertexData<double>& h,
                Family family, const PlacementOptions& opt)
       : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0) {
+    // Every placer (two families, every round) fills these afresh: advised
+    // first, they fault in as huge pages (about 90 MB at 1M vertices).
+    detail::reserve_huge(face_h_, m.num_faces());
+    detail::reserve_huge(face_n_, m.num_faces());
     face_h_.resize(m.num_faces());
     face_n_.resize(m.num_faces());
     std::vector<double> hs;
     // Proximity tests compare normals to tell the two sides of a thin part
     // apart. Normals smoothed over each face's vertex rings keep slivers, whose
     // own normals can point anywhere, from hiding lines from each other.
-    std::vector<Vec3> vn(m.num_vertices(), Vec3::Zero());
+    std::vector<Vec3> vn = detail::huge_vector<Vec3>(m.num_vertices(), Vec3::Zero());
     for (Index f = 0; f < m.num_faces(); ++f) {
       const Vec3 a = m.face_vector_area(f);
       for (Index v : m.triangle(f)) vn[v] += a;
@@ -110,6 +115,7 @@ class FamilyPlacer {
       const Vec3 n = vn[t[0]].normalized() + vn[t[1]].normalized() + vn[t[2]].normalized();
       face_n_[f] = n.norm() > 0 ? Vec3(n.normalized()) : m.face_normal(f);
     }
+    detail::reserve_huge(hs, h.size());
     hs.assign(h.begin(), h.end());
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
     h_median_ = hs[hs.size() / 2];
@@ -141,8 +147,12 @@ class FamilyPlacer {
   void cover_gaps(PlacementStats* stats) {
     const Index nf = m_.num_faces();
     const double cell = std::max(1e-12, h_median_ / 3.0);
-    std::vector<Vec3> centre(nf);
-    std::vector<std::uint64_t> key(nf);
+    std::vector<Vec3> centre;
+    std::vector<std::uint64_t> key;
+    detail::reserve_huge(centre, nf);
+    detail::reserve_huge(key, nf);
+    centre.resize(nf);
+    key.resize(nf);
     tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
       for (Index f = r.begin(); f != r.end(); ++f) {
         const Triangle& t = m_.triangle(f);
@@ -182,8 +192,8 @@ class FamilyPlacer {
     std::size_t size = 64;
     while (size < 2 * key.size()) size *= 2;
     const std::size_t mask = size - 1;
-    std::vector<std::uint64_t> table(size);
-    std::vector<char> used(size, 0);
+    std::vector<std::uint64_t> table = detail::huge_vector<std::uint64_t>(size);
+    std::vector<char> used = detail::huge_vector<char>(size, 0);
     std::vector<Index> first;
     for (Index i = 0; i < Index(key.size()); ++i) {
       std::size_t s = std::size_t((key[i] * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
