@@ -89,31 +89,42 @@ std::vector<std::pair<Index, Index>> sectors(const TriMesh& m, Index v, Pred pre
   return out;
 }
 
+// Proximity tests compare normals to tell the two sides of a thin part
+// apart. Normals smoothed over each face's vertex rings keep slivers, whose
+// own normals can point anywhere, from hiding lines from each other. Both
+// families use the same ones, so they are computed once per placement.
+FaceData<Vec3> smoothed_face_normals(const TriMesh& m) {
+  // Fresh memory (72 MB at 1M vertices), advised before it is first written.
+  std::vector<Vec3> vn = detail::huge_vector<Vec3>(m.num_vertices(), Vec3::Zero());
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Vec3 a = m.face_vector_area(f);
+    for (Index v : m.triangle(f)) vn[v] += a;
+  }
+  FaceData<Vec3> face_n;
+  detail::reserve_huge(face_n, m.num_faces());
+  face_n.resize(m.num_faces());
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Triangle& t = m.triangle(f);
+    const Vec3 n = vn[t[0]].normalized() + vn[t[1]].normalized() + vn[t[2]].normalized();
+    face_n[f] = n.norm() > 0 ? Vec3(n.normalized()) : m.face_normal(f);
+  }
+  return face_n;
+}
+
 class FamilyPlacer {
  public:
+  /// `face_n` (smoothed_face_normals) must outlive the placer.
   FamilyPlacer(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g1, const VertexData<double>& h,
-               Family family, const PlacementOptions& opt)
-      : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0) {
-    // Every placer (two families, every round) fills these afresh: advised
-    // first, they fault in as huge pages (about 90 MB at 1M vertices).
+               const FaceData<Vec3>& face_n, Family family, const PlacementOptions& opt)
+      : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0), face_n_(face_n) {
+    // Every placer (two families, every round) fills this afresh: advised
+    // first, it faults in as huge pages.
     detail::reserve_huge(face_h_, m.num_faces());
-    detail::reserve_huge(face_n_, m.num_faces());
     face_h_.resize(m.num_faces());
-    face_n_.resize(m.num_faces());
     std::vector<double> hs;
-    // Proximity tests compare normals to tell the two sides of a thin part
-    // apart. Normals smoothed over each face's vertex rings keep slivers, whose
-    // own normals can point anywhere, from hiding lines from each other.
-    std::vector<Vec3> vn = detail::huge_vector<Vec3>(m.num_vertices(), Vec3::Zero());
-    for (Index f = 0; f < m.num_faces(); ++f) {
-      const Vec3 a = m.face_vector_area(f);
-      for (Index v : m.triangle(f)) vn[v] += a;
-    }
     for (Index f = 0; f < m.num_faces(); ++f) {
       const Triangle& t = m.triangle(f);
       face_h_[f] = (h[t[0]] + h[t[1]] + h[t[2]]) / 3.0;
-      const Vec3 n = vn[t[0]].normalized() + vn[t[1]].normalized() + vn[t[2]].normalized();
-      face_n_[f] = n.norm() > 0 ? Vec3(n.normalized()) : m.face_normal(f);
     }
     detail::reserve_huge(hs, h.size());
     hs.assign(h.begin(), h.end());
@@ -147,17 +158,15 @@ class FamilyPlacer {
   void cover_gaps(PlacementStats* stats) {
     const Index nf = m_.num_faces();
     const double cell = std::max(1e-12, h_median_ / 3.0);
-    std::vector<Vec3> centre;
+    // Only the cell keys are kept for every face; the centroids are computed
+    // again, by the same expression, for the few faces asked about (a
+    // per-face array of them was 48 MB of fresh memory per pass at 1M).
     std::vector<std::uint64_t> key;
-    detail::reserve_huge(centre, nf);
     detail::reserve_huge(key, nf);
-    centre.resize(nf);
     key.resize(nf);
     tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
       for (Index f = r.begin(); f != r.end(); ++f) {
-        const Triangle& t = m_.triangle(f);
-        const Vec3 c = (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
-        centre[f] = c;
+        const Vec3 c = centroid(f);
         key[f] = (std::uint64_t(std::int64_t(std::floor(c.x() / cell)) & 0x1fffff)) |
                  (std::uint64_t(std::int64_t(std::floor(c.y() / cell)) & 0x1fffff) << 21) |
                  (std::uint64_t(std::int64_t(std::floor(c.z() / cell)) & 0x1fffff) << 42);
@@ -173,34 +182,58 @@ class FamilyPlacer {
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t k = r.begin(); k != r.end(); ++k) {
                           const Index f = first[k];
-                          covered[k] = grid_.any_within(centre[f], face_n_[f], face_h_[f]);
+                          covered[k] = grid_.any_within(centroid(f), face_n_[f], face_h_[f]);
                         }
                       });
     const std::size_t lines_before = lines_.size();
     for (std::size_t k = 0; k < first.size(); ++k) {
       if (covered[k]) continue;
       const Index f = first[k];
-      if (lines_.size() != lines_before && grid_.any_within(centre[f], face_n_[f], face_h_[f])) continue;
+      if (lines_.size() != lines_before && grid_.any_within(centroid(f), face_n_[f], face_h_[f])) continue;
       push(SurfacePoint::in_face(f, Vec3::Constant(1.0 / 3)), face_h_[f]);
       drain(stats);
     }
   }
 
+  Vec3 centroid(Index f) const {
+    const Triangle& t = m_.triangle(f);
+    return (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
+  }
+
   // The indices whose key no earlier index has, in increasing order (an
-  // open-addressing set at most half full).
+  // open-addressing set at most half full). It grows with the distinct keys,
+  // not the faces: a cell a third of the spacing wide holds many faces of a
+  // fine mesh, and a table sized for every face was 36 MB per pass at 1M.
   static std::vector<Index> first_of_each_key(const std::vector<std::uint64_t>& key) {
-    std::size_t size = 64;
-    while (size < 2 * key.size()) size *= 2;
-    const std::size_t mask = size - 1;
-    std::vector<std::uint64_t> table = detail::huge_vector<std::uint64_t>(size);
-    std::vector<char> used = detail::huge_vector<char>(size, 0);
+    std::vector<std::uint64_t> table(64);
+    std::vector<char> used(64, 0);
+    std::size_t count = 0;
+    auto slot = [&](std::uint64_t k) {
+      const std::size_t mask = table.size() - 1;
+      std::size_t s = std::size_t((k * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+      while (used[s] && table[s] != k) s = (s + 1) & mask;
+      return s;
+    };
     std::vector<Index> first;
     for (Index i = 0; i < Index(key.size()); ++i) {
-      std::size_t s = std::size_t((key[i] * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
-      while (used[s] && table[s] != key[i]) s = (s + 1) & mask;
+      std::size_t s = slot(key[i]);
       if (used[s]) continue;
+      if (2 * (count + 1) > table.size()) {
+        std::vector<std::uint64_t> old_table(2 * table.size());
+        std::vector<char> old_used(2 * table.size(), 0);
+        old_table.swap(table);
+        old_used.swap(used);
+        for (std::size_t j = 0; j < old_table.size(); ++j)
+          if (old_used[j]) {
+            const std::size_t t = slot(old_table[j]);
+            used[t] = 1;
+            table[t] = old_table[j];
+          }
+        s = slot(key[i]);
+      }
       used[s] = 1;
       table[s] = key[i];
+      ++count;
       first.push_back(i);
     }
     return first;
@@ -436,7 +469,7 @@ class FamilyPlacer {
   ProximityGrid grid_;
   TraceOptions trace_opt_;
   FaceData<double> face_h_;
-  FaceData<Vec3> face_n_;
+  const FaceData<Vec3>& face_n_;
   std::priority_queue<Seed> queue_;
   std::optional<SideSeedWalks> walks_;  // during run()
   std::uint64_t order_ = 0;
@@ -455,11 +488,12 @@ FlowNet place_flow_lines(const TriMesh& mesh, const VertexData<double>& u, const
   // The isolines' placer (smoothed normals, per-face spacing, the grid's
   // size) needs nothing of the gradient lines: it is set up on another core
   // while they are placed.
+  const FaceData<Vec3> face_n = smoothed_face_normals(mesh);
   std::optional<FamilyPlacer> iso;
   tbb::task_group setup;
-  setup.run([&] { iso.emplace(mesh, u, g1, h2, Family::Isoline, options); });
+  setup.run([&] { iso.emplace(mesh, u, g1, h2, face_n, Family::Isoline, options); });
   try {
-    FamilyPlacer gradient(mesh, u, g1, h1, Family::Gradient, options);
+    FamilyPlacer gradient(mesh, u, g1, h1, face_n, Family::Gradient, options);
     net.gradient = gradient.run(critical, nullptr, stats);
   } catch (...) {
     try {
