@@ -9,9 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "hquad/mesh/prepare.h"
-#include "shapes.h"
-
 using namespace hquad;
 
 namespace {
@@ -45,23 +42,6 @@ bool advised(const void* p) { return vm_flags_at(p).find(" hg") != std::string::
 
 }  // namespace
 
-TEST(HugePages, HugeVectorHoldsTheSameValuesAsAPlainOne) {
-  for (std::size_t n : {std::size_t(0), std::size_t(1), std::size_t(1000), 3 * kHugePage / sizeof(int) + 7}) {
-    const std::vector<int> v = detail::huge_vector<int>(n, -3);
-    EXPECT_EQ(v, std::vector<int>(n, -3)) << n;
-  }
-  EXPECT_EQ(detail::huge_vector<double>(5), std::vector<double>(5, 0.0));
-}
-
-TEST(HugePages, ReserveKeepsSizeAndContents) {
-  std::vector<std::uint32_t> v = {4, 5, 6};
-  detail::reserve_huge(v, kHugePage);  // 8 MiB of room for three elements
-  ASSERT_EQ(v.size(), 3u);
-  EXPECT_GE(v.capacity(), kHugePage);
-  EXPECT_EQ(v[0], 4u);
-  EXPECT_EQ(v[2], 6u);
-}
-
 TEST(HugePages, LargeBlocksAreAlignedAndAdvised) {
   detail::LargeVector<double> small(16, 1.0), large(kHugePage / sizeof(double) + 1, 2.0);
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(large.data()) % kHugePage, 0u);
@@ -71,29 +51,23 @@ TEST(HugePages, LargeBlocksAreAlignedAndAdvised) {
   EXPECT_TRUE(advised(large.data())) << vm_flags_at(large.data());
 }
 
-TEST(HugePages, ReservedVectorIsAdvisedBeforeItsFirstWrite) {
+TEST(HugePages, AdviceCoversTheWholePagesOfABuffer) {
   if (!thp_available()) GTEST_SKIP() << "no transparent huge pages on this kernel: nothing to advise";
-  std::vector<double> v;
-  detail::reserve_huge(v, 4 * kHugePage / sizeof(double));
-  // The middle of the buffer lies in whole advised pages; nothing is written yet.
-  EXPECT_TRUE(advised(v.data() + v.capacity() / 2)) << vm_flags_at(v.data() + v.capacity() / 2);
-  // The check itself tells the two apart: a fresh mapping nobody advised.
   const std::size_t bytes = 4 * kHugePage;
-  void* plain = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  char* advised_block =
+      static_cast<char*>(mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+  char* plain =
+      static_cast<char*>(mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+  ASSERT_NE(advised_block, MAP_FAILED);
   ASSERT_NE(plain, MAP_FAILED);
-  EXPECT_FALSE(advised(static_cast<char*>(plain) + bytes / 2)) << vm_flags_at(static_cast<char*>(plain) + bytes / 2);
+  // Not page-aligned at either end: the whole pages inside are advised.
+  detail::advise_huge_pages(advised_block + 100, bytes - 200);
+  EXPECT_TRUE(advised(advised_block + bytes / 2)) << vm_flags_at(advised_block + bytes / 2);
+  // The check itself tells the two apart: a fresh mapping nobody advised.
+  EXPECT_FALSE(advised(plain + bytes / 2)) << vm_flags_at(plain + bytes / 2);
+  // Below one huge page nothing is advised.
+  detail::advise_huge_pages(plain + bytes / 2, kHugePage - 4096);
+  EXPECT_FALSE(advised(plain + bytes / 2)) << vm_flags_at(plain + bytes / 2);
+  munmap(advised_block, bytes);
   munmap(plain, bytes);
-}
-
-// Preparation builds the mesh's per-vertex and per-halfedge arrays advised:
-// a grid whose positions (24 bytes a vertex) span several huge pages.
-TEST(HugePages, PreparedMeshArraysAreAdvised) {
-  if (!thp_available()) GTEST_SKIP() << "no transparent huge pages on this kernel: nothing to advise";
-  const shapes::Shape s = shapes::grid(500, 500);
-  const PreparedMesh pm = prepare_mesh(s.poly());
-  const std::vector<Vec3>& pos = pm.mesh.positions();
-  ASSERT_GT(pos.size() * sizeof(Vec3), 2 * kHugePage);
-  EXPECT_TRUE(advised(pos.data() + pos.size() / 2)) << vm_flags_at(pos.data() + pos.size() / 2);
-  const std::vector<Triangle>& tris = pm.mesh.triangles();
-  EXPECT_TRUE(advised(tris.data() + tris.size() / 2)) << vm_flags_at(tris.data() + tris.size() / 2);
 }

@@ -10,7 +10,6 @@
 #include "hquad/errors.h"
 #include "hquad/io/gltf_internal.h"
 #include "hquad/io/readers_internal.h"
-#include "hquad/mesh/huge_pages.h"
 
 namespace hquad {
 
@@ -122,13 +121,7 @@ std::string read_file(const std::string& path) {
   // The size is only a hint (pipes report 0; a file may grow): reading until
   // EOF decides. One spare byte lets the final zero-length read happen
   // without doubling the buffer of a file whose size was right.
-  // The buffer is advised for huge pages before resize() writes it (a 1M-vertex
-  // OBJ is about 70 MB of fresh pages).
-  if (S_ISREG(st.st_mode) && st.st_size > 0) {
-    data.reserve(static_cast<std::size_t>(st.st_size) + 1);
-    detail::advise_huge_pages(data.data(), data.capacity());
-    data.resize(static_cast<std::size_t>(st.st_size) + 1);
-  }
+  if (S_ISREG(st.st_mode) && st.st_size > 0) data.resize(static_cast<std::size_t>(st.st_size) + 1);
   std::size_t used = 0;
   for (;;) {
     if (used == data.size()) data.resize(data.empty() ? 65536 : data.size() * 2);

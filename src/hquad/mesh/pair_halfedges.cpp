@@ -8,7 +8,6 @@
 #include <tuple>
 
 #include "hquad/errors.h"
-#include "hquad/mesh/huge_pages.h"
 #include "hquad/mesh/union_find.h"
 
 namespace hquad {
@@ -165,7 +164,7 @@ HalfedgePairing pair_halfedges(const std::vector<Vec3>& pos, const std::vector<T
     lo = std::min(a, b);
     hi = std::max(a, b);
   };
-  std::vector<Index> start = detail::huge_vector<Index>(nv + 1, 0);
+  std::vector<Index> start(nv + 1, 0);
   for (Index h = 0; h < nh; ++h) {
     Index lo, hi;
     lo_hi(h, lo, hi);
@@ -174,11 +173,9 @@ HalfedgePairing pair_halfedges(const std::vector<Vec3>& pos, const std::vector<T
   for (Index v = 0; v < nv; ++v) start[v + 1] += start[v];
   // Per bucket entry also its far end, so the scans below compare one array
   // instead of looking each halfedge's triangle up again.
-  std::vector<Index> bucket = detail::huge_vector<Index>(nh), bucket_hi = detail::huge_vector<Index>(nh);
+  std::vector<Index> bucket(nh), bucket_hi(nh);
   {
-    std::vector<Index> fill;
-    detail::reserve_huge(fill, nv);
-    fill.assign(start.begin(), start.end() - 1);
+    std::vector<Index> fill(start.begin(), start.end() - 1);
     for (Index h = 0; h < nh; ++h) {
       Index lo, hi;
       lo_hi(h, lo, hi);
@@ -187,7 +184,6 @@ HalfedgePairing pair_halfedges(const std::vector<Vec3>& pos, const std::vector<T
     }
   }
   HalfedgePairing out;
-  detail::reserve_huge(out.partner, nh);
   out.partner.assign(nh, kInvalid);
   std::vector<Index> group;
   auto name = [&](Index v) { return std::to_string(v < vertex_name.size() ? vertex_name[v] : v); };

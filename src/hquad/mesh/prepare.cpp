@@ -12,7 +12,6 @@
 #include <tbb/parallel_sort.h>
 
 #include "hquad/errors.h"
-#include "hquad/mesh/huge_pages.h"
 #include "hquad/mesh/pair_halfedges.h"
 #include "hquad/mesh/triangulate_polygon.h"
 
@@ -40,7 +39,7 @@ void weld_vertices(const std::vector<Vec3>& pos, const std::vector<char>& refere
   };
   const double width = tol * 16.0;
   std::vector<Entry> entries;
-  detail::reserve_huge(entries, pos.size());
+  entries.reserve(pos.size());
   for (Index v = 0; v < pos.size(); ++v) {
     if (!referenced[v]) continue;
     entries.push_back({std::int64_t(std::floor(pos[v].x() / width)), std::int64_t(std::floor(pos[v].y() / width)),
@@ -103,10 +102,9 @@ Index orient_components(const std::vector<Vec3>& pos, std::vector<Triangle>& tri
                         const std::vector<Index>& source_face, const std::vector<Index>& partner,
                         std::vector<char>& flipped_faces) {
   const Index nf = Index(tris.size());
-  std::vector<signed char> flip = detail::huge_vector<signed char>(nf, -1);
+  std::vector<signed char> flip(nf, -1);
   std::vector<Index> stack, members;
   Index flipped = 0;
-  detail::reserve_huge(flipped_faces, nf);
   flipped_faces.assign(nf, 0);
   for (Index seed = 0; seed < nf; ++seed) {
     if (flip[seed] != -1) continue;
@@ -169,7 +167,7 @@ void repair_collinear_faces(const std::vector<Vec3>& pos, std::vector<Triangle>&
   edge_face.reserve(tris.size() * 3);
   for (Index t = 0; t < tris.size(); ++t)
     for (int i = 0; i < 3; ++i) edge_face[edge_key(tris[t][i], tris[t][(i + 1) % 3])] = t;
-  std::vector<char> dead = detail::huge_vector<char>(tris.size(), 0);
+  std::vector<char> dead(tris.size(), 0);
   auto unmap = [&](Index t) {
     for (int i = 0; i < 3; ++i) {
       auto it = edge_face.find(edge_key(tris[t][i], tris[t][(i + 1) % 3]));
@@ -237,7 +235,7 @@ void repair_collinear_faces(const std::vector<Vec3>& pos, std::vector<Triangle>&
 // corners 1 and 2 swapped: halfedge 3t+i of such a face is now 3t+(2-i).
 std::vector<Index> after_flips(const std::vector<Index>& partner, const std::vector<char>& flipped_faces) {
   auto moved = [&](Index h) { return h == kInvalid || !flipped_faces[h / 3] ? h : h - h % 3 + (2 - h % 3); };
-  std::vector<Index> out = detail::huge_vector<Index>(partner.size(), kInvalid);
+  std::vector<Index> out(partner.size(), kInvalid);
   for (Index h = 0; h < partner.size(); ++h) out[moved(h)] = moved(partner[h]);
   return out;
 }
@@ -346,9 +344,7 @@ PreparedMesh prepare_mesh(const PolyMesh& input, const PrepareOptions& options) 
 
   PreparedMesh out;
   RepairReport& rep = out.repairs;
-  // The arrays below are per input vertex or face and written once each;
-  // advised first, they fault in as huge pages (docs/PERFORMANCE.md).
-  std::vector<char> referenced = detail::huge_vector<char>(nv_in, 0);
+  std::vector<char> referenced(nv_in, 0);
   for (Index i : input.face_vertices) referenced[i] = 1;
   Eigen::AlignedBox3d box;
   for (Index v = 0; v < nv_in; ++v)
@@ -357,12 +353,10 @@ PreparedMesh prepare_mesh(const PolyMesh& input, const PrepareOptions& options) 
   const double diag = box.diagonal().norm();
   if (!std::isfinite(diag)) throw InputError("the mesh's coordinates are too large to process (bounding box overflows)");
 
-  std::vector<Vec3> pos;
-  detail::reserve_huge(pos, nv_in);
-  pos.resize(nv_in);
+  std::vector<Vec3> pos(nv_in);
   for (Index v = 0; v < nv_in; ++v) pos[v] = input.positions[v] - origin;
 
-  std::vector<Index> parent = detail::huge_vector<Index>(nv_in);
+  std::vector<Index> parent(nv_in);
   std::iota(parent.begin(), parent.end(), 0);
   const double tol = options.weld_tolerance * diag;
   if (tol > 0 && tol > diag * 1e-15) weld_vertices(pos, referenced, tol, parent);
@@ -373,8 +367,8 @@ PreparedMesh prepare_mesh(const PolyMesh& input, const PrepareOptions& options) 
 
   std::vector<Triangle> tris;
   std::vector<Index> source_face;
-  detail::reserve_huge(tris, input.num_faces());
-  detail::reserve_huge(source_face, input.num_faces());
+  tris.reserve(input.num_faces());
+  source_face.reserve(input.num_faces());
   std::vector<Index> poly;
   for (Index f = 0; f < input.num_faces(); ++f) {
     poly.clear();
@@ -405,7 +399,7 @@ PreparedMesh prepare_mesh(const PolyMesh& input, const PrepareOptions& options) 
   rep.non_manifold_edges_split = pairing.non_manifold_edges;
   std::vector<char> flipped_faces;
   rep.flipped = orient_components(pos, tris, source_face, pairing.partner, flipped_faces);
-  std::vector<Index> origin_of = detail::huge_vector<Index>(nv_in);
+  std::vector<Index> origin_of(nv_in);
   std::iota(origin_of.begin(), origin_of.end(), 0);
   // A cut edge's sheets still share its two vertices; splitting them as
   // pinched vertices across the cut pairing gives each sheet its own copy, so
@@ -437,12 +431,11 @@ PreparedMesh prepare_mesh(const PolyMesh& input, const PrepareOptions& options) 
       unchanged ? after_flips(pairing.partner, flipped_faces) : pair_halfedges(pos, tris, false, origin_of).partner);
 
   // Compact: keep used vertices in their input order, then the split copies.
-  std::vector<Index> new_id = detail::huge_vector<Index>(pos.size(), kInvalid);
+  std::vector<Index> new_id(pos.size(), kInvalid);
   for (const Triangle& t : tris)
     for (Index v : t) new_id[v] = 0;
   std::vector<Vec3> positions;
-  detail::reserve_huge(positions, pos.size());
-  detail::reserve_huge(out.mesh_to_input, pos.size());
+  positions.reserve(pos.size());
   for (Index v = 0; v < pos.size(); ++v) {
     if (new_id[v] == kInvalid) {
       if (v < nv_in && parent[v] == v) ++rep.unreferenced;
@@ -454,7 +447,6 @@ PreparedMesh prepare_mesh(const PolyMesh& input, const PrepareOptions& options) 
   }
   for (Triangle& t : tris)
     for (Index& v : t) v = new_id[v];
-  detail::reserve_huge(out.input_to_mesh, nv_in);
   out.input_to_mesh.resize(nv_in);
   for (Index v = 0; v < nv_in; ++v) out.input_to_mesh[v] = new_id[parent[v]];
   out.mesh = TriMesh::build(std::move(positions), std::move(tris), origin);

@@ -9,7 +9,6 @@
 #include <tbb/parallel_for.h>
 
 #include "hquad/errors.h"
-#include "hquad/mesh/huge_pages.h"
 
 namespace hquad {
 
@@ -66,15 +65,13 @@ TriMesh TriMesh::build(std::vector<Vec3> positions, std::vector<Triangle> triang
 
   // Outgoing halfedges bucketed by their start vertex (CSR), so a twin is
   // found among the few halfedges leaving the other endpoint.
-  std::vector<Index> start = detail::huge_vector<Index>(nv + 1, 0);
+  std::vector<Index> start(nv + 1, 0);
   for (Index h = 0; h < nh; ++h) ++start[m.from(h) + 1];
   for (Index v = 0; v < nv; ++v) start[v + 1] += start[v];
   // out_to: the far end of each, so the twin scans compare one array.
-  std::vector<Index> out = detail::huge_vector<Index>(nh), out_to = detail::huge_vector<Index>(nh);
+  std::vector<Index> out(nh), out_to(nh);
   {
-    std::vector<Index> fill;
-    detail::reserve_huge(fill, nv);
-    fill.assign(start.begin(), start.end() - 1);
+    std::vector<Index> fill(start.begin(), start.end() - 1);
     for (Index h = 0; h < nh; ++h) {
       out_to[fill[m.from(h)]] = m.to(h);
       out[fill[m.from(h)]++] = h;
@@ -86,8 +83,7 @@ TriMesh TriMesh::build(std::vector<Vec3> positions, std::vector<Triangle> triang
   // first in index order reported, so the message does not depend on the
   // thread count.
   enum : unsigned char { kOk, kThirdFace, kSameDirection, kManyFans };
-  std::vector<unsigned char> problem = detail::huge_vector<unsigned char>(std::max(nh, nv), kOk);
-  detail::reserve_huge(m.twin_, nh);
+  std::vector<unsigned char> problem(std::max(nh, nv), kOk);
   m.twin_.assign(nh, kInvalid);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nh, 8192), [&](const tbb::blocked_range<Index>& r) {
     for (Index h = r.begin(); h != r.end(); ++h) {
@@ -120,7 +116,6 @@ TriMesh TriMesh::build(std::vector<Vec3> positions, std::vector<Triangle> triang
   m.num_edges_ = edges;
 
   // vertex -> outgoing halfedge: the boundary one if any, so CCW walks are complete.
-  detail::reserve_huge(m.vertex_he_, nv);
   m.vertex_he_.assign(nv, kInvalid);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nv, 8192), [&](const tbb::blocked_range<Index>& r) {
     for (Index v = r.begin(); v != r.end(); ++v) {
@@ -145,7 +140,6 @@ TriMesh TriMesh::build(std::vector<Vec3> positions, std::vector<Triangle> triang
       throw TopologyError("non-manifold vertex " + std::to_string(v) + ": its faces form more than one fan");
 
   // Components by flood fill over twins.
-  detail::reserve_huge(m.face_component_, nf);
   m.face_component_.assign(nf, kInvalid);
   std::vector<Index> stack;
   Index nc = 0;
@@ -167,13 +161,12 @@ TriMesh TriMesh::build(std::vector<Vec3> positions, std::vector<Triangle> triang
     ++nc;
   }
   m.num_components_ = nc;
-  detail::reserve_huge(m.vertex_component_, nv);
   m.vertex_component_.assign(nv, kInvalid);
   for (Index v = 0; v < nv; ++v)
     if (m.vertex_he_[v] != kInvalid) m.vertex_component_[v] = m.face_component_[m.vertex_he_[v] / 3];
 
   // Boundary loops: from a boundary halfedge a->b the next one leaves b.
-  std::vector<char> on_loop = detail::huge_vector<char>(nh, 0);
+  std::vector<char> on_loop(nh, 0);
   for (Index h0 = 0; h0 < nh; ++h0) {
     if (m.twin_[h0] != kInvalid || on_loop[h0]) continue;
     std::vector<Index> loop;

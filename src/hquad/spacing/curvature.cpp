@@ -7,8 +7,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "hquad/mesh/huge_pages.h"
-
 namespace hquad {
 
 namespace {
@@ -50,13 +48,10 @@ double corner_angle(const TriMesh& mesh, Index f, int i) {
 // An uninitialised scratch array: its pages are first touched by the parallel
 // pass that fills it (on these VMs a fresh page costs about as much as the
 // arithmetic done on it, and zero-filling first would pay that twice and
-// serially), and it is advised for huge pages before that first touch.
-// Every element a later pass reads is written before.
+// serially). Every element a later pass reads is written before.
 template <class T>
 std::unique_ptr<T[]> scratch(std::size_t n) {
-  std::unique_ptr<T[]> p(new T[n]);
-  detail::advise_huge_pages(p.get(), n * sizeof(T));
-  return p;
+  return std::unique_ptr<T[]>(new T[n]);
 }
 
 // Solves the symmetric 3x3 system M x = b by Cramer's rule; false when M is
@@ -93,9 +88,7 @@ CurvatureField estimate_curvature(const TriMesh& mesh) {
   const Index nf = mesh.num_faces();
   CurvatureField out;
   // Fixed-size Eigen types are not initialised by resize(): every element is
-  // written by the passes below, which fault them in (as huge pages, advised).
-  detail::reserve_huge(out.tensor, nv);
-  detail::reserve_huge(out.normal, nv);
+  // written by the passes below.
   out.tensor.resize(nv);
   out.normal.resize(nv);
 

@@ -63,8 +63,8 @@ std::size_t ProximityGrid::slot(std::uint64_t k) const {
 std::vector<Index>& ProximityGrid::cell_for_insert(std::uint64_t k) {
   if (2 * (lists_.size() + 1) > keys_.size()) {
     // Grow the open-addressing table at half load.
-    detail::LargeVector<std::uint64_t> keys = std::move(keys_);
-    detail::LargeVector<Index> index = std::move(index_);
+    std::vector<std::uint64_t> keys = std::move(keys_);
+    std::vector<Index> index = std::move(index_);
     keys_.assign(std::max<std::size_t>(64, 2 * keys.size()), 0);
     index_.assign(keys_.size(), kInvalid);
     for (std::size_t i = 0; i < keys.size(); ++i)

@@ -4,7 +4,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "hquad/mesh/huge_pages.h"
 #include "hquad/types.h"
 
 namespace hquad {
@@ -44,15 +43,13 @@ class ProximityGrid {
   std::vector<Index>& cell_for_insert(std::uint64_t k);
   std::size_t slot(std::uint64_t k) const;
   double cell_;
-  // Grown by doubling over a whole round (about a million segments at 1M
-  // vertices): each new buffer is faulted in afresh, so it is advised.
-  detail::LargeVector<Segment> segments_;
+  std::vector<Segment> segments_;
   // Cells in an open-addressing table (a power of two of slots, at most half
   // full): keys_ and index_ per slot (index_ kInvalid where empty), lists_
   // per cell. Queries only ask whether or how near, so the order of the lists
   // does not matter; they are kept in insertion order all the same.
-  detail::LargeVector<std::uint64_t> keys_;
-  detail::LargeVector<Index> index_;
+  std::vector<std::uint64_t> keys_;
+  std::vector<Index> index_;
   std::vector<std::vector<Index>> lists_;
 };
 

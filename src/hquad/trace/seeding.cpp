@@ -12,7 +12,6 @@
 #include <tbb/task_group.h>
 
 #include "hquad/errors.h"
-#include "hquad/mesh/huge_pages.h"
 #include "hquad/trace/gradient_flow.h"
 #include "hquad/trace/isoline_flow.h"
 #include "hquad/trace/proximity_grid.h"
@@ -94,15 +93,12 @@ std::vector<std::pair<Index, Index>> sectors(const TriMesh& m, Index v, Pred pre
 // own normals can point anywhere, from hiding lines from each other. Both
 // families use the same ones, so they are computed once per placement.
 FaceData<Vec3> smoothed_face_normals(const TriMesh& m) {
-  // Fresh memory (72 MB at 1M vertices), advised before it is first written.
-  std::vector<Vec3> vn = detail::huge_vector<Vec3>(m.num_vertices(), Vec3::Zero());
+  std::vector<Vec3> vn(m.num_vertices(), Vec3::Zero());
   for (Index f = 0; f < m.num_faces(); ++f) {
     const Vec3 a = m.face_vector_area(f);
     for (Index v : m.triangle(f)) vn[v] += a;
   }
-  FaceData<Vec3> face_n;
-  detail::reserve_huge(face_n, m.num_faces());
-  face_n.resize(m.num_faces());
+  FaceData<Vec3> face_n(m.num_faces());
   for (Index f = 0; f < m.num_faces(); ++f) {
     const Triangle& t = m.triangle(f);
     const Vec3 n = vn[t[0]].normalized() + vn[t[1]].normalized() + vn[t[2]].normalized();
@@ -114,19 +110,16 @@ FaceData<Vec3> smoothed_face_normals(const TriMesh& m) {
 class FamilyPlacer {
  public:
   /// `face_n` (smoothed_face_normals) must outlive the placer.
-  FamilyPlacer(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g1, const VertexData<double>& h,
-               const FaceData<Vec3>& face_n, Family family, const PlacementOptions& opt)
+  FamilyPlacer(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g1,
+               const VertexData<double>& h, const FaceData<Vec3>& face_n, Family family,
+               const PlacementOptions& opt)
       : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0), face_n_(face_n) {
-    // Every placer (two families, every round) fills this afresh: advised
-    // first, it faults in as huge pages.
-    detail::reserve_huge(face_h_, m.num_faces());
     face_h_.resize(m.num_faces());
     std::vector<double> hs;
     for (Index f = 0; f < m.num_faces(); ++f) {
       const Triangle& t = m.triangle(f);
       face_h_[f] = (h[t[0]] + h[t[1]] + h[t[2]]) / 3.0;
     }
-    detail::reserve_huge(hs, h.size());
     hs.assign(h.begin(), h.end());
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
     h_median_ = hs[hs.size() / 2];
@@ -161,9 +154,7 @@ class FamilyPlacer {
     // Only the cell keys are kept for every face; the centroids are computed
     // again, by the same expression, for the few faces asked about (a
     // per-face array of them was 48 MB of fresh memory per pass at 1M).
-    std::vector<std::uint64_t> key;
-    detail::reserve_huge(key, nf);
-    key.resize(nf);
+    std::vector<std::uint64_t> key(nf);
     tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
       for (Index f = r.begin(); f != r.end(); ++f) {
         const Vec3 c = centroid(f);
@@ -261,7 +252,9 @@ class FamilyPlacer {
 
   PointFilter filter(double h_seed) const {
     if (!(opt_.growing_tau > opt_.tau))
-      return [this](const Vec3& p, Index face) { return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]); };
+      return [this](const Vec3& p, Index face) {
+        return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]);
+      };
     return [this, h_seed](const Vec3& p, Index face) {
       const double h = face_h_[face];
       double t = opt_.tau;
@@ -294,7 +287,8 @@ class FamilyPlacer {
     }
     const Index id = Index(lines_.size());
     for (std::size_t i = 0; i + 1 < line.points.size(); ++i)
-      grid_.add_segment(line.points[i].position(m_), line.points[i + 1].position(m_), face_n_[line.faces[i]], id);
+      grid_.add_segment(line.points[i].position(m_), line.points[i + 1].position(m_), face_n_[line.faces[i]],
+                        id);
     seed_sides(line);
     lines_.push_back(std::move(line));
   }
@@ -366,7 +360,8 @@ class FamilyPlacer {
         if (r < free_radius || r < free_factor * stop) return true;
         return !grid_.any_within(p, face_n_[face], stop);
       };
-      FlowLine l = trace_gradient(m_, u_, g1_, SurfacePoint::at_vertex(v), sign, trace_opt_, f, nullptr, sector);
+      FlowLine l =
+          trace_gradient(m_, u_, g1_, SurfacePoint::at_vertex(v), sign, trace_opt_, f, nullptr, sector);
       l.start_reason = StopReason::ReachedExtremum;
       if (sign < 0) {  // store gradient lines by increasing u
         std::reverse(l.points.begin(), l.points.end());
@@ -434,7 +429,8 @@ class FamilyPlacer {
       m_.for_each_outgoing(v, [&](Index h) {
         if (down == kInvalid && u_[m_.to(h)] < u_[v]) down = h;
       });
-      if (down != kInvalid) push(SurfacePoint::on_edge(m_, down, level_parameter(m_, u_, down, u_[v])), kFirst);
+      if (down != kInvalid)
+        push(SurfacePoint::on_edge(m_, down, level_parameter(m_, u_, down, u_[v])), kFirst);
     }
   }
 
@@ -480,10 +476,12 @@ class FamilyPlacer {
 }  // namespace
 
 FlowNet place_flow_lines(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g1,
-                         const VertexData<double>& h1, const VertexData<double>& h2, const CriticalSeeds& critical,
-                         const PlacementOptions& options, PlacementStats* stats) {
-  HQUAD_ASSERT(u.size() == mesh.num_vertices() && h1.size() == mesh.num_vertices() && h2.size() == mesh.num_vertices(),
-               "place_flow_lines: per-vertex data of the wrong size");
+                         const VertexData<double>& h1, const VertexData<double>& h2,
+                         const CriticalSeeds& critical, const PlacementOptions& options,
+                         PlacementStats* stats) {
+  HQUAD_ASSERT(
+      u.size() == mesh.num_vertices() && h1.size() == mesh.num_vertices() && h2.size() == mesh.num_vertices(),
+      "place_flow_lines: per-vertex data of the wrong size");
   FlowNet net;
   // The isolines' placer (smoothed normals, per-face spacing, the grid's
   // size) needs nothing of the gradient lines: it is set up on another core
