@@ -88,27 +88,37 @@ std::vector<std::pair<Index, Index>> sectors(const TriMesh& m, Index v, Pred pre
   return out;
 }
 
+// Proximity tests compare normals to tell the two sides of a thin part
+// apart. Normals smoothed over each face's vertex rings keep slivers, whose
+// own normals can point anywhere, from hiding lines from each other. Both
+// families use the same ones, so they are computed once per placement.
+FaceData<Vec3> smoothed_face_normals(const TriMesh& m) {
+  std::vector<Vec3> vn(m.num_vertices(), Vec3::Zero());
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Vec3 a = m.face_vector_area(f);
+    for (Index v : m.triangle(f)) vn[v] += a;
+  }
+  FaceData<Vec3> face_n(m.num_faces());
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Triangle& t = m.triangle(f);
+    const Vec3 n = vn[t[0]].normalized() + vn[t[1]].normalized() + vn[t[2]].normalized();
+    face_n[f] = n.norm() > 0 ? Vec3(n.normalized()) : m.face_normal(f);
+  }
+  return face_n;
+}
+
 class FamilyPlacer {
  public:
-  FamilyPlacer(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g1, const VertexData<double>& h,
-               Family family, const PlacementOptions& opt)
-      : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0) {
+  /// `face_n` (smoothed_face_normals) must outlive the placer.
+  FamilyPlacer(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g1,
+               const VertexData<double>& h, const FaceData<Vec3>& face_n, Family family,
+               const PlacementOptions& opt)
+      : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0), face_n_(face_n) {
     face_h_.resize(m.num_faces());
-    face_n_.resize(m.num_faces());
     std::vector<double> hs;
-    // Proximity tests compare normals to tell the two sides of a thin part
-    // apart. Normals smoothed over each face's vertex rings keep slivers, whose
-    // own normals can point anywhere, from hiding lines from each other.
-    std::vector<Vec3> vn(m.num_vertices(), Vec3::Zero());
-    for (Index f = 0; f < m.num_faces(); ++f) {
-      const Vec3 a = m.face_vector_area(f);
-      for (Index v : m.triangle(f)) vn[v] += a;
-    }
     for (Index f = 0; f < m.num_faces(); ++f) {
       const Triangle& t = m.triangle(f);
       face_h_[f] = (h[t[0]] + h[t[1]] + h[t[2]]) / 3.0;
-      const Vec3 n = vn[t[0]].normalized() + vn[t[1]].normalized() + vn[t[2]].normalized();
-      face_n_[f] = n.norm() > 0 ? Vec3(n.normalized()) : m.face_normal(f);
     }
     hs.assign(h.begin(), h.end());
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
@@ -141,13 +151,13 @@ class FamilyPlacer {
   void cover_gaps(PlacementStats* stats) {
     const Index nf = m_.num_faces();
     const double cell = std::max(1e-12, h_median_ / 3.0);
-    std::vector<Vec3> centre(nf);
+    // Only the cell keys are kept for every face; the centroids are computed
+    // again, by the same expression, for the few faces asked about (a
+    // per-face array of them was 48 MB of fresh memory per pass at 1M).
     std::vector<std::uint64_t> key(nf);
     tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
       for (Index f = r.begin(); f != r.end(); ++f) {
-        const Triangle& t = m_.triangle(f);
-        const Vec3 c = (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
-        centre[f] = c;
+        const Vec3 c = centroid(f);
         key[f] = (std::uint64_t(std::int64_t(std::floor(c.x() / cell)) & 0x1fffff)) |
                  (std::uint64_t(std::int64_t(std::floor(c.y() / cell)) & 0x1fffff) << 21) |
                  (std::uint64_t(std::int64_t(std::floor(c.z() / cell)) & 0x1fffff) << 42);
@@ -163,34 +173,58 @@ class FamilyPlacer {
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t k = r.begin(); k != r.end(); ++k) {
                           const Index f = first[k];
-                          covered[k] = grid_.any_within(centre[f], face_n_[f], face_h_[f]);
+                          covered[k] = grid_.any_within(centroid(f), face_n_[f], face_h_[f]);
                         }
                       });
     const std::size_t lines_before = lines_.size();
     for (std::size_t k = 0; k < first.size(); ++k) {
       if (covered[k]) continue;
       const Index f = first[k];
-      if (lines_.size() != lines_before && grid_.any_within(centre[f], face_n_[f], face_h_[f])) continue;
+      if (lines_.size() != lines_before && grid_.any_within(centroid(f), face_n_[f], face_h_[f])) continue;
       push(SurfacePoint::in_face(f, Vec3::Constant(1.0 / 3)), face_h_[f]);
       drain(stats);
     }
   }
 
+  Vec3 centroid(Index f) const {
+    const Triangle& t = m_.triangle(f);
+    return (m_.position(t[0]) + m_.position(t[1]) + m_.position(t[2])) / 3.0;
+  }
+
   // The indices whose key no earlier index has, in increasing order (an
-  // open-addressing set at most half full).
+  // open-addressing set at most half full). It grows with the distinct keys,
+  // not the faces: a cell a third of the spacing wide holds many faces of a
+  // fine mesh, and a table sized for every face was 36 MB per pass at 1M.
   static std::vector<Index> first_of_each_key(const std::vector<std::uint64_t>& key) {
-    std::size_t size = 64;
-    while (size < 2 * key.size()) size *= 2;
-    const std::size_t mask = size - 1;
-    std::vector<std::uint64_t> table(size);
-    std::vector<char> used(size, 0);
+    std::vector<std::uint64_t> table(64);
+    std::vector<char> used(64, 0);
+    std::size_t count = 0;
+    auto slot = [&](std::uint64_t k) {
+      const std::size_t mask = table.size() - 1;
+      std::size_t s = std::size_t((k * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+      while (used[s] && table[s] != k) s = (s + 1) & mask;
+      return s;
+    };
     std::vector<Index> first;
     for (Index i = 0; i < Index(key.size()); ++i) {
-      std::size_t s = std::size_t((key[i] * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
-      while (used[s] && table[s] != key[i]) s = (s + 1) & mask;
+      std::size_t s = slot(key[i]);
       if (used[s]) continue;
+      if (2 * (count + 1) > table.size()) {
+        std::vector<std::uint64_t> old_table(2 * table.size());
+        std::vector<char> old_used(2 * table.size(), 0);
+        old_table.swap(table);
+        old_used.swap(used);
+        for (std::size_t j = 0; j < old_table.size(); ++j)
+          if (old_used[j]) {
+            const std::size_t t = slot(old_table[j]);
+            used[t] = 1;
+            table[t] = old_table[j];
+          }
+        s = slot(key[i]);
+      }
       used[s] = 1;
       table[s] = key[i];
+      ++count;
       first.push_back(i);
     }
     return first;
@@ -218,7 +252,9 @@ class FamilyPlacer {
 
   PointFilter filter(double h_seed) const {
     if (!(opt_.growing_tau > opt_.tau))
-      return [this](const Vec3& p, Index face) { return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]); };
+      return [this](const Vec3& p, Index face) {
+        return !grid_.any_within(p, face_n_[face], opt_.tau * face_h_[face]);
+      };
     return [this, h_seed](const Vec3& p, Index face) {
       const double h = face_h_[face];
       double t = opt_.tau;
@@ -251,7 +287,8 @@ class FamilyPlacer {
     }
     const Index id = Index(lines_.size());
     for (std::size_t i = 0; i + 1 < line.points.size(); ++i)
-      grid_.add_segment(line.points[i].position(m_), line.points[i + 1].position(m_), face_n_[line.faces[i]], id);
+      grid_.add_segment(line.points[i].position(m_), line.points[i + 1].position(m_), face_n_[line.faces[i]],
+                        id);
     seed_sides(line);
     lines_.push_back(std::move(line));
   }
@@ -323,7 +360,8 @@ class FamilyPlacer {
         if (r < free_radius || r < free_factor * stop) return true;
         return !grid_.any_within(p, face_n_[face], stop);
       };
-      FlowLine l = trace_gradient(m_, u_, g1_, SurfacePoint::at_vertex(v), sign, trace_opt_, f, nullptr, sector);
+      FlowLine l =
+          trace_gradient(m_, u_, g1_, SurfacePoint::at_vertex(v), sign, trace_opt_, f, nullptr, sector);
       l.start_reason = StopReason::ReachedExtremum;
       if (sign < 0) {  // store gradient lines by increasing u
         std::reverse(l.points.begin(), l.points.end());
@@ -391,7 +429,8 @@ class FamilyPlacer {
       m_.for_each_outgoing(v, [&](Index h) {
         if (down == kInvalid && u_[m_.to(h)] < u_[v]) down = h;
       });
-      if (down != kInvalid) push(SurfacePoint::on_edge(m_, down, level_parameter(m_, u_, down, u_[v])), kFirst);
+      if (down != kInvalid)
+        push(SurfacePoint::on_edge(m_, down, level_parameter(m_, u_, down, u_[v])), kFirst);
     }
   }
 
@@ -426,7 +465,7 @@ class FamilyPlacer {
   ProximityGrid grid_;
   TraceOptions trace_opt_;
   FaceData<double> face_h_;
-  FaceData<Vec3> face_n_;
+  const FaceData<Vec3>& face_n_;
   std::priority_queue<Seed> queue_;
   std::optional<SideSeedWalks> walks_;  // during run()
   std::uint64_t order_ = 0;
@@ -437,19 +476,22 @@ class FamilyPlacer {
 }  // namespace
 
 FlowNet place_flow_lines(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g1,
-                         const VertexData<double>& h1, const VertexData<double>& h2, const CriticalSeeds& critical,
-                         const PlacementOptions& options, PlacementStats* stats) {
-  HQUAD_ASSERT(u.size() == mesh.num_vertices() && h1.size() == mesh.num_vertices() && h2.size() == mesh.num_vertices(),
-               "place_flow_lines: per-vertex data of the wrong size");
+                         const VertexData<double>& h1, const VertexData<double>& h2,
+                         const CriticalSeeds& critical, const PlacementOptions& options,
+                         PlacementStats* stats) {
+  HQUAD_ASSERT(
+      u.size() == mesh.num_vertices() && h1.size() == mesh.num_vertices() && h2.size() == mesh.num_vertices(),
+      "place_flow_lines: per-vertex data of the wrong size");
   FlowNet net;
   // The isolines' placer (smoothed normals, per-face spacing, the grid's
   // size) needs nothing of the gradient lines: it is set up on another core
   // while they are placed.
+  const FaceData<Vec3> face_n = smoothed_face_normals(mesh);
   std::optional<FamilyPlacer> iso;
   tbb::task_group setup;
-  setup.run([&] { iso.emplace(mesh, u, g1, h2, Family::Isoline, options); });
+  setup.run([&] { iso.emplace(mesh, u, g1, h2, face_n, Family::Isoline, options); });
   try {
-    FamilyPlacer gradient(mesh, u, g1, h1, Family::Gradient, options);
+    FamilyPlacer gradient(mesh, u, g1, h1, face_n, Family::Gradient, options);
     net.gradient = gradient.run(critical, nullptr, stats);
   } catch (...) {
     try {
