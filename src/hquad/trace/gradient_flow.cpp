@@ -198,27 +198,24 @@ struct Tracer {
     return SurfacePoint::on_edge(m, h, nb[c] / (nb[a] + nb[c]));
   }
 
-  // Does dir(f) enter face f from its halfedge h (point on that edge)?
-  bool enters_from_edge(Index h) const {
+  // How fast dir(f) moves into face f across its halfedge h, per unit of
+  // flow: positive entering, negative leaving, 0 where the face has no frame
+  // or no flow (neither then).
+  double flow_into_face(Index h) const {
     const Index f = TriMesh::face_of(h);
     const FaceFrame fr = face_frame(m, f);
     const Vec3 d = dir(f);
     const double dn = d.norm();
-    if (!fr.ok || !(dn > 0)) return false;
+    if (!fr.ok || !(dn > 0)) return 0;
     const int opposite = int((h % 3 + 2) % 3);
-    return (d / dn).dot(fr.grad_bary[opposite]) > kSnap;
+    return (d / dn).dot(fr.grad_bary[opposite]);
   }
 
+  // Does dir(f) enter face f from its halfedge h (point on that edge)?
+  bool enters_from_edge(Index h) const { return flow_into_face(h) > kSnap; }
+
   // Does dir(f) leave face f through its halfedge h?
-  bool leaves_through_edge(Index h) const {
-    const Index f = TriMesh::face_of(h);
-    const FaceFrame fr = face_frame(m, f);
-    const Vec3 d = dir(f);
-    const double dn = d.norm();
-    if (!fr.ok || !(dn > 0)) return false;
-    const int opposite = int((h % 3 + 2) % 3);
-    return (d / dn).dot(fr.grad_bary[opposite]) < -kSnap;
-  }
+  bool leaves_through_edge(Index h) const { return flow_into_face(h) < -kSnap; }
 
   // Does the flow cross the interior edge of halfedge h from one face into
   // the other (rather than meet on it or part from it)? A line running along
