@@ -34,7 +34,10 @@ Index GraphBuilder::shared_node(const SurfacePoint& sp, NodeKind kind) {
   const bool boundary = on_boundary(sp);
   const Index n = new_node(sp, boundary ? NodeKind::Boundary : kind);
   shared_.emplace(key, n);
-  if (boundary) register_boundary(n);
+  if (boundary) {
+    register_boundary(n);
+    if (rims_built_) splice_into_rim(n);
+  }
   if (kind == NodeKind::Flat) register_flat(n);
   if (feat_ && on_feature(sp)) register_feature(n);
   return n;
@@ -52,6 +55,50 @@ void GraphBuilder::register_boundary(Index n) {
   const Index l = loop_of_he_[he];
   HQUAD_ASSERT(l != kInvalid, "boundary node off the boundary");
   loop_nodes_[l].push_back({double(index_in_loop_[he]) + t, n});
+}
+
+void GraphBuilder::splice_into_rim(Index n) {
+  // The rim edge whose span along the loop holds n: its backward dart b -> a
+  // (hole on its left) with n strictly between a and b.
+  const SurfacePoint& sp = nodes_[n].sp;
+  const Index he = sp.kind == SurfacePoint::Kind::Vertex ? m_.vertex_halfedge(sp.element) : sp.element;
+  const Index l = loop_of_he_[he];
+  const double nl = double(m_.boundary_loops()[l].size());
+  const double p = loop_nodes_[l].back().first;  // register_boundary just put n there
+  auto param_of = [&](Index x) {
+    for (const auto& e : loop_nodes_[l])
+      if (e.second == x) return e.first;
+    return -1.0;
+  };
+  for (Index t = 0; t < darts_.size(); ++t) {
+    if (!darts_[t].alive || !darts_[t].hole) continue;
+    const Index d = darts_[t].twin;  // a -> b, forwards
+    const Index a = darts_[d].tail, b = darts_[t].tail;
+    const double pa = param_of(a), pb = param_of(b);
+    if (pa < 0 || pb < 0) continue;
+    const double hi = pb > pa ? pb : pb + nl;  // the span may wrap past the loop's start
+    const double q = p > pa ? p : p + nl;
+    if (q > pa && q < hi) {
+      split_rim_edge(d, n);
+      return;
+    }
+  }
+}
+
+void GraphBuilder::split_rim_edge(Index d, Index n) {
+  // d runs a -> b forwards along the loop (the inside of the surface on its
+  // left); it becomes a -> n and its twin b -> n, and n gets the two darts
+  // back: forwards (angle 0, at a vertex and at an edge point alike) and
+  // backwards (a vertex's fan total, pi at an edge point), as
+  // add_boundary_edges gives them.
+  const Index t = darts_[d].twin;
+  const Index x = Index(darts_.size()), y = x + 1;
+  const SurfacePoint& sp = nodes_[n].sp;
+  const double back = sp.kind == SurfacePoint::Kind::Vertex ? angles_.fan_total(sp.element) : kPi;
+  darts_.push_back({n, d, back, true, true});
+  darts_.push_back({n, t, 0.0, false, true});
+  darts_[d].twin = x;
+  darts_[t].twin = y;
 }
 
 void GraphBuilder::register_flat(Index n) {
@@ -420,6 +467,7 @@ void GraphBuilder::add_boundary_edges() {
       add_edge(a, 0.0, b, bwd_angle(b), false, true);
     }
   }
+  rims_built_ = true;
 }
 
 void GraphBuilder::add_flat_edges() {

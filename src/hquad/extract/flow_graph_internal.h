@@ -93,6 +93,16 @@ class GraphBuilder {
 
   void register_flat(Index n);
 
+  // A node on a boundary loop made after the loop's edges (a feature corner
+  // where a crease meets a rim, a chain vertex added on a rim) is put on the
+  // rim edge that spans it; else it would hang inside the face next to the
+  // rim, joined by its chain only, and that face is folded there whatever
+  // the repair does (cut joint: every round of it).
+  void splice_into_rim(Index n);
+
+  // Splits the rim edge of the loop's forward dart d at node n (between d's ends).
+  void split_rim_edge(Index d, Index n);
+
   // Classifies where a line ends; kInvalid when the end is loose (dangling).
   Index end_node(const SurfacePoint& sp, StopReason why);
 
@@ -258,6 +268,7 @@ class GraphBuilder {
   std::unordered_map<Index, std::vector<std::pair<Index, double>>> vertex_feats_;
   std::vector<std::vector<std::pair<double, Index>>> chain_nodes_;
   std::vector<Index> merged_into_;
+  bool rims_built_ = false;  // the boundary loops' edges are in (add_boundary_edges)
 };
 
 }  // namespace hquad::flow_graph_internal
