@@ -2,9 +2,12 @@
 // a valid output near its target, in a bounded number of rounds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <map>
 
 #include "component_topology.h"
 #include "hquad/errors.h"
@@ -381,4 +384,70 @@ TEST(HardInputs, HundredHolesOfAboutOneSpacingInOneOrTwoRounds) {
   EXPECT_EQ(r.boundary_refinements, 0u) << "no round failed at a rim";
   expect_near_target(r, 5000);
   EXPECT_EQ(find_face_defects(pm.mesh, r.mesh).inverted.size(), 0u);
+}
+
+// A crease that meets a hole ends at a feature corner on the rim. That node
+// was made after the rims' edges (with the chain's own nodes), so it hung
+// inside the face beside the rim, joined by its chain only: the face stayed
+// folded whatever the repair did, and the round was traced again finer
+// around it (cut joint: 3 such refinements in 4 rounds). A cube of 40 x 40
+// squares a side with 20 holes of about a third of the spacing, some on its
+// edges: one fold refinement before, none now, and every output vertex on
+// an input rim lies on an output rim.
+TEST(HardInputs, CreasesEndingOnHolesLeaveNoFoldedFace) {
+  // The unit cube, side by side (x, y, z; low then high), each an n x n grid
+  // of squares cut into two triangles; vertices numbered as first used.
+  const int n = 40;
+  shapes::Shape cube;
+  std::map<std::array<int, 3>, Index> id;
+  auto vertex = [&](int axis, int side, int a, int b) {
+    std::array<int, 3> k{};
+    k[std::size_t(axis)] = side * n;
+    k[std::size_t((axis + 1) % 3)] = a;
+    k[std::size_t((axis + 2) % 3)] = b;
+    auto [it, added] = id.emplace(k, Index(cube.positions.size()));
+    if (added) cube.positions.push_back(Vec3(k[0], k[1], k[2]) / double(n));
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          std::array<Index, 4> q{vertex(axis, side, i, j), vertex(axis, side, i + 1, j),
+                                 vertex(axis, side, i + 1, j + 1), vertex(axis, side, i, j + 1)};
+          if (side == 0) std::reverse(q.begin(), q.end());
+          cube.triangles.push_back({q[0], q[1], q[2]});
+          cube.triangles.push_back({q[0], q[2], q[3]});
+        }
+  const PreparedMesh pm = prepare_mesh(shapes::with_holes(cube, 20, 0.01).poly());
+  ASSERT_EQ(pm.mesh.boundary_loops().size(), 19u);  // two holes run into one
+  RemeshOptions o;
+  o.target_vertices = 2000;
+  const RemeshResult r = remesh(pm, cli_default_constraints(pm, 2000), o);
+  expect_valid(pm, r);
+  EXPECT_FALSE(r.features_dropped);
+  EXPECT_EQ(r.fold_refinements, 0u);
+  EXPECT_EQ(find_face_defects(pm.mesh, r.mesh).inverted.size(), 0u);
+  // Output edges used by one face only: the output's rims.
+  std::map<std::pair<Index, Index>, int> uses;
+  for (Index f = 0; f < r.mesh.num_faces(); ++f) {
+    const Index* face = r.mesh.face(f);
+    const std::size_t n = r.mesh.face_size(f);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Index a = face[k], b = face[(k + 1) % n];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  std::vector<char> on_output_rim(r.mesh.num_vertices(), 0);
+  for (const auto& [e, n] : uses)
+    if (n == 1) on_output_rim[e.first] = on_output_rim[e.second] = 1;
+  std::size_t off_rim = 0;
+  for (Index v = 0; v < r.mesh.num_vertices(); ++v) {
+    const SurfacePoint& sp = r.vertex_points[v];
+    const bool on_input_rim = sp.kind == SurfacePoint::Kind::Vertex ? pm.mesh.is_boundary_vertex(sp.element)
+                              : sp.kind == SurfacePoint::Kind::Edge ? pm.mesh.twin(sp.element) == kInvalid
+                                                                     : false;
+    if (on_input_rim && !on_output_rim[v]) ++off_rim;
+  }
+  EXPECT_EQ(off_rim, 0u) << "output vertices on an input rim but inside the output";
 }
