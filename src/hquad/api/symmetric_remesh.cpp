@@ -287,6 +287,13 @@ RemeshOptions part_options(const SymmetricPart& part, RemeshOptions options) {
   // finer, which the local refinement by boundary loops would put off round
   // after round (octopus about y: exit 4 with it).
   options.refine_near_boundary_defects = false;
+  // A crease crossing the plane ends at the seam on the part only: its
+  // corner there is no corner of the whole surface, and the seam is mended
+  // after the mirror (mend_seam_corners). Spliced into the seam it changed
+  // the octopus about y at 300 and 400 vertices from 3,942 and 2,637 output
+  // vertices to 4,558 and 4,667, and the seam was no longer coarse enough to
+  // need the finer part run the tests expect.
+  options.extraction.splice_rim_corners = false;
   // A part cut by the seam (half an eye) is no part of the input: a
   // minimal mesh or a spacing of its own there can leave an edge across it
   // between two seam vertices, which no mirror welds (octopus about y at

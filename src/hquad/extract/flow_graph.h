@@ -34,6 +34,13 @@ struct ExtractOptions {
   /// spacing to a feature node it is joined to is contracted into it, so no
   /// sliver is left between a crease and a line running next to it. Default 0.45.
   double feature_contract = 0.45;
+  /// A node made on a boundary loop after the loop's edges (a feature corner
+  /// where a crease meets the rim) is spliced into the rim edge that spans
+  /// it, so it is a vertex of the output's boundary. Off for the part of a
+  /// symmetric remesh, whose rims are mostly the seam: a crease crossing the
+  /// plane does not end there on the whole surface, and the seam's corners
+  /// are mended after the mirror (mend_seam_corners). Default true.
+  bool splice_rim_corners = true;
 };
 
 struct ExtractStats {

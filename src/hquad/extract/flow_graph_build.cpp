@@ -36,7 +36,7 @@ Index GraphBuilder::shared_node(const SurfacePoint& sp, NodeKind kind) {
   shared_.emplace(key, n);
   if (boundary) {
     register_boundary(n);
-    if (rims_built_) splice_into_rim(n);
+    if (rims_built_ && opt_.splice_rim_corners) splice_into_rim(n);
   }
   if (kind == NodeKind::Flat) register_flat(n);
   if (feat_ && on_feature(sp)) register_feature(n);

@@ -92,7 +92,11 @@ Index GraphBuilder::sliver_edge(const std::vector<Index>& face) const {
     if (odd != kInvalid) return kInvalid;
     odd = d;
   }
-  if (odd == kInvalid || darts_[odd].hole) return kInvalid;
+  // A rim edge is never the one dropped, from either side: it is the
+  // surface's boundary, and dropping it opens the hole into the face beside
+  // it (a chain ending on the rim at both ends of one rim edge, after
+  // splice_into_rim, made such a face; the octopus about y lost a seam loop).
+  if (odd == kInvalid || darts_[odd].hole || darts_[darts_[odd].twin].hole) return kInvalid;
   const Index tw = darts_[odd].twin;
   if (std::find(face.begin(), face.end(), tw) != face.end()) return kInvalid;  // a bridge
   const Index na = darts_[odd].tail, nb = darts_[tw].tail;

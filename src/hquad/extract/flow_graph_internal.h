@@ -223,7 +223,8 @@ class GraphBuilder {
   void trace_faces(ExtractResult& r);
 
   // The one edge of a face that is not along a feature chain, when every node
-  // of the face lies within a tenth of the spacing of it; else kInvalid.
+  // of the face lies within a tenth of the spacing of it; else kInvalid (also
+  // when that edge is a rim edge, which must stay).
   Index sliver_edge(const std::vector<Index>& face) const;
 
   // A face that visits a node twice (a ring of lines joined to the rest at one
