@@ -24,6 +24,7 @@ GraphBuilder::GraphBuilder(const TriMesh& m, const VertexData<double>& u, const 
       index_in_loop_[m.boundary_loops()[l][k]] = k;
     }
   loop_nodes_.resize(m.boundary_loops().size());
+  rim_darts_.resize(m.boundary_loops().size());
   flat_nodes_.resize(flat_sets_.size());
   order_flat_sets();
   if (feat_) index_features();

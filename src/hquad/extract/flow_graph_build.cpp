@@ -55,6 +55,7 @@ void GraphBuilder::register_boundary(Index n) {
   const Index l = loop_of_he_[he];
   HQUAD_ASSERT(l != kInvalid, "boundary node off the boundary");
   loop_nodes_[l].push_back({double(index_in_loop_[he]) + t, n});
+  loop_param_.emplace(n, loop_nodes_[l].back().first);
 }
 
 void GraphBuilder::splice_into_rim(Index n) {
@@ -64,25 +65,22 @@ void GraphBuilder::splice_into_rim(Index n) {
   const Index he = sp.kind == SurfacePoint::Kind::Vertex ? m_.vertex_halfedge(sp.element) : sp.element;
   const Index l = loop_of_he_[he];
   const double nl = double(m_.boundary_loops()[l].size());
-  const double p = loop_nodes_[l].back().first;  // register_boundary just put n there
-  auto param_of = [&](Index x) {
-    for (const auto& e : loop_nodes_[l])
-      if (e.second == x) return e.first;
-    return -1.0;
-  };
-  for (Index t = 0; t < darts_.size(); ++t) {
-    if (!darts_[t].alive || !darts_[t].hole) continue;
-    const Index d = darts_[t].twin;  // a -> b, forwards
-    const Index a = darts_[d].tail, b = darts_[t].tail;
-    const double pa = param_of(a), pb = param_of(b);
-    if (pa < 0 || pb < 0) continue;
+  const double p = loop_param_.at(n);
+  // Only this loop's rim edges are looked at, so a splice costs the same
+  // whatever the number of loops (issue 12). The spans are disjoint; should
+  // two hold n (nodes at one parameter), the one with the first hole dart
+  // is taken, as a scan of all darts would.
+  Index best = kInvalid;
+  for (const Index d : rim_darts_[l]) {
+    const Index t = darts_[d].twin;  // d: a -> b forwards, t: b -> a with the hole on its left
+    const double pa = loop_param_.at(darts_[d].tail), pb = loop_param_.at(darts_[t].tail);
     const double hi = pb > pa ? pb : pb + nl;  // the span may wrap past the loop's start
     const double q = p > pa ? p : p + nl;
-    if (q > pa && q < hi) {
-      split_rim_edge(d, n);
-      return;
-    }
+    if (q > pa && q < hi && (best == kInvalid || t < darts_[best].twin)) best = d;
   }
+  if (best == kInvalid) return;
+  split_rim_edge(best, n);
+  rim_darts_[l].push_back(Index(darts_.size()) - 1);  // n -> b, the other half
 }
 
 void GraphBuilder::split_rim_edge(Index d, Index n) {
@@ -464,6 +462,7 @@ void GraphBuilder::add_boundary_edges() {
     };
     for (std::size_t i = 0; i < k; ++i) {
       const Index a = all[i].second, b = all[(i + 1) % k].second;
+      rim_darts_[l].push_back(Index(darts_.size()));
       add_edge(a, 0.0, b, bwd_angle(b), false, true);
     }
   }

@@ -270,6 +270,10 @@ class GraphBuilder {
   std::vector<std::vector<std::pair<double, Index>>> chain_nodes_;
   std::vector<Index> merged_into_;
   bool rims_built_ = false;  // the boundary loops' edges are in (add_boundary_edges)
+  // Per boundary loop, the forward darts of its rim edges (splice_into_rim
+  // adds the halves it makes); per boundary node, its parameter along its loop.
+  std::vector<std::vector<Index>> rim_darts_;
+  std::unordered_map<Index, double> loop_param_;
 };
 
 }  // namespace hquad::flow_graph_internal
