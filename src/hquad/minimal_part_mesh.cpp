@@ -69,8 +69,21 @@ class Collapser {
       }
   }
 
-  void run(Index target, double min_cos) {
+  // `relaxed`: a face need only face the mean of its corners' input
+  // normals, and a closed part must keep a quarter of its input volume.
+  void run(Index target, double min_cos, bool relaxed = false) {
     min_cos_ = min_cos;
+    relaxed_ = relaxed;
+    if (relaxed && !volume_known_) {
+      // The volume the strict collapses left (a thin part's is already far
+      // below the input's), kept from here on.
+      volume_known_ = true;
+      closed_ = true;
+      for (std::size_t f = 0; f < faces_.size() && closed_; ++f)
+        for (int i = 0; i < 3; ++i)
+          if (alive_[f] && edge_faces(faces_[f][i], faces_[f][(i + 1) % 3]) != 2) closed_ = false;
+      volume0_ = volume_ = live_volume();
+    }
     for (Index v = 0; v < p_.size(); ++v) queue_edges_of(v);
     while (vertices_ > target && !heap_.empty()) {
       const Candidate c = heap_.top();
@@ -80,6 +93,8 @@ class Collapser {
       collapse(c.from, c.to);
     }
   }
+
+  Index vertices() const { return vertices_; }
 
   std::vector<Triangle> faces() const {
     std::vector<Triangle> out;
@@ -147,10 +162,14 @@ class Collapser {
     std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
     if (common.size() != std::size_t(shared)) return false;
     if (live_faces_ <= std::size_t(shared)) return false;
+    double delta = 0;  // the closed part's volume change (relaxed only)
     for (Index f : vf_[a]) {
       if (!alive_[f]) continue;
       Triangle t = faces_[f];
-      if (std::find(t.begin(), t.end(), b) != t.end()) continue;
+      if (std::find(t.begin(), t.end(), b) != t.end()) {
+        delta -= tet_volume(t);
+        continue;
+      }
       const Vec3 before = normal2(t);
       for (Index& v : t)
         if (v == a) v = b;
@@ -158,8 +177,13 @@ class Collapser {
       const double la = after.norm(), lb = before.norm();
       if (!(la > 1e-12 * lb) || !(la > 0)) return false;
       if (after.dot(before) < min_cos_ * la * lb) return false;
-      for (Index v : t)
-        if (!(after.dot(normal_[v]) > 0)) return false;
+      if (relaxed_) {
+        if (!(after.dot(normal_[t[0]] + normal_[t[1]] + normal_[t[2]]) > 0)) return false;
+        delta += tet_volume(t) - tet_volume(faces_[f]);
+      } else {
+        for (Index v : t)
+          if (!(after.dot(normal_[v]) > 0)) return false;
+      }
       Triangle key = t;
       std::sort(key.begin(), key.end());
       for (Index g : vf_[b]) {
@@ -169,10 +193,32 @@ class Collapser {
         if (other == key) return false;
       }
     }
+    if (relaxed_ && closed_ && volume0_ > 0 && !(volume_ + delta > 0.25 * volume0_)) return false;
     return true;
   }
 
+  double tet_volume(const Triangle& t) const { return p_[t[0]].dot(p_[t[1]].cross(p_[t[2]])) / 6.0; }
+
+  double live_volume() const {
+    double v = 0;
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      if (alive_[f]) v += tet_volume(faces_[f]);
+    return v;
+  }
+
   void collapse(Index a, Index b) {
+    if (relaxed_) {
+      // The faces on a-b go, the others on a move to b.
+      for (Index f : vf_[a]) {
+        if (!alive_[f]) continue;
+        Triangle t = faces_[f];
+        volume_ -= tet_volume(t);
+        if (std::find(t.begin(), t.end(), b) != t.end()) continue;
+        for (Index& v : t)
+          if (v == a) v = b;
+        volume_ += tet_volume(t);
+      }
+    }
     for (Index f : vf_[a]) {
       if (!alive_[f]) continue;
       Triangle& t = faces_[f];
@@ -207,6 +253,9 @@ class Collapser {
   Index vertices_ = 0;
   std::size_t live_faces_ = 0;
   double min_cos_ = 0.5;
+  bool relaxed_ = false, closed_ = false, volume_known_ = false;
+  double volume0_ = 0, volume_ = 0;  // at the first relaxed run, now
+
 };
 
 }  // namespace
@@ -237,7 +286,11 @@ std::vector<Triangle> minimal_part_mesh(const TriMesh& m, Index component, const
   for (Index v : global) positions.push_back(m.position(v));
   Collapser c(std::move(positions), std::move(faces));
   const double pi = std::acos(-1.0);
-  c.run(std::max<Index>(4, options.target_vertices), std::cos(options.max_normal_turn_deg * pi / 180.0));
+  const Index target = std::max<Index>(4, options.target_vertices);
+  c.run(target, std::cos(options.max_normal_turn_deg * pi / 180.0));
+  if (options.relax_turn)
+    for (double deg : {90.0, 120.0, 150.0})
+      if (c.vertices() > target && deg > options.max_normal_turn_deg) c.run(target, std::cos(deg * pi / 180.0), true);
   std::vector<Triangle> out = c.faces();
   for (Triangle& t : out)
     for (Index& v : t) v = global[v];

@@ -24,6 +24,14 @@ struct MinimalPartOptions {
   /// many degrees (finite, in (0, 180)): beyond a right angle a face would
   /// face inwards. Default 60.
   double max_normal_turn_deg = 60.0;
+  /// Where the collapses stop above target_vertices, go on with that bound
+  /// raised to 90, 120 and 150 degrees in turn, each face facing the mean
+  /// of its corners' input normals (not each of them: a thin part's rim
+  /// normals stop every collapse across it) and a closed part keeping a
+  /// quarter of the volume the 60 degree collapses left, so outwards. For a part given fewer vertices
+  /// than a small target can spare (ogre at 300: 36 studs that stop at 8 to
+  /// 13 vertices, 4 asked; the octopus's eyes at 23 to 29 for 8). Default off.
+  bool relax_turn = false;
 };
 
 /// The triangles of input component `component` of `m` after the collapses,

@@ -11,6 +11,7 @@
 #include "hquad/remesh_deviation.h"
 #include "hquad/remesh_option_checks.h"
 #include "hquad/remesh_spacing.h"
+#include "hquad/vertex_floor.h"
 
 namespace hquad {
 
@@ -37,6 +38,9 @@ VertexData<double> sizing_on_refined(const TriMesh& input, const RefinedInput& f
   return out;
 }
 
+// The miss of the target count every default run stays within (README).
+constexpr double kCountPromise = 0.10;
+
 // The rounds, and once more for a scaled target when the output after the
 // post-processes is still off target by more than the tolerance (the rounds
 // steer by the extraction's count; joining T-junctions, the repair and kept
@@ -49,10 +53,15 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
   const double got = double(r.mesh.num_vertices());
   if (std::abs(got - target) <= options.final_count_tolerance * target || !(got > 0)) return r;
   // A run that needed most of its rounds (topology retries, fold
-  // refinements) is a hard surface where a second run mostly doubles the time.
+  // refinements) is a hard surface where a second run mostly doubles the time,
+  // unless the first missed the promised band (kCountPromise): at small
+  // targets the failed rounds leave the first round's count (octopus at 300:
+  // 360, beetle: 520), which no correction ever followed.
   // Quads only has no such exception: its net is twice as coarse, so thin
   // parts use up the rounds more often, and its count must hold all the same.
-  if (2 * r.attempts > options.max_attempts && !options.quads_only) return r;
+  if (2 * r.attempts > options.max_attempts && !options.quads_only &&
+      std::abs(got - target) <= kCountPromise * target)
+    return r;
   RemeshOptions again = options;
   again.target_vertices = std::size_t(std::clamp(std::round(target * target / got), 4.0, 1e8));
   if (again.target_vertices == options.target_vertices) return r;
@@ -137,9 +146,15 @@ RemeshResult remesh_with_field(const PreparedMesh& input, VertexData<double> u, 
   if (!(options.max_deviation >= 0) || !std::isfinite(options.max_deviation) || options.max_deviation >= 1)
     throw OptionError("max deviation must be a fraction of the bounding-box diagonal in [0, 1) (got " +
                       std::to_string(options.max_deviation) + ")");
-  if (options.max_deviation == 0) return remesh_once(input, std::move(u), options);
-  if (options.deviation_samples < 1) throw OptionError("deviation samples must be at least 1");
-  return remesh_within_deviation(input, options, [&](const RemeshOptions& o) { return remesh_once(input, u, o); });
+  RemeshResult r;
+  if (options.max_deviation == 0) {
+    r = remesh_once(input, std::move(u), options);
+  } else {
+    if (options.deviation_samples < 1) throw OptionError("deviation samples must be at least 1");
+    r = remesh_within_deviation(input, options, [&](const RemeshOptions& o) { return remesh_once(input, u, o); });
+  }
+  r.vertex_floor = vertex_floor(input.mesh);
+  return r;
 }
 
 VertexData<double> pipeline_sizing(const PreparedMesh& input, const VertexData<double>& u,

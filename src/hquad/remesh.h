@@ -308,6 +308,10 @@ struct RemeshResult {
   std::size_t minimal_parts = 0;
   /// Minor parts traced with a spacing of their own (RemeshOptions::part_vertices).
   std::size_t own_spacing_parts = 0;
+  /// The fewest vertices any valid output of the input has (vertex_floor.h:
+  /// every component at least its smallest valid mesh); a target below it
+  /// cannot be met, and the CLI warns.
+  std::size_t vertex_floor = 0;
   /// With RemeshOptions::max_deviation: the two-sided distance measured on
   /// the output, as fractions of the bounding-box diagonal, and the rounds
   /// it took (0 and 0 without a bound).

@@ -188,7 +188,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   // (`bracket` false).
   double h_dense = 0, h_sparse = std::numeric_limits<double>::infinity();
   auto correct_spacing = [&](double count, double fixed, bool bracket) {
-    const double want = double(options.target_vertices) - fixed;
+    const double want = shared_target_vertices(double(options.target_vertices), fixed);
     const double net = count - fixed;
     if (!bracket) {
       h_dense = 0;
@@ -222,7 +222,8 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     collapse_short_edges(ex.mesh, ex.vertex_points, ex.straight_vertices, 1e-6 * h, &ex.features);
     // Parts far below one spacing: their minimal meshes, whatever the net
     // made of them.
-    RoundParts round_parts = substitute_minimal_parts(m, parts, minimal_meshes, ex);
+    RoundParts round_parts =
+        substitute_minimal_parts(m, parts, minimal_meshes, ex, fixed_h ? 0.0 : net_target_vertices(options));
     std::size_t minimal_now = round_parts.minimal, minimal_upfront = round_parts.minimal;
     const std::size_t own_now = round_parts.own;
     std::vector<char>& not_shared = round_parts.not_shared;

@@ -8,14 +8,28 @@
 
 namespace hquad::remesh_detail {
 
-const std::vector<Triangle>& MinimalPartMeshes::get(Index c, double vertices) {
+const std::vector<Triangle>& MinimalPartMeshes::get(Index c, double vertices, Index fewest, bool relax) {
   MinimalPartOptions mo;
-  mo.target_vertices = Index(std::clamp(std::round(vertices), double(min_vertices_), 1e9));
-  auto it = meshes_.find({c, mo.target_vertices});
-  if (it == meshes_.end())
-    it = meshes_.emplace(std::make_pair(c, mo.target_vertices), minimal_part_mesh(m_, c, mo)).first;
+  mo.target_vertices = Index(std::clamp(std::round(vertices), double(std::max<Index>(4, fewest)), 1e9));
+  // Fewer than min_vertices only for a share of a small target, which the
+  // collapses should reach (min_vertices stay as they were).
+  mo.relax_turn = relax || mo.target_vertices < min_vertices_;
+  const Key key{c, mo.target_vertices, mo.relax_turn};
+  auto it = meshes_.find(key);
+  if (it == meshes_.end()) it = meshes_.emplace(key, minimal_part_mesh(m_, c, mo)).first;
   return it->second;
 }
+
+namespace {
+
+std::size_t used_vertices(const std::vector<Triangle>& tris) {
+  std::vector<Index> v;
+  for (const Triangle& t : tris) v.insert(v.end(), t.begin(), t.end());
+  std::sort(v.begin(), v.end());
+  return std::size_t(std::unique(v.begin(), v.end()) - v.begin());
+}
+
+}  // namespace
 
 std::size_t substitute_parts(const TriMesh& m, const std::vector<char>& replace,
                              const std::vector<std::vector<Triangle>>& tris, ExtractResult& ex) {
@@ -27,7 +41,7 @@ std::size_t substitute_parts(const TriMesh& m, const std::vector<char>& replace,
 }
 
 RoundParts substitute_minimal_parts(const TriMesh& m, const PartSpacings& parts, MinimalPartMeshes& meshes,
-                                    ExtractResult& ex) {
+                                    ExtractResult& ex, double target) {
   RoundParts r;
   r.not_shared.assign(m.num_components(), 0);
   if (!parts.any()) return r;
@@ -38,9 +52,18 @@ RoundParts substitute_minimal_parts(const TriMesh& m, const PartSpacings& parts,
     r.own += parts.kind[c] == PartSpacing::Own;
     if (parts.kind[c] != PartSpacing::Minimal) continue;
     replace[c] = 1;
-    tris[c] = meshes.get(c, parts.net_vertices[c]);
+    // Below minimal_part_vertices only where classify_parts shared a small
+    // target out among many parts.
+    tris[c] = meshes.get(c, parts.net_vertices[c], Index(std::min(parts.net_vertices[c], 1e9)), false);
     ++r.minimal;
   }
+  double excess = 0;
+  for (Index c = 0; c < m.num_components(); ++c)
+    if (replace[c]) excess += std::max(0.0, double(used_vertices(tris[c])) - parts.net_vertices[c]);
+  if (target > 0 && excess > 0.05 * target)
+    for (Index c = 0; c < m.num_components(); ++c)
+      if (replace[c] && double(used_vertices(tris[c])) > parts.net_vertices[c])
+        tris[c] = meshes.get(c, parts.net_vertices[c], Index(std::min(parts.net_vertices[c], 1e9)), true);
   if (r.minimal > 0) substitute_parts(m, replace, tris, ex);
   return r;
 }

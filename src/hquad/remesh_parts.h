@@ -6,6 +6,7 @@
 // follow h, so the spacing correction leaves them out). Internal to the
 // pipeline, not part of the library's API.
 #include <map>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -25,12 +26,18 @@ class MinimalPartMeshes {
   MinimalPartMeshes(const TriMesh& m, Index min_vertices) : m_(m), min_vertices_(min_vertices) {}
   /// The minimal mesh of component `c` with about `vertices` vertices
   /// (rounded, at least min_vertices), as input vertex ids.
-  const std::vector<Triangle>& get(Index c, double vertices);
+  const std::vector<Triangle>& get(Index c, double vertices) { return get(c, vertices, min_vertices_, false); }
+  /// The same with at least `fewest` vertices instead (and 4, the
+  /// tetrahedron), and with `relax` the collapses' turn bound raised where
+  /// they stop above the count (MinimalPartOptions::relax_turn): a part
+  /// given its share of a small target.
+  const std::vector<Triangle>& get(Index c, double vertices, Index fewest, bool relax);
 
  private:
   const TriMesh& m_;
   Index min_vertices_;
-  std::map<std::pair<Index, Index>, std::vector<Triangle>> meshes_;
+  using Key = std::tuple<Index, Index, bool>;  // component, vertices, relax_turn
+  std::map<Key, std::vector<Triangle>> meshes_;
 };
 
 /// substitute_input_components on the extraction `ex` (its mesh, points,
@@ -51,9 +58,13 @@ struct RoundParts {
 };
 
 /// Parts far below one spacing (PartSpacing::Minimal in `parts`) get their
-/// minimal meshes in `ex`, whatever the net made of them.
+/// minimal meshes in `ex`, whatever the net made of them. Where the
+/// collapses stop so far above the counts asked that the excess is more
+/// than 5% of `target` (the net's target count; 0 = none: a given spacing),
+/// those stopped early are made with the turn bound relaxed: the octopus's
+/// three eyes stop at 23 to 29 vertices for 8 each, 54 of a target of 300.
 RoundParts substitute_minimal_parts(const TriMesh& m, const PartSpacings& parts, MinimalPartMeshes& meshes,
-                                    ExtractResult& ex);
+                                    ExtractResult& ex, double target = 0);
 
 /// A minor part whose net still wraps it (less than
 /// o.minor_net_facing of its area facing as the input: its sheets closer

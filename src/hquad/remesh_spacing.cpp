@@ -7,6 +7,7 @@
 #include "hquad/mesh/ring_signs.h"
 #include "hquad/postprocess/pair_odd_faces.h"
 #include "hquad/postprocess/split_into_quads.h"
+#include "hquad/vertex_floor.h"
 
 namespace hquad {
 
@@ -72,6 +73,11 @@ Classified classify_parts(const TriMesh& m, const SpacingField& sf, const std::v
   p.minor.assign(nc, 0);
   p.shared_vertices.assign(nc, 0);
   if (nc < 2 || !spaces_parts(o)) return p;
+  std::vector<double> part_floor(nc, 0);
+  for (Index c = 0; c < nc; ++c) {
+    const TriMesh::ComponentInfo& info = m.components()[c];
+    part_floor[c] = double(smallest_mesh_vertices(info.euler_characteristic, info.boundary_loops));
+  }
   p.raw_vertices = net_vertices_per_component(m, sf);
   p.net_vertices = p.raw_vertices;
   const Index big = Index(std::max_element(area.begin(), area.end()) - area.begin());
@@ -81,22 +87,33 @@ Classified classify_parts(const TriMesh& m, const SpacingField& sf, const std::v
   // size) makes every small part look finely curved.
   const double density = p.raw_vertices[big] / largest;
   for (Index c = 0; c < nc; ++c) p.shared_vertices[c] = area[c] * density;
-  std::vector<Index> candidates;
+  std::vector<Index> candidates, minimal;
   for (Index c = 0; c < nc; ++c) {
     if (!(area[c] <= o.minor_part_area * largest)) continue;
     p.minor[c] = 1;
     if (p.shared_vertices[c] < o.minimal_part_below) {
       p.kind[c] = PartSpacing::Minimal;
       p.net_vertices[c] = double(o.minimal_part_vertices);
+      minimal.push_back(c);
     } else if (p.raw_vertices[c] < o.part_vertices) {
       candidates.push_back(c);
     }
   }
   // All of them together get at most half of the target's count: parts
   // beyond that are spaced as the rest (a model of many small parts).
+  // The minimal meshes first: beyond that half (ogre at 300 vertices: 43
+  // parts of 8, 344 vertices) each gets its share, down to the fewest a
+  // valid mesh of it has (part_floor), and the parts with a spacing of
+  // their own share what they leave.
   double wanted = o.part_vertices;
   if (o.target_vertices > 0 && !(o.spacing > 0)) {
-    const double budget = 0.5 * net_target_vertices(o);
+    double budget = 0.5 * net_target_vertices(o);
+    if (double(minimal.size()) * double(o.minimal_part_vertices) > budget) {
+      const double share = budget / double(minimal.size());
+      for (Index c : minimal) p.net_vertices[c] = std::max(part_floor[c], std::floor(share));
+    }
+    for (Index c : minimal) budget -= p.net_vertices[c];
+    budget = std::max(budget, 0.0);
     if (double(candidates.size()) * wanted > budget) wanted = budget / double(candidates.size());
   }
   for (Index c : candidates) {
@@ -270,6 +287,8 @@ std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<Surfa
   return out;
 }
 
+double shared_target_vertices(double target, double fixed) { return std::max(target - fixed, 0.25 * target); }
+
 bool spaces_parts(const RemeshOptions& o) { return o.part_vertices > 0 && !o.quads_only; }
 
 bool split_every_face(const RemeshOptions& o) {
@@ -331,7 +350,7 @@ double first_spacing(const TriMesh& m, const DirectionalCurvature* curvature, co
     double shared = 0;
     for (Index c = 0; c < m.num_components(); ++c)
       if (parts.kind[c] == PartSpacing::Shared) shared += n[c];
-    const double rest = net_target_vertices(options) - parts.fixed_vertices();
+    const double rest = shared_target_vertices(net_target_vertices(options), parts.fixed_vertices());
     if (!(shared > 0) || !(rest > 0)) break;
     const double next = h * std::sqrt(shared / rest);
     if (next == h) break;

@@ -103,6 +103,14 @@ void refine_around(const TriMesh& m, const std::vector<SurfacePoint>& points, co
 std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<SurfacePoint>& points,
                                        const std::vector<Index>& vertices, double radius);
 
+/// The vertices the parts that follow h should get when `fixed` of the
+/// `target` go to parts that do not (spacings of their own, minimal
+/// meshes): the rest, but at least a quarter of the target. Where the
+/// fixed parts take nearly all of it (a target near the input's vertex
+/// floor) the rest still gets a net of its own instead of a spacing ever
+/// coarser (or a spacing correction with nothing to aim at).
+double shared_target_vertices(double target, double fixed);
+
 /// Minor parts get spacings of their own and minimal meshes
 /// (RemeshOptions::part_vertices > 0), not with quads_only: its split or
 /// pairing of the minimal meshes' triangles and its coarser main net undid

@@ -77,6 +77,37 @@ TEST(MinimalPartMesh, FlatPartKeepsFacingTheInputAtEveryCorner) {
   EXPECT_TRUE(check_mesh(as_mesh(m, tris)).manifold());
 }
 
+// With relax_turn the pebble above goes on past the 60 degree bound
+// towards the vertices asked for (a small target's share), every face
+// facing the mean of the input's normals at its corners, closed and with a
+// quarter of the volume the strict collapses left at least.
+TEST(MinimalPartMesh, RelaxedTurnGoesOnTowardsTheTarget) {
+  shapes::Shape s = shapes::icosphere(3);
+  for (Vec3& p : s.positions) p.z() *= 0.1;
+  const TriMesh m = s.mesh();
+  MinimalPartOptions o;
+  o.target_vertices = 4;
+  const std::vector<Triangle> strict = minimal_part_mesh(m, 0, o);
+  o.relax_turn = true;
+  const std::vector<Triangle> tris = minimal_part_mesh(m, 0, o);
+  EXPECT_LT(used_vertices(tris), used_vertices(strict) / 2)
+      << "stopped at " << used_vertices(strict) << " without relax_turn";
+  EXPECT_GT(signed_volume(m, tris), 0.25 * signed_volume(m, strict));
+  std::vector<Vec3> normal(m.num_vertices(), Vec3::Zero());
+  for (Index f = 0; f < m.num_faces(); ++f)
+    for (Index v : m.triangle(f)) normal[v] += m.face_vector_area(f).normalized();
+  for (const Triangle& t : tris) {
+    const Vec3 n = (m.position(t[1]) - m.position(t[0])).cross(m.position(t[2]) - m.position(t[0]));
+    Vec3 mean = Vec3::Zero();
+    for (Index v : t) mean += normal[v].normalized();
+    EXPECT_GT(n.dot(mean), 0);
+  }
+  const MeshCheck c = check_mesh(as_mesh(m, tris));
+  EXPECT_TRUE(c.manifold() && c.closed());
+  EXPECT_EQ(c.euler_characteristic(), 2);
+  EXPECT_EQ(minimal_part_mesh(m, 0, o), tris) << "not deterministic";
+}
+
 // The tetrahedron is as small as a closed mesh gets: collapsing an edge
 // would leave two coincident triangles. A single triangle stays.
 TEST(MinimalPartMesh, TetrahedronAndTriangleStayAsTheyAre) {

@@ -151,3 +151,30 @@ TEST(SmallParts, TheTargetCountsPartsWithASpacingOfTheirOwn) {
     EXPECT_NEAR(double(r.mesh.num_vertices()), double(target), 0.1 * double(target));
   }
 }
+
+// The target counts every part, also where the specks' minimal meshes of
+// minimal_part_vertices would take more than it: 40 specks of 8 vertices
+// are 320 of a target of 300 (the sphere got a net of 81 vertices, 401 in
+// all). Each speck gets its share down to a tetrahedron, and the sphere
+// the rest.
+TEST(SmallParts, ManySpecksAtASmallTargetShareItWithTheRest) {
+  shapes::Shape s = shapes::icosphere(4);
+  for (int k = 0; k < 40; ++k)
+    shapes::append(s, shapes::icosphere(2), Vec3(1.5 + 0.2 * (k % 10), 0.2 * (k / 10), 0.5), Vec3(0.015, 0.015, 0.015));
+  const PreparedMesh pm = prepare_mesh(s.poly());
+  ASSERT_EQ(pm.mesh.num_components(), 41u);
+  RemeshOptions o;
+  o.target_vertices = 300;
+  const RemeshResult r = remesh(pm, auto_constraints(pm.mesh).constraints, o);
+  expect_valid(pm, r);
+  expect_components_kept(pm, r);
+  EXPECT_EQ(r.minimal_parts, 40u);
+  EXPECT_NEAR(double(r.mesh.num_vertices()), 300.0, 30.0) << "the target counts every part";
+  EXPECT_EQ(r.vertex_floor, 41u * 4u);
+  const PartStats st = part_stats(pm, r);
+  for (Index c = 0; c < pm.mesh.num_components(); ++c) {
+    if (pm.mesh.components()[c].vertices > 200) continue;
+    EXPECT_GE(st.vertices[c], 4u) << "part " << c;
+    EXPECT_GT(st.volume[c], 0) << "part " << c;
+  }
+}

@@ -1,6 +1,5 @@
 #include "hquad/api/remesh_runs.h"
 
-#include <optional>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +18,7 @@
 #include "hquad/remesh_spacing.h"
 #include "hquad/spacing/curvature.h"
 #include "hquad/symmetry/mirror_and_weld.h"
+#include "hquad/vertex_floor.h"
 
 namespace hquad::api {
 namespace {
@@ -112,7 +112,9 @@ double h_estimate(const PreparedMesh& pm, const std::vector<PlannedRun>& plan, c
                                    : area_spacing(surface_area(pm.mesh), double(o0.target_vertices));
 }
 
-void warn_about(const RemeshResult& r, const Progress& progress) {
+void warn_about(const RemeshResult& r, const RemeshOptions& o, std::size_t components, const Progress& progress) {
+  const std::string floor = vertex_floor_warning(r, o, components);
+  if (!floor.empty()) progress.report_note(floor);
   if (r.features_dropped)
     progress.report_note("warning: no valid mesh could be built along the feature chains; features were not kept");
   if (r.failed_components_kept)
@@ -241,8 +243,10 @@ RemeshRunsResult run_symmetric(const LoadedMesh& mesh, const RemeshRequest& requ
                            std::to_string(r.check.euler_characteristic()) + " where the input has " +
                            std::to_string(part.input_boundary_loops) + " and " + std::to_string(part.input_euler) +
                            ": the input's topology is not symmetric about the plane");
+    // The floor is the whole input's, not the part's.
+    r.vertex_floor = vertex_floor(mesh.prepared.mesh);
     RemeshRunRecord rec{run, std::move(r), 0};
-    warn_about(rec.result, progress);
+    warn_about(rec.result, run.options, mesh.prepared.mesh.num_components(), progress);
     on_run(rec);
     out.runs.push_back(std::move(rec));
   }
@@ -322,7 +326,7 @@ RemeshRunsResult run_all(const LoadedMesh& mesh, const RemeshRequest& request, c
     o.curvature = curvature;
     o.input_grid = input_grid;
     RemeshRunRecord rec{run, remesh_with_field(pm, out.field.u, o), 0};
-    warn_about(rec.result, progress);
+    warn_about(rec.result, run.options, pm.mesh.num_components(), progress);
     on_run(rec);
     out.runs.push_back(std::move(rec));
   }

@@ -124,6 +124,19 @@ std::string remesh_summary(const RemeshResult& r) {
                               : std::string());
 }
 
+bool below_vertex_floor(const RemeshResult& r, const RemeshOptions& o) {
+  return !(o.spacing > 0) && o.target_vertices > 0 && o.target_vertices < r.vertex_floor;
+}
+
+std::string vertex_floor_warning(const RemeshResult& r, const RemeshOptions& o, std::size_t components) {
+  if (!below_vertex_floor(r, o)) return {};
+  return "warning: the target of " + std::to_string(o.target_vertices) + " vertices is below " +
+         std::to_string(r.vertex_floor) + ", the fewest the input's " + std::to_string(components) +
+         " components can be written with (each at least its smallest valid mesh: 4 vertices for a closed part, "
+         "more for handles and rims); the output has " + std::to_string(r.mesh.num_vertices()) +
+         " (give a target of at least " + std::to_string(r.vertex_floor) + ", or remove small parts)";
+}
+
 Json repairs_report(const RepairReport& r) {
   Json j = Json::object();
   for (const RepairRow& row : kRepairRows) j[row.key] = r.*row.count;
@@ -280,6 +293,8 @@ Json remesh_report(const LoadedMesh& mesh, const RemeshRequest& request, const R
               {"input_components_kept", r.input_components_kept},
               {"minimal_parts", r.minimal_parts},
               {"own_spacing_parts", r.own_spacing_parts},
+              {"vertex_floor", r.vertex_floor},
+              {"below_vertex_floor", below_vertex_floor(r, result.runs[k].run.options)},
               {"input_subdivisions", r.input_subdivisions},
               {"features", features_report(r)},
               {"gradient_lines", r.gradient_lines},

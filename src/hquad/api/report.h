@@ -29,6 +29,15 @@ std::string repairs_summary(const RepairReport& repairs);
 /// (when any).
 std::string remesh_summary(const RemeshResult& result);
 
+/// A run asked for a target count (`options`: the run's) below
+/// result.vertex_floor, which no output can meet.
+bool below_vertex_floor(const RemeshResult& result, const RemeshOptions& options);
+
+/// The warning for such a run (naming the target, the floor, the input's
+/// `components` and the count written); empty when the target is not below
+/// the floor.
+std::string vertex_floor_warning(const RemeshResult& result, const RemeshOptions& options, std::size_t components);
+
 /// {"welded": ..., "degenerate_faces": ..., ...}: every count of RepairReport.
 Json repairs_report(const RepairReport& repairs);
 
