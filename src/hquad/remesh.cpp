@@ -86,6 +86,9 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
     r.stage_seconds = std::move(s.stage_seconds);
   } catch (const InternalError&) {
     // The first output stands.
+  } catch (const OptionError&) {
+    // So it does where the scaled target's spacing is refused (larger than
+    // the model: beetle at 100, whose first run made 136).
   }
   return r;
 }

@@ -287,7 +287,9 @@ std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<Surfa
   return out;
 }
 
-double shared_target_vertices(double target, double fixed) { return std::max(target - fixed, 0.25 * target); }
+double shared_target_vertices(double target, double fixed, double floor) {
+  return std::max({target - fixed, 0.25 * target, floor});
+}
 
 bool spaces_parts(const RemeshOptions& o) { return o.part_vertices > 0 && !o.quads_only; }
 
@@ -342,17 +344,28 @@ double first_spacing(const TriMesh& m, const DirectionalCurvature* curvature, co
   const std::vector<double> ones(m.num_components(), 1.0);
   RemeshOptions unit = options;
   unit.critical_factor = 1.0;
+  // Shared parts capped at sqrt(area / 24) do not follow h, and drove it
+  // past the model's size, which the rounds refuse (beetle at 150: spacing
+  // 5.4 on a diagonal of 1.0, exit 3): h stays within the model. Not a
+  // tighter bound: at 100 and 200 such a coarse h gives the beetle's
+  // nearest count (136), twice the estimate's h gave 486 and 411.
+  const double h_most = m.bbox_diagonal();
   for (int round = 0; round < 4; ++round) {
     PartSpacings parts;
     const SpacingField sf = spacing_for(m, curvature, h, seeds, unit, ones, nullptr, &sizing, &parts);
     if (!parts.any()) break;
     const std::vector<double> n = net_vertices_per_component(m, sf);
-    double shared = 0;
+    double shared = 0, shared_floor = 0;
     for (Index c = 0; c < m.num_components(); ++c)
-      if (parts.kind[c] == PartSpacing::Shared) shared += n[c];
-    const double rest = shared_target_vertices(net_target_vertices(options), parts.fixed_vertices());
+      if (parts.kind[c] == PartSpacing::Shared) {
+        shared += n[c];
+        const TriMesh::ComponentInfo& info = m.components()[c];
+        shared_floor += double(smallest_mesh_vertices(info.euler_characteristic, info.boundary_loops));
+      }
+    const double rest =
+        shared_target_vertices(net_target_vertices(options), parts.fixed_vertices(), shared_floor);
     if (!(shared > 0) || !(rest > 0)) break;
-    const double next = h * std::sqrt(shared / rest);
+    const double next = std::min(h_most, h * std::sqrt(shared / rest));
     if (next == h) break;
     h = next;
   }

@@ -105,11 +105,13 @@ std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<Surfa
 
 /// The vertices the parts that follow h should get when `fixed` of the
 /// `target` go to parts that do not (spacings of their own, minimal
-/// meshes): the rest, but at least a quarter of the target. Where the
-/// fixed parts take nearly all of it (a target near the input's vertex
-/// floor) the rest still gets a net of its own instead of a spacing ever
-/// coarser (or a spacing correction with nothing to aim at).
-double shared_target_vertices(double target, double fixed);
+/// meshes): the rest, but at least a quarter of the target and at least
+/// `floor` (their vertex floor, vertex_floor.h). Where the fixed parts take
+/// nearly all of it (a target near the input's vertex floor) the rest still
+/// gets a net of its own instead of a spacing ever coarser (the beetle's
+/// body with 35 rims at 28 vertices: every round failed and refined to
+/// 486), or a spacing correction with nothing to aim at.
+double shared_target_vertices(double target, double fixed, double floor = 0);
 
 /// Minor parts get spacings of their own and minimal meshes
 /// (RemeshOptions::part_vertices > 0), not with quads_only: its split or
