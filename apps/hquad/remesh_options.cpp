@@ -22,7 +22,9 @@ RemeshOptionSet add_remesh_options(CLI::App* cmd, RemeshOptionArgs& a) {
       "every one or, if a value fails, none"));
   s.target_vertices = keep(
       cmd->add_option("--target-vertices", a.target_vertices,
-                      "Choose h so the output has about N vertices (default 5000); a list N1,N2,... as for --spacing"));
+                      "Choose h so the output has about N vertices (default 5000; every input part counts, and an N below "
+                      "the fewest they can be written with is warned about, naming that floor); a list N1,N2,... as "
+                      "for --spacing"));
   keep(cmd->add_option("--sizing", a.sizing,
                        "Sizing field: the wanted edge length per input vertex, from a PLY of the input with vertex "
                        "property h (as 'hquad field --sizing-out' writes) or a text file of one number per input "
