@@ -40,6 +40,7 @@ struct ExtractStats {
   std::size_t crossings = 0;     ///< gradient-isoline crossings
   std::size_t line_ends = 0;     ///< nodes where lines end on boundaries, extrema, saddles, plateaus
   std::size_t removed_dangling = 0, merged_degree2 = 0, removed_digons = 0;
+  std::size_t removed_rings = 0; ///< closed isolines left with two edges by the clean-up, dropped
   std::size_t fans = 0;          ///< faces around point extrema split into fans
   std::size_t t_junctions = 0;   ///< ends of stopped lines (T-junctions and L corners)
   std::size_t split_faces = 0;   ///< faces touching themselves, split by a chord

@@ -347,6 +347,7 @@ void GraphBuilder::add_line_edges() {
       // loop close to an extremum) cannot bound proper polygons: leave it out,
       // so the fan is built on the next isoline out.
       if (fam == 1 && l.closed && k < 3) continue;
+      const std::size_t first_dart = darts_.size();
       for (std::size_t i = 0; i + 1 < k; ++i) {
         if (list[i].second == list[i + 1].second) continue;  // a line end that is also a feature node
         add_edge(list[i].second, dart_angle(list[i].second, list[i].first, true), list[i + 1].second,
@@ -355,6 +356,8 @@ void GraphBuilder::add_line_edges() {
       if (l.closed && k >= 2 && list[k - 1].second != list[0].second)
         add_edge(list[k - 1].second, dart_angle(list[k - 1].second, list[k - 1].first, true), list[0].second,
                  dart_angle(list[0].second, list[0].first, false));
+      if (fam == 1 && l.closed)
+        for (std::size_t d = first_dart; d < darts_.size(); ++d) darts_[d].ring = li;
     }
   }
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hquad/errors.h"
@@ -104,6 +105,32 @@ void GraphBuilder::cleanup(ExtractStats& st) {
       }
     }
   }
+}
+
+bool GraphBuilder::drop_thin_rings(ExtractStats& st) {
+  // The end nodes of each ring's edges. A collapsed 2-gon may leave a ring
+  // dart twinned with another line's: an edge that still runs along the ring.
+  std::map<Index, std::vector<std::pair<Index, Index>>> edges_on;
+  for (Index d = 0; d < darts_.size(); ++d) {
+    const Dart& x = darts_[d];
+    if (!x.alive || x.ring == kInvalid) continue;
+    if (darts_[x.twin].ring == x.ring && x.twin < d) continue;  // listed at its twin
+    const Index a = x.tail, b = darts_[x.twin].tail;
+    edges_on[x.ring].push_back({std::min(a, b), std::max(a, b)});
+  }
+  bool dropped = false;
+  for (const auto& [ring, edges] : edges_on) {
+    // Three edges or more bound proper polygons on both sides, and so does
+    // one edge (what a 2-gon between the two arcs, nothing inside, was
+    // collapsed to) or two that 2-gon collapses with other lines have bent
+    // away to other nodes.
+    if (edges.size() != 2 || edges[0] != edges[1] || edges[0].first == edges[0].second) continue;
+    for (Index d = 0; d < darts_.size(); ++d)
+      if (darts_[d].alive && darts_[d].ring == ring) kill_edge(d);
+    ++st.removed_rings;
+    dropped = true;
+  }
+  return dropped;
 }
 
 }  // namespace hquad::flow_graph_internal

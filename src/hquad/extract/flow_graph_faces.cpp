@@ -47,7 +47,12 @@ void GraphBuilder::trace_faces(ExtractResult& r) {
       else faces.push_back(std::move(face));
     }
     check_twins("face repair");
-    if (small.empty() && slivers.empty()) break;
+    // Rings are judged once the small faces are gone: a ring whose two arcs
+    // are the two sides of a 2-gon is collapsed to one edge above and stays.
+    if (small.empty() && slivers.empty()) {
+      if (drop_thin_rings(r.stats)) continue;
+      break;
+    }
     // A face that is a chain and one other edge lying along it (a line bent
     // onto the chain by a contraction) has no area: drop that edge, so the
     // face beyond it takes the chain as its side.

@@ -43,6 +43,7 @@ struct Dart {
   bool hole = false;  // runs along a boundary with the outside of the surface on its left
   bool alive = true;
   bool chain = false;  // runs along a feature chain
+  Index ring = kInvalid;  // the closed isoline it runs along, if any (drop_thin_rings)
 };
 
 // Angles of directions in the tangent plane of a vertex or edge point, in a
@@ -208,6 +209,14 @@ class GraphBuilder {
   void kill_edge(Index d);
 
   void cleanup(ExtractStats& st);
+
+  // A closed isoline left with two edges once the lines crossing it have
+  // been cleaned up (they stopped short of the extremum inside, or only a
+  // chain crossed it) and its 2-gons collapsed: its two arcs join the same
+  // two nodes and are one output edge used by four faces. Such a ring is
+  // dropped, as one crossed by fewer than three lines is when the graph is
+  // built. True when any was.
+  bool drop_thin_rings(ExtractStats& st);
 
   // ---- faces -------------------------------------------------------------------
   void trace_faces(ExtractResult& r);
