@@ -210,12 +210,12 @@ class GraphBuilder {
 
   void cleanup(ExtractStats& st);
 
-  // A closed isoline left with two edges once the lines crossing it have
-  // been cleaned up (they stopped short of the extremum inside, or only a
-  // chain crossed it) and its 2-gons collapsed: its two arcs join the same
-  // two nodes and are one output edge used by four faces. Such a ring is
-  // dropped, as one crossed by fewer than three lines is when the graph is
-  // built. True when any was.
+  // A closed isoline around an extremum left with two edges once the lines
+  // crossing it have been cleaned up (a piece stopped on both sides crossed
+  // it) and its 2-gons collapsed: with the two lines on to the extremum it
+  // bounds two triangles on the same three nodes, and its two arcs are one
+  // output edge used by four faces. Such a ring is dropped, as one crossed
+  // by fewer than three lines is when the graph is built. True when any was.
   bool drop_thin_rings(ExtractStats& st);
 
   // ---- faces -------------------------------------------------------------------
