@@ -570,6 +570,24 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       best_processed = false;
     }
   }
+  // Every round failed: the rounds once more with rings the clean-up left
+  // with two edges dropped (ExtractOptions::drop_thin_rings; the octopus at
+  // 1000 vertices had one in every round). Only then, so every run that
+  // works without it keeps its output; once, the second pass has it on.
+  if (!have && !options.extraction.drop_thin_rings) {
+    RemeshOptions again = options;
+    again.extraction.drop_thin_rings = true;
+    RemeshResult second = remesh_net(input, std::move(u), again);
+    second.attempts += r.attempts;
+    // The report's stage times cover both passes.
+    for (const auto& [stage, seconds] : r.stage_seconds) {
+      auto it = std::find_if(second.stage_seconds.begin(), second.stage_seconds.end(),
+                             [&](const auto& e) { return e.first == stage; });
+      if (it != second.stage_seconds.end()) it->second += seconds;
+      else second.stage_seconds.emplace_back(stage, seconds);
+    }
+    return second;
+  }
   if (!have)
     throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
                         "try a smaller spacing");

@@ -122,7 +122,16 @@ TEST(FlowGraph, ARingLeftWithTwoNodesByTheCleanUpIsDropped) {
   crit.minima = {0};
   crit.maxima = {m.num_vertices() - 1};
   const VertexData<double> h(m.num_vertices(), 0.3);
-  const ExtractResult ex = extract_mesh(m, u, g.g2, net, crit, h);
+  // Off by default (the pipeline's first pass): the ring stays, and so does
+  // the edge of four faces.
+  const ExtractResult plain = extract_mesh(m, u, g.g2, net, crit, h);
+  EXPECT_EQ(plain.stats.removed_rings, 0u);
+  int overused = 0;
+  for (const auto& [edge, n] : edge_uses(plain.mesh)) overused += n > 2;
+  EXPECT_EQ(overused, 1);
+  ExtractOptions eo;
+  eo.drop_thin_rings = true;
+  const ExtractResult ex = extract_mesh(m, u, g.g2, net, crit, h, eo);
 
   for (const auto& [edge, n] : edge_uses(ex.mesh))
     EXPECT_EQ(n, 2) << "output edge " << edge.first << "-" << edge.second << " used by " << n << " faces";
@@ -146,7 +155,9 @@ TEST(FlowGraph, ARingCrossedByThreeLinesStays) {
   crit.minima = {0};
   crit.maxima = {m.num_vertices() - 1};
   const VertexData<double> h(m.num_vertices(), 0.3);
-  const ExtractResult ex = extract_mesh(m, u, g.g2, net, crit, h);
+  ExtractOptions eo;
+  eo.drop_thin_rings = true;
+  const ExtractResult ex = extract_mesh(m, u, g.g2, net, crit, h, eo);
   for (const auto& [edge, n] : edge_uses(ex.mesh)) EXPECT_EQ(n, 2);
   EXPECT_EQ(ex.stats.removed_rings, 0u);
   // 3 lines x 4 rings crossings and the two poles.

@@ -234,7 +234,8 @@ TEST(SharedOctopus, FacesFoldedOverThinPartsAreTracedAgainFiner) {
 // four faces in every round, whatever the spacing, and the run ended with
 // "the net does not cut the surface into disks" (exit 4) after 11 rounds: a
 // ring near a maximum kept two edges once a line piece crossing it was
-// cleaned up (FlowGraph.ARingLeftWithTwoNodesByTheCleanUpIsDropped).
+// cleaned up (FlowGraph.ARingLeftWithTwoNodesByTheCleanUpIsDropped). When
+// every round fails the rounds run once more with such rings dropped.
 TEST(SharedOctopus, TheNetCutsTheBodyIntoDisksAtAThousandVertices) {
   const fs::path path = shared_data("meshes/octopus.obj");
   HQUAD_REQUIRE_SHARED_DATA(path);

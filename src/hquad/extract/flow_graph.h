@@ -34,13 +34,21 @@ struct ExtractOptions {
   /// spacing to a feature node it is joined to is contracted into it, so no
   /// sliver is left between a crease and a line running next to it. Default 0.45.
   double feature_contract = 0.45;
+  /// A closed isoline the clean-up leaves with two edges between the same two
+  /// nodes (a line piece that crossed it was stopped on both sides and
+  /// removed) is dropped: its two arcs would be one output edge of four
+  /// faces. Default false: the pipeline turns it on for a second pass of its
+  /// rounds when every round of the first failed (remesh_net), since turning
+  /// it on everywhere changes which rounds other runs keep, not always for the
+  /// better (octopus at 2000 vertices: one inverted face).
+  bool drop_thin_rings = false;
 };
 
 struct ExtractStats {
   std::size_t crossings = 0;     ///< gradient-isoline crossings
   std::size_t line_ends = 0;     ///< nodes where lines end on boundaries, extrema, saddles, plateaus
   std::size_t removed_dangling = 0, merged_degree2 = 0, removed_digons = 0;
-  std::size_t removed_rings = 0; ///< closed isolines left with two edges by the clean-up, dropped
+  std::size_t removed_rings = 0; ///< closed isolines left with two edges by the clean-up, dropped (drop_thin_rings)
   std::size_t fans = 0;          ///< faces around point extrema split into fans
   std::size_t t_junctions = 0;   ///< ends of stopped lines (T-junctions and L corners)
   std::size_t split_faces = 0;   ///< faces touching themselves, split by a chord

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <map>
 #include <string>
 #include <utility>
@@ -119,14 +118,6 @@ bool GraphBuilder::drop_thin_rings(ExtractStats& st) {
     const Index a = x.tail, b = darts_[x.twin].tail;
     edges_on[x.ring].push_back({std::min(a, b), std::max(a, b)});
   }
-  // The point extrema each node is joined to, for the two fan triangles.
-  auto centres_of = [&](Index n) {
-    std::vector<Index> c;
-    for (const Dart& x : darts_)
-      if (x.alive && x.tail == n && nodes_[darts_[x.twin].tail].fan_center) c.push_back(darts_[x.twin].tail);
-    std::sort(c.begin(), c.end());
-    return c;
-  };
   bool dropped = false;
   for (const auto& [ring, edges] : edges_on) {
     // Three edges or more bound proper polygons on both sides, and so does
@@ -134,14 +125,6 @@ bool GraphBuilder::drop_thin_rings(ExtractStats& st) {
     // collapsed to) or two that 2-gon collapses with other lines have bent
     // away to other nodes.
     if (edges.size() != 2 || edges[0] != edges[1] || edges[0].first == edges[0].second) continue;
-    // Only around an extremum both nodes are joined to: there the inside is
-    // two triangles on the same three vertices. Elsewhere (a ring round a
-    // tube) dropping it changed which rounds of the octopus and ogre were
-    // kept for the worse (more folded faces, a round 44 times the target).
-    const std::vector<Index> ca = centres_of(edges[0].first), cb = centres_of(edges[0].second);
-    std::vector<Index> both;
-    std::set_intersection(ca.begin(), ca.end(), cb.begin(), cb.end(), std::back_inserter(both));
-    if (both.empty()) continue;
     for (Index d = 0; d < darts_.size(); ++d)
       if (darts_[d].alive && darts_[d].ring == ring) kill_edge(d);
     ++st.removed_rings;

@@ -50,7 +50,7 @@ void GraphBuilder::trace_faces(ExtractResult& r) {
     // Rings are judged once the small faces are gone: a ring whose two arcs
     // are the two sides of a 2-gon is collapsed to one edge above and stays.
     if (small.empty() && slivers.empty()) {
-      if (drop_thin_rings(r.stats)) continue;
+      if (opt_.drop_thin_rings && drop_thin_rings(r.stats)) continue;
       break;
     }
     // A face that is a chain and one other edge lying along it (a line bent

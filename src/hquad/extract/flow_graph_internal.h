@@ -210,12 +210,13 @@ class GraphBuilder {
 
   void cleanup(ExtractStats& st);
 
-  // A closed isoline around an extremum left with two edges once the lines
-  // crossing it have been cleaned up (a piece stopped on both sides crossed
-  // it) and its 2-gons collapsed: with the two lines on to the extremum it
-  // bounds two triangles on the same three nodes, and its two arcs are one
-  // output edge used by four faces. Such a ring is dropped, as one crossed
-  // by fewer than three lines is when the graph is built. True when any was.
+  // A closed isoline left with two edges between the same two nodes once the
+  // lines crossing it have been cleaned up (a piece stopped on both sides
+  // crossed it) and its 2-gons collapsed: its two arcs are one output edge
+  // used by four faces (near an extremum: two triangles on the same three
+  // nodes). Such a ring is dropped, as one crossed by fewer than three lines
+  // is when the graph is built (ExtractOptions::drop_thin_rings). True when
+  // any was.
   bool drop_thin_rings(ExtractStats& st);
 
   // ---- faces -------------------------------------------------------------------
