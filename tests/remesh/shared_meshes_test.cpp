@@ -229,3 +229,20 @@ TEST(SharedOctopus, FacesFoldedOverThinPartsAreTracedAgainFiner) {
   EXPECT_TRUE(find_face_defects(pm.mesh, rc.mesh).inverted.empty());
   for (std::size_t f = 0; f < rc.mesh.num_faces(); ++f) ASSERT_LE(rc.mesh.face_size(f), 4u);
 }
+
+// At 1000 vertices the octopus's body got a net with one output edge used by
+// four faces in every round, whatever the spacing, and the run ended with
+// "the net does not cut the surface into disks" (exit 4) after 11 rounds: a
+// ring near a maximum kept two edges once a line piece crossing it was
+// cleaned up (FlowGraph.ARingLeftWithTwoNodesByTheCleanUpIsDropped). When
+// every round fails the rounds run once more with such rings dropped.
+TEST(SharedOctopus, TheNetCutsTheBodyIntoDisksAtAThousandVertices) {
+  const fs::path path = shared_data("meshes/octopus.obj");
+  HQUAD_REQUIRE_SHARED_DATA(path);
+  const PreparedMesh pm = prepare_mesh(read_mesh(path.string()));
+  RemeshOptions o;
+  o.target_vertices = 1000;
+  const RemeshResult r = remesh(pm, cli_default_constraints(pm, 1000), o);
+  expect_valid(pm, r);
+  EXPECT_NEAR(double(r.mesh.num_vertices()), 1000.0, 100.0);
+}

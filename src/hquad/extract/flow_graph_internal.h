@@ -43,6 +43,7 @@ struct Dart {
   bool hole = false;  // runs along a boundary with the outside of the surface on its left
   bool alive = true;
   bool chain = false;  // runs along a feature chain
+  Index ring = kInvalid;  // the closed isoline it runs along, if any (drop_thin_rings)
 };
 
 // Angles of directions in the tangent plane of a vertex or edge point, in a
@@ -218,6 +219,15 @@ class GraphBuilder {
   void kill_edge(Index d);
 
   void cleanup(ExtractStats& st);
+
+  // A closed isoline left with two edges between the same two nodes once the
+  // lines crossing it have been cleaned up (a piece stopped on both sides
+  // crossed it) and its 2-gons collapsed: its two arcs are one output edge
+  // used by four faces (near an extremum: two triangles on the same three
+  // nodes). Such a ring is dropped, as one crossed by fewer than three lines
+  // is when the graph is built (ExtractOptions::drop_thin_rings). True when
+  // any was.
+  bool drop_thin_rings(ExtractStats& st);
 
   // ---- faces -------------------------------------------------------------------
   void trace_faces(ExtractResult& r);
