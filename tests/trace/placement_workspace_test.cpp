@@ -84,17 +84,16 @@ TEST(PlacementWorkspace, RoundsOnOneWorkspaceGiveTheNetsOfFreshPlacements) {
   expect_same_lines(first.gradient, fresh_coarse.gradient);
   expect_same_lines(first.isolines, fresh_coarse.isolines);
   const Vec3* normals = ws.face_normals().data();
-  const void* buffers[2][2];
+  const void* buffers[2][3];
   for (int f = 0; f < 2; ++f) {
     const FamilyPlacementBuffers& b = ws.family(f);
     EXPECT_EQ(b.face_h.size(), c.m.num_faces());
+    EXPECT_EQ(b.cell_keys.size(), c.m.num_faces());
     EXPECT_EQ(b.spacing_scratch.size(), c.m.num_vertices());
-    EXPECT_GT(b.grid.num_segments(), 0u);
     buffers[f][0] = b.face_h.data();
-    buffers[f][1] = b.spacing_scratch.data();
+    buffers[f][1] = b.cell_keys.data();
+    buffers[f][2] = b.spacing_scratch.data();
   }
-  EXPECT_EQ(ws.gap_cell_keys().size(), c.m.num_faces());
-  const void* keys = ws.gap_cell_keys().data();
 
   const FlowNet second = place_flow_lines(c.m, c.u, c.g, h_fine, h_fine, c.crit, po, nullptr, &ws);
   expect_same_lines(second.gradient, fresh_fine.gradient);
@@ -102,9 +101,9 @@ TEST(PlacementWorkspace, RoundsOnOneWorkspaceGiveTheNetsOfFreshPlacements) {
   EXPECT_EQ(ws.face_normals().data(), normals);
   for (int f = 0; f < 2; ++f) {
     EXPECT_EQ(ws.family(f).face_h.data(), buffers[f][0]) << "family " << f;
-    EXPECT_EQ(ws.family(f).spacing_scratch.data(), buffers[f][1]) << "family " << f;
+    EXPECT_EQ(ws.family(f).cell_keys.data(), buffers[f][1]) << "family " << f;
+    EXPECT_EQ(ws.family(f).spacing_scratch.data(), buffers[f][2]) << "family " << f;
   }
-  EXPECT_EQ(ws.gap_cell_keys().data(), keys);
 
   // And back to the first spacing on the same workspace.
   const FlowNet third = place_flow_lines(c.m, c.u, c.g, h_coarse, h_iso, c.crit, po, nullptr, &ws);

@@ -52,53 +52,6 @@ TEST(ProximityGrid, QueriesMatchAScanOverAllSegments) {
   }
 }
 
-// A grid reset and filled again (line placement's next round, another cell
-// width, fewer and then more segments than before) answers as a new grid and
-// as the scan over the new segments only: nothing of the old ones is left.
-TEST(ProximityGrid, ResetGridAnswersAsANewOne) {
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> box(-1.0, 1.0), small(-0.04, 0.04);
-  auto segments = [&](int n) {
-    std::vector<Seg> segs;
-    for (Index i = 0; i < Index(n); ++i) {
-      const Vec3 a(box(rng), box(rng), box(rng));
-      const Vec3 b = i % 40 == 0 ? Vec3(box(rng), box(rng), box(rng)) : Vec3(a + Vec3(small(rng), small(rng), small(rng)));
-      segs.push_back({a, b, i % 5 == 0 ? Vec3(0, 0, -1) : Vec3(0, 0, 1), i / 8});
-    }
-    return segs;
-  };
-  ProximityGrid reused(0.07);
-  for (const Seg& s : segments(900)) reused.add_segment(s.a, s.b, s.n, s.line);
-  for (const auto& [cell, n] : {std::make_pair(0.12, 300), std::make_pair(0.05, 1500)}) {
-    const std::vector<Seg> segs = segments(n);
-    reused.reset(cell);
-    EXPECT_EQ(reused.num_segments(), 0u);
-    EXPECT_FALSE(reused.any_within(Vec3::Zero(), Vec3(0, 0, 1), 3.0));
-    ProximityGrid fresh(cell);
-    for (const Seg& s : segs) {
-      reused.add_segment(s.a, s.b, s.n, s.line);
-      fresh.add_segment(s.a, s.b, s.n, s.line);
-    }
-    ASSERT_EQ(reused.num_segments(), segs.size());
-    int hits = 0;
-    for (int q = 0; q < 2000; ++q) {
-      const Vec3 p(box(rng), box(rng), box(rng));
-      const double radius = cell * (q % 3 == 0 ? 0.2 : q % 3 == 1 ? 0.8 : 1.5);
-      const Index ignore = q % 4 == 0 ? Index(q % 40) : kInvalid;
-      const Vec3 normal(0, 0, 1);
-      double best = radius;
-      for (const Seg& s : segs)
-        if (s.line != ignore && s.n.dot(normal) >= -0.3) best = std::min(best, point_segment_distance(p, s.a, s.b));
-      EXPECT_EQ(reused.nearest(p, normal, radius, ignore), best) << "cell " << cell << ", query " << q;
-      EXPECT_EQ(reused.any_within(p, normal, radius, ignore), best < radius) << "cell " << cell << ", query " << q;
-      EXPECT_EQ(reused.nearest(p, normal, radius, ignore), fresh.nearest(p, normal, radius, ignore));
-      hits += best < radius;
-    }
-    EXPECT_GT(hits, 200);
-    EXPECT_LT(hits, 1800);
-  }
-}
-
 TEST(ProximityGrid, EmptyGridFindsNothing) {
   const ProximityGrid grid(0.5);
   EXPECT_FALSE(grid.any_within(Vec3::Zero(), Vec3(0, 0, 1), 1.0));

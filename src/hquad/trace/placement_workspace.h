@@ -2,19 +2,16 @@
 // What line placement keeps between calls on one mesh: the rounds of the
 // vertex-count correction place lines on the same mesh and field with
 // another spacing. The smoothed face normals depend on the mesh alone and
-// are computed once; the per-face spacing, the median's scratch, the gap
-// pass's cell keys and the proximity grids' storage depend on the spacing,
-// and their memory is reused, so a later round faults in little afresh (at
-// 1M vertices they were about 130 MB of fresh memory a round, and the grids'
-// growing segment arrays 7% of the run's page faults; a fresh page costs
-// about 10 us to fault in and zero on the project's VM). Reusing them
-// changes no value: every entry is written before it is read, and a reset
-// grid answers as a new one.
+// are computed once; the per-face spacing, the median's scratch and the gap
+// pass's cell keys depend on the spacing, and their buffers are reused, so a
+// later round computes and faults in none of them afresh (at 1M vertices
+// they were about 130 MB of fresh memory a round; a fresh page costs about
+// 10 us to fault in and zero on the project's VM). Reusing them changes no
+// value: every entry is written before it is read.
 #include <cstdint>
 #include <vector>
 
 #include "hquad/mesh/tri_mesh.h"
-#include "hquad/trace/proximity_grid.h"
 
 namespace hquad {
 
@@ -28,9 +25,9 @@ FaceData<Vec3> smoothed_face_normals(const TriMesh& m);
 /// One family's buffers in a PlacementWorkspace (contents are scratch,
 /// rewritten by every placement).
 struct FamilyPlacementBuffers {
-  FaceData<double> face_h;              ///< #F, the family's spacing per face
-  std::vector<double> spacing_scratch;  ///< #V, a copy of the spacing for its median
-  ProximityGrid grid{1.0};              ///< the family's placed segments (reset by each placement)
+  FaceData<double> face_h;                 ///< #F, the family's spacing per face
+  std::vector<double> spacing_scratch;     ///< #V, a copy of the spacing for its median
+  std::vector<std::uint64_t> cell_keys;    ///< #F, the gap pass's grid cell per face
 };
 
 /// Handed to place_flow_lines by a caller that places lines on the same mesh
@@ -46,16 +43,12 @@ class PlacementWorkspace {
   const FaceData<Vec3>& face_normals();
   /// The buffers of family 0 (gradient lines) or 1 (isolines).
   FamilyPlacementBuffers& family(int f) { return family_[f]; }
-  /// #F, the gap pass's grid cell per face: one buffer for both families,
-  /// whose gap passes run one after the other.
-  std::vector<std::uint64_t>& gap_cell_keys() { return gap_cell_keys_; }
 
  private:
   const TriMesh* mesh_;
   bool have_normals_ = false;
   FaceData<Vec3> face_normals_;
   FamilyPlacementBuffers family_[2];
-  std::vector<std::uint64_t> gap_cell_keys_;
 };
 
 }  // namespace hquad

@@ -15,14 +15,6 @@ double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
 
 ProximityGrid::ProximityGrid(double cell) : cell_(cell > 0 ? cell : 1.0) {}
 
-void ProximityGrid::reset(double cell) {
-  cell_ = cell > 0 ? cell : 1.0;
-  segments_.clear();
-  std::fill(index_.begin(), index_.end(), kInvalid);
-  for (std::size_t c = 0; c < cells_; ++c) lists_[c].clear();
-  cells_ = 0;
-}
-
 std::int64_t ProximityGrid::coord(double x) const { return std::int64_t(std::floor(x / cell_)); }
 
 std::uint64_t ProximityGrid::key(std::int64_t x, std::int64_t y, std::int64_t z) const {
@@ -69,7 +61,7 @@ std::size_t ProximityGrid::slot(std::uint64_t k) const {
 }
 
 std::vector<Index>& ProximityGrid::cell_for_insert(std::uint64_t k) {
-  if (2 * (cells_ + 1) > keys_.size()) {
+  if (2 * (lists_.size() + 1) > keys_.size()) {
     // Grow the open-addressing table at half load.
     std::vector<std::uint64_t> keys = std::move(keys_);
     std::vector<Index> index = std::move(index_);
@@ -85,9 +77,8 @@ std::vector<Index>& ProximityGrid::cell_for_insert(std::uint64_t k) {
   const std::size_t s = slot(k);
   if (index_[s] == kInvalid) {
     keys_[s] = k;
-    index_[s] = Index(cells_);
-    if (cells_ == lists_.size()) lists_.emplace_back();
-    ++cells_;
+    index_[s] = Index(lists_.size());
+    lists_.emplace_back();
   }
   return lists_[index_[s]];
 }

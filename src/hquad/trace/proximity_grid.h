@@ -13,14 +13,6 @@ class ProximityGrid {
   /// `cell` is the grid spacing in mesh units (about the largest query radius).
   explicit ProximityGrid(double cell);
 
-  /// Empties the grid and gives it cell width `cell`, keeping its memory:
-  /// the segment array, the slot table at its grown size and every cell's
-  /// list, so a grid filled again to about the same size (the next round of
-  /// line placement) allocates and faults in nothing new. Queries answer as
-  /// on a new grid (they ask whether or how near, which neither the table's
-  /// size nor the lists' order changes).
-  void reset(double cell);
-
   /// Adds segment a-b of line `line_id`; `normal` is the unit normal of the
   /// face the segment lies in (segments on a sheet facing away are ignored by
   /// queries, so two sides of a thin part do not stop each other's lines).
@@ -56,12 +48,9 @@ class ProximityGrid {
   // full): keys_ and index_ per slot (index_ kInvalid where empty), lists_
   // per cell. Queries only ask whether or how near, so the order of the lists
   // does not matter; they are kept in insertion order all the same.
-  // lists_ may hold more (empty) lists than cells after a reset: the first
-  // cells_ are in use.
   std::vector<std::uint64_t> keys_;
   std::vector<Index> index_;
   std::vector<std::vector<Index>> lists_;
-  std::size_t cells_ = 0;
 };
 
 /// Distance from p to segment a-b.

@@ -91,14 +91,13 @@ std::vector<std::pair<Index, Index>> sectors(const TriMesh& m, Index v, Pred pre
 
 class FamilyPlacer {
  public:
-  /// `face_n` (smoothed_face_normals), `buffers` (the family's, of a
-  /// PlacementWorkspace) and `cell_keys` (its gap_cell_keys, used by run()
-  /// only) must outlive the placer.
+  /// `face_n` (smoothed_face_normals) and `buffers` (the family's, of a
+  /// PlacementWorkspace) must outlive the placer.
   FamilyPlacer(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g1,
                const VertexData<double>& h, const FaceData<Vec3>& face_n, Family family,
-               const PlacementOptions& opt, FamilyPlacementBuffers& buffers, std::vector<std::uint64_t>& cell_keys)
-      : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(buffers.grid), face_h_(buffers.face_h),
-        face_n_(face_n), cell_keys_(cell_keys) {
+               const PlacementOptions& opt, FamilyPlacementBuffers& buffers)
+      : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0), face_h_(buffers.face_h),
+        face_n_(face_n), cell_keys_(buffers.cell_keys) {
     // Every entry of the reused buffers is written here (resize keeps their
     // memory from an earlier round on the same mesh).
     face_h_.resize(m.num_faces());
@@ -113,7 +112,7 @@ class FamilyPlacer {
     // Cells as wide as the largest stop distance: every query then scans at
     // most the 27 cells around its point, however much the spacing varies.
     const double h_max = *std::max_element(h.begin(), h.end());
-    grid_.reset(std::max(1e-12, std::max(opt.tau, opt.growing_tau) * h_max));
+    grid_ = ProximityGrid(std::max(1e-12, std::max(opt.tau, opt.growing_tau) * h_max));
     trace_opt_.sample_step = 0.25 * opt.tau * hs[hs.size() / 2];
     trace_opt_.min_gradient = flat_gradient_threshold(m, u);
   }
@@ -450,7 +449,7 @@ class FamilyPlacer {
   const VertexData<double>& h_;
   Family family_;
   const PlacementOptions& opt_;
-  ProximityGrid& grid_;  // the workspace's
+  ProximityGrid grid_;
   TraceOptions trace_opt_;
   FaceData<double>& face_h_;  // the workspace's buffer
   const FaceData<Vec3>& face_n_;
@@ -482,12 +481,11 @@ FlowNet place_flow_lines(const TriMesh& mesh, const VertexData<double>& u, const
   std::optional<FamilyPlacer> iso;
   tbb::task_group setup;
   setup.run([&] {
-    iso.emplace(mesh, u, g1, h2, face_n, Family::Isoline, options, workspace->family(int(Family::Isoline)),
-                workspace->gap_cell_keys());
+    iso.emplace(mesh, u, g1, h2, face_n, Family::Isoline, options, workspace->family(int(Family::Isoline)));
   });
   try {
     FamilyPlacer gradient(mesh, u, g1, h1, face_n, Family::Gradient, options,
-                          workspace->family(int(Family::Gradient)), workspace->gap_cell_keys());
+                          workspace->family(int(Family::Gradient)));
     net.gradient = gradient.run(critical, nullptr, stats);
   } catch (...) {
     try {
