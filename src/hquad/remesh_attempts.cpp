@@ -14,7 +14,6 @@
 #include "hquad/remesh_parts.h"
 #include "hquad/remesh_post_process.h"
 #include "hquad/remesh_spacing.h"
-#include "hquad/trace/placement_workspace.h"
 
 namespace hquad::remesh_detail {
 
@@ -207,9 +206,6 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     return true;
   };
   double pairing_growth = 1.0;  // quads_only by pairing: output count over the extraction's, last measured
-  // Every round places lines on the same mesh: what that needs of the mesh
-  // alone is computed once, and the per-face buffers are reused.
-  PlacementWorkspace placement(m);
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
     check_cancelled(options);
     ++r.attempts;
@@ -218,7 +214,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
         spacing_for(m, curvature.get(), h, seeds, options, component_scale, &local_scale, &sizing, &parts);
     const VertexData<double>& hv = sf.h1;
     timer.done("spacing");
-    const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeded, po, nullptr, &placement);
+    const FlowNet net = place_flow_lines(m, u, grad.g1, sf.h1, sf.h2, seeded, po);
     timer.done("tracing", std::to_string(net.gradient.size()) + " gradient lines, " +
                               std::to_string(net.isolines.size()) + " isolines");
     ExtractResult ex = extract_mesh(m, u, grad.g2, net, seeded, hv, options.extraction, feature_ptr);

@@ -14,7 +14,6 @@
 #include "hquad/errors.h"
 #include "hquad/trace/gradient_flow.h"
 #include "hquad/trace/isoline_flow.h"
-#include "hquad/trace/placement_workspace.h"
 #include "hquad/trace/proximity_grid.h"
 #include "hquad/trace/side_seed_walks.h"
 
@@ -89,23 +88,38 @@ std::vector<std::pair<Index, Index>> sectors(const TriMesh& m, Index v, Pred pre
   return out;
 }
 
+// Proximity tests compare normals to tell the two sides of a thin part
+// apart. Normals smoothed over each face's vertex rings keep slivers, whose
+// own normals can point anywhere, from hiding lines from each other. Both
+// families use the same ones, so they are computed once per placement.
+FaceData<Vec3> smoothed_face_normals(const TriMesh& m) {
+  std::vector<Vec3> vn(m.num_vertices(), Vec3::Zero());
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Vec3 a = m.face_vector_area(f);
+    for (Index v : m.triangle(f)) vn[v] += a;
+  }
+  FaceData<Vec3> face_n(m.num_faces());
+  for (Index f = 0; f < m.num_faces(); ++f) {
+    const Triangle& t = m.triangle(f);
+    const Vec3 n = vn[t[0]].normalized() + vn[t[1]].normalized() + vn[t[2]].normalized();
+    face_n[f] = n.norm() > 0 ? Vec3(n.normalized()) : m.face_normal(f);
+  }
+  return face_n;
+}
+
 class FamilyPlacer {
  public:
-  /// `face_n` (smoothed_face_normals) and `buffers` (the family's, of a
-  /// PlacementWorkspace) must outlive the placer.
+  /// `face_n` (smoothed_face_normals) must outlive the placer.
   FamilyPlacer(const TriMesh& m, const VertexData<double>& u, const FaceData<Vec3>& g1,
                const VertexData<double>& h, const FaceData<Vec3>& face_n, Family family,
-               const PlacementOptions& opt, FamilyPlacementBuffers& buffers)
-      : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0), face_h_(buffers.face_h),
-        face_n_(face_n), cell_keys_(buffers.cell_keys) {
-    // Every entry of the reused buffers is written here (resize keeps their
-    // memory from an earlier round on the same mesh).
+               const PlacementOptions& opt)
+      : m_(m), u_(u), g1_(g1), h_(h), family_(family), opt_(opt), grid_(1.0), face_n_(face_n) {
     face_h_.resize(m.num_faces());
+    std::vector<double> hs;
     for (Index f = 0; f < m.num_faces(); ++f) {
       const Triangle& t = m.triangle(f);
       face_h_[f] = (h[t[0]] + h[t[1]] + h[t[2]]) / 3.0;
     }
-    std::vector<double>& hs = buffers.spacing_scratch;
     hs.assign(h.begin(), h.end());
     std::nth_element(hs.begin(), hs.begin() + hs.size() / 2, hs.end());
     h_median_ = hs[hs.size() / 2];
@@ -140,8 +154,7 @@ class FamilyPlacer {
     // Only the cell keys are kept for every face; the centroids are computed
     // again, by the same expression, for the few faces asked about (a
     // per-face array of them was 48 MB of fresh memory per pass at 1M).
-    std::vector<std::uint64_t>& key = cell_keys_;
-    key.resize(nf);  // every entry written below
+    std::vector<std::uint64_t> key(nf);
     tbb::parallel_for(tbb::blocked_range<Index>(0, nf, 4096), [&](const tbb::blocked_range<Index>& r) {
       for (Index f = r.begin(); f != r.end(); ++f) {
         const Vec3 c = centroid(f);
@@ -451,9 +464,8 @@ class FamilyPlacer {
   const PlacementOptions& opt_;
   ProximityGrid grid_;
   TraceOptions trace_opt_;
-  FaceData<double>& face_h_;  // the workspace's buffer
+  FaceData<double> face_h_;
   const FaceData<Vec3>& face_n_;
-  std::vector<std::uint64_t>& cell_keys_;  // the workspace's buffer, for cover_gaps
   std::priority_queue<Seed> queue_;
   std::optional<SideSeedWalks> walks_;  // during run()
   std::uint64_t order_ = 0;
@@ -466,26 +478,20 @@ class FamilyPlacer {
 FlowNet place_flow_lines(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g1,
                          const VertexData<double>& h1, const VertexData<double>& h2,
                          const CriticalSeeds& critical, const PlacementOptions& options,
-                         PlacementStats* stats, PlacementWorkspace* workspace) {
+                         PlacementStats* stats) {
   HQUAD_ASSERT(
       u.size() == mesh.num_vertices() && h1.size() == mesh.num_vertices() && h2.size() == mesh.num_vertices(),
       "place_flow_lines: per-vertex data of the wrong size");
-  HQUAD_ASSERT(!workspace || &workspace->mesh() == &mesh, "place_flow_lines: the workspace is of another mesh");
-  std::optional<PlacementWorkspace> own;
-  if (!workspace) workspace = &own.emplace(mesh);
   FlowNet net;
-  // The isolines' placer (per-face spacing, the grid's size) needs nothing
-  // of the gradient lines: it is set up on another core while they are
-  // placed.
-  const FaceData<Vec3>& face_n = workspace->face_normals();
+  // The isolines' placer (smoothed normals, per-face spacing, the grid's
+  // size) needs nothing of the gradient lines: it is set up on another core
+  // while they are placed.
+  const FaceData<Vec3> face_n = smoothed_face_normals(mesh);
   std::optional<FamilyPlacer> iso;
   tbb::task_group setup;
-  setup.run([&] {
-    iso.emplace(mesh, u, g1, h2, face_n, Family::Isoline, options, workspace->family(int(Family::Isoline)));
-  });
+  setup.run([&] { iso.emplace(mesh, u, g1, h2, face_n, Family::Isoline, options); });
   try {
-    FamilyPlacer gradient(mesh, u, g1, h1, face_n, Family::Gradient, options,
-                          workspace->family(int(Family::Gradient)));
+    FamilyPlacer gradient(mesh, u, g1, h1, face_n, Family::Gradient, options);
     net.gradient = gradient.run(critical, nullptr, stats);
   } catch (...) {
     try {

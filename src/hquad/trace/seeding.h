@@ -41,16 +41,10 @@ struct PlacementStats {
   std::size_t seeds_popped[2] = {0, 0}, seeds_rejected[2] = {0, 0}, lines_dropped[2] = {0, 0};
 };
 
-class PlacementWorkspace;
-
 /// Places both families. h1 (gradient-line spacing) and h2 (isoline spacing)
-/// are per-vertex, in mesh units. `workspace` (placement_workspace.h), when
-/// given, must be of `mesh`: what the placement computes from the mesh alone
-/// is taken from it and its buffers are reused, for callers that place lines
-/// on one mesh several times; the net is the same with or without it.
+/// are per-vertex, in mesh units.
 FlowNet place_flow_lines(const TriMesh& mesh, const VertexData<double>& u, const FaceData<Vec3>& g1,
                          const VertexData<double>& h1, const VertexData<double>& h2, const CriticalSeeds& critical,
-                         const PlacementOptions& options = {}, PlacementStats* stats = nullptr,
-                         PlacementWorkspace* workspace = nullptr);
+                         const PlacementOptions& options = {}, PlacementStats* stats = nullptr);
 
 }  // namespace hquad
