@@ -27,8 +27,12 @@ SolveStats pcg(const Multigrid& M, const double* b, double* x, Index n, double t
     std::copy(z.begin(), z.end(), p.begin());
     double rz = dot(r.data(), z.data(), n);
     while (st.iterations < max_it) {
-      spmv(A, p.data(), q.data());
-      const double pq = dot(p.data(), q.data(), n);
+      // q = A p and p'q in one pass: the sum runs in dot()'s fixed chunks
+      // and order, so it has dot()'s bits.
+      const double pq = parallel_sum(n, [&](Index i) {
+        q[i] = row_dot(A, i, p.data());
+        return p[i] * q[i];
+      });
       if (!(pq > 0.0))
         throw SolverError("conjugate gradients broke down (p'Ap = " + std::to_string(pq) +
                           "): matrix or preconditioner not positive definite");

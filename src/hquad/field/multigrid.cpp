@@ -324,7 +324,6 @@ void Multigrid::smooth(const Level& L, bool x_is_zero) {
   double rho = 1.0 / sigma;
   double* x = L.x.data();
   double* d = L.d.data();
-  double* r = L.r.data();
   const double* b = L.b.data();
   const double* inv = L.inv_diag.data();
   if (x_is_zero)
@@ -340,9 +339,14 @@ void Multigrid::smooth(const Level& L, bool x_is_zero) {
     if (step > 0) {
       const double rho_new = 1.0 / (2.0 * sigma - rho);
       const double c1 = rho_new * rho, c2 = 2.0 * rho_new / delta;
-      // The residual reads x everywhere, so it goes to r before d is updated.
-      parallel_rows(n, [&](Index i) { r[i] = inv[i] * (b[i] - row_dot(L.A, i, x)); });
-      parallel_rows(n, [&](Index i) { d[i] = c1 * d[i] + c2 * r[i]; });
+      // The residual reads x everywhere, so x is updated in a pass of its
+      // own after it; d's update needs only the row's own residual and is
+      // made in the residual's pass (the same expression as through a
+      // residual array, so the same bits, with one pass over memory less).
+      parallel_rows(n, [&](Index i) {
+        const double ri = inv[i] * (b[i] - row_dot(L.A, i, x));
+        d[i] = c1 * d[i] + c2 * ri;
+      });
       rho = rho_new;
     }
     parallel_rows(n, [&](Index i) { x[i] += d[i]; });
