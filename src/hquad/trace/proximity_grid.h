@@ -25,7 +25,7 @@ class ProximityGrid {
   /// Distance from p to the nearest such segment, at most `radius` (returns radius if none is closer).
   double nearest(const Vec3& p, const Vec3& normal, double radius, Index ignore_line = kInvalid) const;
 
-  std::size_t num_segments() const { return segments_.size(); }
+  std::size_t num_segments() const { return segments_; }
 
  private:
   struct Segment {
@@ -39,18 +39,22 @@ class ProximityGrid {
   double margin(const Vec3& p) const;
   double gap2(double p, double margin, std::int64_t c) const;
   // The segments of the cell with key k (null if none), and the list to add to.
-  const std::vector<Index>* cell(std::uint64_t k) const;
-  std::vector<Index>& cell_for_insert(std::uint64_t k);
+  const std::vector<Segment>* cell(std::uint64_t k) const;
+  std::vector<Segment>& cell_for_insert(std::uint64_t k);
   std::size_t slot(std::uint64_t k) const;
   double cell_;
-  std::vector<Segment> segments_;
+  std::size_t segments_ = 0;
   // Cells in an open-addressing table (a power of two of slots, at most half
   // full): keys_ and index_ per slot (index_ kInvalid where empty), lists_
   // per cell. Queries only ask whether or how near, so the order of the lists
   // does not matter; they are kept in insertion order all the same.
+  // A cell's list holds copies of its segments, not their ids: a query then
+  // reads each cell's segments in sequence, where loading them through ids
+  // from one array of all segments was most of its time (cache misses; a
+  // segment in two cells is stored twice).
   std::vector<std::uint64_t> keys_;
   std::vector<Index> index_;
-  std::vector<std::vector<Index>> lists_;
+  std::vector<std::vector<Segment>> lists_;
 };
 
 /// Distance from p to segment a-b.
