@@ -54,21 +54,29 @@ constexpr int kPowerIterations = 10;     // for lambda_max(D^{-1} A) and rho(D_F
 // capped by Gershgorin, exact for M-matrices.
 constexpr double kLambdaSafety = 1.3;
 
-// Largest eigenvalue magnitude of the operator apply(v, w): w = M v, by power
+// Largest eigenvalue magnitude of the operator row(v, i) = (M v)_i, by power
 // iteration from a deterministic pseudo-random start: an estimate from below.
-template <class Apply>
-double power_estimate(Index n, Apply&& apply) {
+// w = M v and w'w are made in one pass, summed as dot() sums (the same
+// chunks and order, so the same bits); the next step's norm of v is that
+// same sum, not computed again.
+template <class Row>
+double power_estimate(Index n, Row&& row) {
   LargeVector<double> v(n), w(n);
   for (Index i = 0; i < n; ++i)  // Knuth's multiplicative hash
     v[i] = double((std::uint32_t(i) * 2654435761u) >> 8) / double(1u << 24) - 0.5;
   double estimate = 0.0;
+  double vn = std::sqrt(dot(v.data(), v.data(), n));
   for (int it = 0; it < kPowerIterations; ++it) {
-    const double vn = std::sqrt(dot(v.data(), v.data(), n));
     if (!(vn > 0.0)) break;
     parallel_rows(n, [&](Index i) { v[i] /= vn; });
-    apply(v.data(), w.data());
-    estimate = std::sqrt(dot(w.data(), w.data(), n));
+    const double* vd = v.data();
+    double* wd = w.data();
+    estimate = std::sqrt(parallel_sum(n, [&](Index i) {
+      wd[i] = row(vd, i);
+      return wd[i] * wd[i];
+    }));
     std::swap(v, w);
+    vn = estimate;
   }
   return estimate;
 }
@@ -179,9 +187,8 @@ void Multigrid::prepare_smoother(Level& L, int level) {
     row_bound[i] = s * L.inv_diag[i];
   });
   const double gershgorin = *std::max_element(row_bound.begin(), row_bound.end());
-  const double estimate = power_estimate(n, [&](const double* v, double* w) {
-    parallel_rows(n, [&](Index i) { w[i] = row_dot(L.A, i, v) * L.inv_diag[i]; });
-  });
+  const double estimate =
+      power_estimate(n, [&](const double* v, Index i) { return row_dot(L.A, i, v) * L.inv_diag[i]; });
   L.lambda_max = std::min(gershgorin, kLambdaSafety * estimate);
   if (!(L.lambda_max > 0.0)) L.lambda_max = gershgorin > 0.0 ? gershgorin : 1.0;
 }
@@ -262,13 +269,11 @@ Csr Multigrid::smoothed_prolongator(const Csr& A, const std::vector<std::uint8_t
   // omega = 4 / (3 rho(D_F^{-1} A_F)), rho by power iteration (bounded by
   // Gershgorin, which alone would be far too pessimistic on bad meshes).
   const double gershgorin = *std::max_element(bound.begin(), bound.end());
-  const double rho = std::min(gershgorin, power_estimate(n, [&](const double* v, double* w) {
-                                parallel_rows(n, [&](Index i) {
-                                  double s = dF[i] * v[i];
-                                  for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
-                                    if (strong[k]) s += A.val[k] * v[A.col[k]];
-                                  w[i] = s / dF[i];
-                                });
+  const double rho = std::min(gershgorin, power_estimate(n, [&](const double* v, Index i) {
+                                double s = dF[i] * v[i];
+                                for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
+                                  if (strong[k]) s += A.val[k] * v[A.col[k]];
+                                return s / dF[i];
                               }));
   const double omega = 4.0 / (3.0 * (rho > 0.0 ? rho : gershgorin));
 
