@@ -25,13 +25,18 @@ std::uint64_t ProximityGrid::key(std::int64_t x, std::int64_t y, std::int64_t z)
 
 void ProximityGrid::add_segment(const Vec3& a, const Vec3& b, const Vec3& normal, Index line_id) {
   const Segment seg{a, b, normal, line_id};
+  const Ball ball{0.5 * (a + b), 0.5 * (b - a).norm()};
   ++segments_;
   const std::int64_t x0 = coord(std::min(a.x(), b.x())), x1 = coord(std::max(a.x(), b.x()));
   const std::int64_t y0 = coord(std::min(a.y(), b.y())), y1 = coord(std::max(a.y(), b.y()));
   const std::int64_t z0 = coord(std::min(a.z(), b.z())), z1 = coord(std::max(a.z(), b.z()));
   for (std::int64_t x = x0; x <= x1; ++x)
     for (std::int64_t y = y0; y <= y1; ++y)
-      for (std::int64_t z = z0; z <= z1; ++z) cell_for_insert(key(x, y, z)).push_back(seg);
+      for (std::int64_t z = z0; z <= z1; ++z) {
+        Cell& c = cell_for_insert(key(x, y, z));
+        c.balls.push_back(ball);
+        c.segments.push_back(seg);
+      }
 }
 
 double ProximityGrid::margin(const Vec3& p) const {
@@ -47,7 +52,7 @@ double ProximityGrid::gap2(double p, double margin, std::int64_t c) const {
   return d * d;
 }
 
-const std::vector<ProximityGrid::Segment>* ProximityGrid::cell(std::uint64_t k) const {
+const ProximityGrid::Cell* ProximityGrid::cell(std::uint64_t k) const {
   if (index_.empty()) return nullptr;
   const std::size_t s = slot(k);
   return index_[s] == kInvalid ? nullptr : &lists_[index_[s]];
@@ -60,7 +65,7 @@ std::size_t ProximityGrid::slot(std::uint64_t k) const {
   return s;
 }
 
-std::vector<ProximityGrid::Segment>& ProximityGrid::cell_for_insert(std::uint64_t k) {
+ProximityGrid::Cell& ProximityGrid::cell_for_insert(std::uint64_t k) {
   if (2 * (lists_.size() + 1) > keys_.size()) {
     // Grow the open-addressing table at half load.
     std::vector<std::uint64_t> keys = std::move(keys_);
@@ -96,9 +101,16 @@ double ProximityGrid::nearest(const Vec3& p, const Vec3& normal, double radius, 
         // A cell no nearer than the best so far cannot improve it (the
         // minimum does not depend on the order cells are scanned in).
         if (gxy + gap2(p.z(), eps, z) >= best * best) continue;
-        const std::vector<Segment>* segs = cell(key(x, y, z));
-        if (!segs) continue;
-        for (const Segment& s : *segs) {
+        const Cell* c = cell(key(x, y, z));
+        if (!c) continue;
+        for (std::size_t k = 0; k < c->balls.size(); ++k) {
+          // A segment whose ball is no nearer than the best so far (widened
+          // by the margin, far beyond the rounding of both distances) cannot
+          // improve it.
+          const Ball& ball = c->balls[k];
+          const double reach = best + eps + ball.r;
+          if ((p - ball.c).squaredNorm() >= reach * reach) continue;
+          const Segment& s = c->segments[k];
           // Opposite sheets of a thin part have normals pointing apart: they never stop each other.
           if (s.line == ignore_line || s.n.dot(normal) < -0.3) continue;
           best = std::min(best, point_segment_distance(p, s.a, s.b));
@@ -127,9 +139,14 @@ bool ProximityGrid::any_within(const Vec3& p, const Vec3& normal, double radius,
         const bool on_ring = std::abs(x - cx) == ring || std::abs(y - cy) == ring;
         for (std::int64_t z = cz - ring; z <= cz + ring; z += on_ring || ring == 0 ? 1 : 2 * ring) {
           if (gxy + gap2(p.z(), eps, z) >= radius2) continue;
-          const std::vector<Segment>* segs = cell(key(x, y, z));
-          if (!segs) continue;
-          for (const Segment& s : *segs) {
+          const Cell* c = cell(key(x, y, z));
+          if (!c) continue;
+          for (std::size_t k = 0; k < c->balls.size(); ++k) {
+            // Ruled out by its ball, as in nearest().
+            const Ball& ball = c->balls[k];
+            const double reach = radius + eps + ball.r;
+            if ((p - ball.c).squaredNorm() >= reach * reach) continue;
+            const Segment& s = c->segments[k];
             if (s.line == ignore_line || s.n.dot(normal) < -0.3) continue;
             if (point_segment_distance(p, s.a, s.b) < radius) return true;
           }

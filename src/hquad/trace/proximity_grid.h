@@ -39,8 +39,19 @@ class ProximityGrid {
   double margin(const Vec3& p) const;
   double gap2(double p, double margin, std::int64_t c) const;
   // The segments of the cell with key k (null if none), and the list to add to.
-  const std::vector<Segment>* cell(std::uint64_t k) const;
-  std::vector<Segment>& cell_for_insert(std::uint64_t k);
+  // A ball around a segment (its midpoint, half its length): a query first
+  // reads these, 32 bytes a segment, and only the segments whose ball is
+  // within reach.
+  struct Ball {
+    Vec3 c;
+    double r;
+  };
+  struct Cell {
+    std::vector<Ball> balls;
+    std::vector<Segment> segments;  // the same order as balls
+  };
+  const Cell* cell(std::uint64_t k) const;
+  Cell& cell_for_insert(std::uint64_t k);
   std::size_t slot(std::uint64_t k) const;
   double cell_;
   std::size_t segments_ = 0;
@@ -48,13 +59,14 @@ class ProximityGrid {
   // full): keys_ and index_ per slot (index_ kInvalid where empty), lists_
   // per cell. Queries only ask whether or how near, so the order of the lists
   // does not matter; they are kept in insertion order all the same.
-  // A cell's list holds copies of its segments, not their ids: a query then
-  // reads each cell's segments in sequence, where loading them through ids
-  // from one array of all segments was most of its time (cache misses; a
-  // segment in two cells is stored twice).
+  // A cell holds copies of its segments, not their ids: a query then reads
+  // each cell's segments in sequence, where loading them through ids from
+  // one array of all segments was most of its time (cache misses; a segment
+  // in two cells is stored twice). Their balls come first and rule most of
+  // them out.
   std::vector<std::uint64_t> keys_;
   std::vector<Index> index_;
-  std::vector<std::vector<Segment>> lists_;
+  std::vector<Cell> lists_;
 };
 
 /// Distance from p to segment a-b.
