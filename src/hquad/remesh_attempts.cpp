@@ -188,7 +188,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
   // (`bracket` false).
   double h_dense = 0, h_sparse = std::numeric_limits<double>::infinity();
   auto correct_spacing = [&](double count, double fixed, bool bracket) {
-    const double want = shared_target_vertices(double(options.target_vertices), fixed);
+    const double want = correction_target_vertices(options, fixed);
     const double net = count - fixed;
     if (!bracket) {
       h_dense = 0;

@@ -291,6 +291,11 @@ double shared_target_vertices(double target, double fixed, double floor) {
   return std::max({target - fixed, 0.25 * target, floor});
 }
 
+double correction_target_vertices(const RemeshOptions& o, double fixed) {
+  const double target = double(o.target_vertices);
+  return spaces_parts(o) ? shared_target_vertices(target, fixed) : target - fixed;
+}
+
 bool spaces_parts(const RemeshOptions& o) { return o.part_vertices > 0 && !o.quads_only; }
 
 bool split_every_face(const RemeshOptions& o) {

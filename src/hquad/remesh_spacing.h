@@ -113,6 +113,21 @@ std::vector<Index> near_input_boundary(const TriMesh& m, const std::vector<Surfa
 /// 486), or a spacing correction with nothing to aim at.
 double shared_target_vertices(double target, double fixed, double floor = 0);
 
+/// The vertices the spacing correction of the rounds aims the net at when
+/// `fixed` of the output's vertices belong to small components that failed
+/// and were kept: shared_target_vertices of o.target_vertices where those
+/// are minimal meshes (spaces_parts(o)), whose counts stay what they are
+/// whatever h does; the plain rest, o.target_vertices - fixed, where they
+/// are kept as their input triangles (spaces_parts off: quads only, and a
+/// symmetric part, RemeshOptions::part_vertices 0). A finer net can still
+/// trace such a component and drop its input triangles, a coarser one fails
+/// on it again: a rest of 0 or less refines h (the correction's factor 0.5),
+/// where a quarter of the target coarsened it past the part's size (the
+/// octopus about y at 200 vertices: a half eye of 935 input vertices kept,
+/// h from 0.12 to 0.33 in two rounds, faces of 17 and 21 corners across the part
+/// with an edge between seam vertices that no mirror welds).
+double correction_target_vertices(const RemeshOptions& o, double fixed);
+
 /// Minor parts get spacings of their own and minimal meshes
 /// (RemeshOptions::part_vertices > 0), not with quads_only: its split or
 /// pairing of the minimal meshes' triangles and its coarser main net undid

@@ -7,6 +7,7 @@
 
 #include "component_topology.h"
 #include "hquad/field/auto_constraints.h"
+#include "hquad/remesh_spacing.h"
 #include "remesh_checks.h"
 #include "shapes.h"
 
@@ -177,4 +178,29 @@ TEST(SmallParts, ManySpecksAtASmallTargetShareItWithTheRest) {
     EXPECT_GE(st.vertices[c], 4u) << "part " << c;
     EXPECT_GT(st.volume[c], 0) << "part " << c;
   }
+}
+
+// The spacing correction leaves out the vertices of small components kept
+// after a failed net. Minimal meshes (spaces_parts) keep their count
+// whatever h does, so the rest keeps at least a quarter of the target. Input
+// triangles (spaces_parts off: a symmetric part, quads only) are failures a
+// finer net can still trace: the correction aims at the plain rest, which
+// at 0 or less refines h. A quarter of the target there coarsened h past
+// the part's size (the octopus about y at 200 vertices: a half eye of 935
+// input vertices kept at a part target of 230, h doubled from 0.12 to 0.33,
+// an edge across the part between two seam vertices in every run).
+TEST(SmallParts, KeptInputTrianglesGetNoQuarterOfTheTarget) {
+  RemeshOptions o;
+  o.target_vertices = 230;
+  ASSERT_TRUE(remesh_detail::spaces_parts(o));
+  EXPECT_DOUBLE_EQ(remesh_detail::correction_target_vertices(o, 935.0), 57.5);
+  EXPECT_DOUBLE_EQ(remesh_detail::correction_target_vertices(o, 100.0), 130.0);
+  RemeshOptions part = o;
+  part.part_vertices = 0;  // as part_options sets it for a symmetric part
+  ASSERT_FALSE(remesh_detail::spaces_parts(part));
+  EXPECT_DOUBLE_EQ(remesh_detail::correction_target_vertices(part, 935.0), 230.0 - 935.0);
+  EXPECT_DOUBLE_EQ(remesh_detail::correction_target_vertices(part, 100.0), 130.0);
+  RemeshOptions quads = o;
+  quads.quads_only = true;
+  EXPECT_DOUBLE_EQ(remesh_detail::correction_target_vertices(quads, 935.0), 230.0 - 935.0);
 }
