@@ -59,6 +59,11 @@ class StageTimer {
   Clock::time_point t_ = Clock::now();
 };
 
+// Every round failed: the net at this spacing does not cut the surface.
+InternalError no_net_error() {
+  return InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
+                       "try a smaller spacing");
+}
 }  // namespace
 
 RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
@@ -579,6 +584,15 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     RemeshOptions again = options;
     again.extraction.drop_thin_rings = true;
     RemeshResult second = remesh_net(input, std::move(u), again);
+    // The second pass is for a net the extraction spoils at one spot in
+    // every round. Where its best round is still far off the count asked
+    // for, the field itself gives no net at this spacing (a field of noise
+    // on a torus got through at 1106 vertices for 300, 9% quads, Hausdorff
+    // 8.8%): the first pass's error stands rather than that mesh.
+    const double band = std::max(options.target_band, options.final_count_tolerance);
+    if (!fixed_h && std::abs(double(second.mesh.num_vertices()) - double(options.target_vertices)) >
+                        band * double(options.target_vertices))
+      throw no_net_error();
     second.attempts += r.attempts;
     // The report's stage times cover both passes.
     for (const auto& [stage, seconds] : r.stage_seconds) {
@@ -590,8 +604,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     return second;
   }
   if (!have)
-    throw InternalError("no valid output mesh could be built (the flow-line net does not cut the surface into disks); "
-                        "try a smaller spacing");
+    throw no_net_error();
   if ((options.conforming || options.triangulate || options.join_t_junctions) && !best_processed) {
     post_process(m, want_chi, options, skeleton, options.repair_faces ? repair_grid() : nullptr, r);
     timer.done(options.conforming ? "conforming" : options.triangulate ? "triangulate" : "t-junctions",
