@@ -49,7 +49,9 @@ cleanup() {
   done
   if [ $rc -ne 0 ]; then
     echo "slurm test: FAILED (logs below)" >&2
-    tail -n 20 "$tmp"/*.log "$tmp"/out/slurm-*.log 2>/dev/null >&2 || true
+    # stdout to the log first, then errors (an unmatched glob) away: the
+    # other order sent the logs themselves to /dev/null.
+    tail -n 20 "$tmp"/*.log "$tmp"/out/slurm-*.log >&2 2>/dev/null || true
   fi
   rm -rf "$tmp"
   exit $rc
@@ -68,7 +70,27 @@ munged --force --key-file="$tmp"/munge/munge.key --socket="$tmp"/munge/munge.soc
 host=$(hostname -s)
 cpus=$(nproc)
 mem=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 - 512 ))
-port=$(( 20000 + RANDOM % 20000 ))
+# Two free ports below the kernel's ephemeral range: a random port inside it
+# can be held by a client socket of an earlier stage (the browser and server
+# tests), and then slurmctld or slurmd cannot bind and the node never comes up.
+port=$(/usr/bin/python3 - <<'PY'
+import random, socket
+lo = int(open("/proc/sys/net/ipv4/ip_local_port_range").read().split()[0])
+for _ in range(200):
+    p = random.randrange(10000, lo - 2)
+    try:
+        for q in (p, p + 1):
+            s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            s.bind(("", q))
+            s.close()
+    except OSError:
+        continue
+    print(p)
+    break
+else:
+    raise SystemExit("slurm test: no two free ports found")
+PY
+)
 mkdir -p "$tmp"/state "$tmp"/spool
 cat > "$tmp"/slurm.conf <<CONF
 ClusterName=hquadtest
