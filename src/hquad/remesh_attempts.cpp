@@ -595,11 +595,12 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
       throw no_net_error();
     second.attempts += r.attempts;
     // The report's stage times cover both passes.
-    for (const auto& [stage, seconds] : r.stage_seconds) {
+    // (A plain pair, not a structured binding: C++17 lets no lambda capture one, and clang refuses it.)
+    for (const auto& first : r.stage_seconds) {
       auto it = std::find_if(second.stage_seconds.begin(), second.stage_seconds.end(),
-                             [&](const auto& e) { return e.first == stage; });
-      if (it != second.stage_seconds.end()) it->second += seconds;
-      else second.stage_seconds.emplace_back(stage, seconds);
+                             [&](const auto& e) { return e.first == first.first; });
+      if (it != second.stage_seconds.end()) it->second += first.second;
+      else second.stage_seconds.push_back(first);
     }
     return second;
   }
