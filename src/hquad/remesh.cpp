@@ -67,18 +67,7 @@ RemeshResult remesh_to_target(const PreparedMesh& input, const VertexData<double
   if (again.target_vertices == options.target_vertices) return r;
   try {
     RemeshResult s = remesh_net(input, u, again);
-    s.attempts += r.attempts;
-    s.fold_refinements += r.fold_refinements;
-    s.boundary_refinements += r.boundary_refinements;
-    for (const auto& [stage, seconds] : r.stage_seconds) {
-      bool found = false;
-      for (auto& e : s.stage_seconds)
-        if (e.first == stage) {
-          e.second += seconds;
-          found = true;
-        }
-      if (!found) s.stage_seconds.emplace_back(stage, seconds);
-    }
+    add_rounds_of(s, r);
     if (std::abs(double(s.mesh.num_vertices()) - target) < std::abs(got - target)) return s;
     r.attempts = s.attempts;
     r.fold_refinements = s.fold_refinements;

@@ -41,13 +41,7 @@ class StageTimer {
   StageTimer(RemeshResult& r, const RemeshOptions& o) : r_(r), o_(o) {}
   void done(const std::string& stage, const std::string& detail = "") {
     const double s = std::chrono::duration<double>(Clock::now() - t_).count();
-    bool found = false;
-    for (auto& e : r_.stage_seconds)
-      if (e.first == stage) {
-        e.second += s;
-        found = true;
-      }
-    if (!found) r_.stage_seconds.emplace_back(stage, s);
+    add_stage_seconds(r_, stage, s);
     if (o_.progress) o_.progress(stage, s, detail);
     check_cancelled(o_);
     t_ = Clock::now();
@@ -65,6 +59,22 @@ InternalError no_net_error() {
                        "try a smaller spacing");
 }
 }  // namespace
+
+void add_stage_seconds(RemeshResult& r, const std::string& stage, double seconds) {
+  for (auto& e : r.stage_seconds)
+    if (e.first == stage) {
+      e.second += seconds;
+      return;
+    }
+  r.stage_seconds.emplace_back(stage, seconds);
+}
+
+void add_rounds_of(RemeshResult& r, const RemeshResult& earlier) {
+  r.attempts += earlier.attempts;
+  r.fold_refinements += earlier.fold_refinements;
+  r.boundary_refinements += earlier.boundary_refinements;
+  for (const auto& e : earlier.stage_seconds) add_stage_seconds(r, e.first, e.second);
+}
 
 RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const RemeshOptions& options) {
   const TriMesh& m = input.mesh;
@@ -593,15 +603,7 @@ RemeshResult remesh_net(const PreparedMesh& input, VertexData<double> u, const R
     if (!fixed_h && std::abs(double(second.mesh.num_vertices()) - double(options.target_vertices)) >
                         band * double(options.target_vertices))
       throw no_net_error();
-    second.attempts += r.attempts;
-    // The report's stage times cover both passes.
-    // (A plain pair, not a structured binding: C++17 lets no lambda capture one, and clang refuses it.)
-    for (const auto& first : r.stage_seconds) {
-      auto it = std::find_if(second.stage_seconds.begin(), second.stage_seconds.end(),
-                             [&](const auto& e) { return e.first == first.first; });
-      if (it != second.stage_seconds.end()) it->second += first.second;
-      else second.stage_seconds.push_back(first);
-    }
+    add_rounds_of(second, r);
     return second;
   }
   if (!have)

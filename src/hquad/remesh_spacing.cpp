@@ -74,10 +74,7 @@ Classified classify_parts(const TriMesh& m, const SpacingField& sf, const std::v
   p.shared_vertices.assign(nc, 0);
   if (nc < 2 || !spaces_parts(o)) return p;
   std::vector<double> part_floor(nc, 0);
-  for (Index c = 0; c < nc; ++c) {
-    const TriMesh::ComponentInfo& info = m.components()[c];
-    part_floor[c] = double(smallest_mesh_vertices(info.euler_characteristic, info.boundary_loops));
-  }
+  for (Index c = 0; c < nc; ++c) part_floor[c] = double(smallest_mesh_vertices(m.components()[c]));
   p.raw_vertices = net_vertices_per_component(m, sf);
   p.net_vertices = p.raw_vertices;
   const Index big = Index(std::max_element(area.begin(), area.end()) - area.begin());
@@ -364,8 +361,7 @@ double first_spacing(const TriMesh& m, const DirectionalCurvature* curvature, co
     for (Index c = 0; c < m.num_components(); ++c)
       if (parts.kind[c] == PartSpacing::Shared) {
         shared += n[c];
-        const TriMesh::ComponentInfo& info = m.components()[c];
-        shared_floor += double(smallest_mesh_vertices(info.euler_characteristic, info.boundary_loops));
+        shared_floor += double(smallest_mesh_vertices(m.components()[c]));
       }
     const double rest =
         shared_target_vertices(net_target_vertices(options), parts.fixed_vertices(), shared_floor);

@@ -26,10 +26,13 @@ std::size_t smallest_mesh_vertices(long chi, std::size_t boundary_loops) {
   return std::max({std::size_t(4), rims, filled > boundary_loops ? filled - boundary_loops : std::size_t(0)});
 }
 
+std::size_t smallest_mesh_vertices(const TriMesh::ComponentInfo& c) {
+  return smallest_mesh_vertices(c.euler_characteristic, c.boundary_loops);
+}
+
 std::size_t vertex_floor(const TriMesh& m) {
   std::size_t n = 0;
-  for (const TriMesh::ComponentInfo& c : m.components())
-    n += smallest_mesh_vertices(c.euler_characteristic, c.boundary_loops);
+  for (const TriMesh::ComponentInfo& c : m.components()) n += smallest_mesh_vertices(c);
   return n;
 }
 

@@ -17,6 +17,9 @@ namespace hquad {
 /// own; and with its rims filled the closed bound again.
 std::size_t smallest_mesh_vertices(long chi, std::size_t boundary_loops);
 
+/// smallest_mesh_vertices of one component of a mesh.
+std::size_t smallest_mesh_vertices(const TriMesh::ComponentInfo& c);
+
 /// smallest_mesh_vertices summed over the components of `m`.
 std::size_t vertex_floor(const TriMesh& m);
 
